@@ -1,0 +1,18 @@
+add_library(sinter_coupling STATIC
+  src/parameters.cpp
+  src/schema.cpp
+  src/build_state.cpp
+  src/material_library.cpp
+  src/viscosity_models.cpp
+  src/builtin_models.cpp
+  src/build.cpp
+  src/models/uniform_deposition.cpp
+  src/models/platform_compression.cpp
+  src/models/column1d_thermal.cpp
+  src/models/viscous_sintering.cpp
+  src/models/platform_rise.cpp)
+add_library(sinter::coupling ALIAS sinter_coupling)
+target_include_directories(sinter_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(sinter_coupling PUBLIC sinter::thermal sinter::sintering sinter::granular
+                      PRIVATE sinter_warnings)

@@ -1,0 +1,56 @@
+#pragma once
+// The layer loop: a build is a sequence of layers, each passing through
+// Deposition -> Compression -> Heating -> Sintering -> Rise, with the stage
+// models chosen by name in the scene.
+#include <memory>
+#include <span>
+#include <string>
+
+#include "sinter/coupling/build_state.hpp"
+#include "sinter/coupling/context.hpp"
+#include "sinter/coupling/stages.hpp"
+
+namespace sinter::coupling {
+
+class BuildObserver {
+public:
+  virtual ~BuildObserver() = default;
+  virtual void on_stage(const BuildState& /*state*/, int /*layer*/, const char* /*stage*/) {}
+  // Called after each completed layer: the state is a consistent checkpoint.
+  virtual void on_layer_done(const BuildState& /*state*/) {}
+};
+
+class Build {
+public:
+  // Throws std::invalid_argument with the offending key on inconsistent input
+  // (e.g. a powder whose material has no sintering data).
+  Build(ParameterValues scene, ParameterValues materials);
+  ~Build();
+
+  BuildState initial_state() const;
+  // Runs layers state.layers_done+1 .. total_layers().
+  void run(BuildState& state, BuildObserver& observer);
+  int total_layers() const { return layers_; }
+  const BuildContext& context() const { return ctx_; }
+  double printing_area() const { return printing_area_; }
+
+private:
+  void run_layer(BuildState& state, BuildObserver& observer);
+  void record(BuildState& state, const char* stage, double lamp_power, int layer) const;
+  void record(BuildState& state, const char* stage, double lamp_power, int layer, double time,
+              std::span<const double> temperature) const;
+
+  BuildContext ctx_;
+  int layers_ = 0;
+  int cells_per_layer_ = 0;
+  double printing_area_ = 0.0;
+  double output_interval_ = 1.0;
+  std::unique_ptr<DepositionModel> deposition_;
+  std::unique_ptr<CompressionModel> compression_;
+  std::unique_ptr<ThermalModel> thermal_;
+  std::unique_ptr<SinteringModel> sintering_;
+  std::unique_ptr<RiseModel> rise_;
+  TemperatureHistory history_;  // reused across layers: no allocation once it has grown
+};
+
+}  // namespace sinter::coupling

@@ -1,0 +1,78 @@
+#pragma once
+// Everything a layer-by-layer build carries from one layer to the next. A
+// checkpoint is exactly this struct, so a resumed build continues bit for bit.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sinter::coupling {
+
+enum class CellBody : std::int32_t { Window = 0, Substrate = 1, Layer = 2 };
+
+// Structure of arrays over the column's cells, ordered from the lamp side
+// (window outer face) up to the platform. Fresh layers are inserted right
+// above the window, so the part grows downward, as in the printer.
+struct ColumnCells {
+  std::vector<double> thickness;        // m
+  std::vector<std::int32_t> body;       // CellBody
+  std::vector<std::int32_t> layer;      // layer index (1-based), 0 for window/substrate
+  std::vector<double> initial_packing;  // solid fraction when the cell was compressed
+  std::vector<double> packing;          // current solid fraction (relative density)
+  std::vector<double> tau;              // sintering clock, dimensionless
+  std::vector<double> neck_ratio;       // x/a
+  std::vector<double> temperature;      // K
+  std::vector<double> peak_temperature; // K, highest temperature the cell has seen
+
+  std::size_t size() const { return thickness.size(); }
+  void insert_cells(std::size_t at, std::size_t n);
+  void resize(std::size_t n);
+};
+
+struct LayerResult {
+  int index = 0;                        // 1-based
+  double density_mean = 0.0;            // solid fraction, thickness-weighted over the layer
+  double density_std = 0.0;
+  double packing_deposited = 0.0;
+  double packing_compressed = 0.0;
+  double escaped_solid_fraction = 0.0;  // of the deposited solid, pushed out laterally
+  double max_temperature = 0.0;         // K, powder, during this layer's exposure
+  double max_window_temperature = 0.0;  // K
+  double sintered_depth = 0.0;          // m, from the window, where density rose by > 0.01
+  double absorbed_powder = 0.0;         // J/m^2
+  double absorbed_window = 0.0;         // J/m^2
+  double boundary_losses = 0.0;         // J/m^2
+  double stored_heat_change = 0.0;      // J/m^2
+  double energy_residual = 0.0;         // relative: (absorbed - stored - losses) / absorbed
+  double part_height = 0.0;             // m, printed layers only, after this layer
+  long solver_steps = 0;
+};
+
+struct TimeseriesRow {
+  double time = 0.0;                    // s
+  int layer = 0;
+  std::string stage;
+  double lamp_power = 0.0;              // W (electrical, as set)
+  double window_outer_temperature = 0.0;  // K
+  double window_inner_temperature = 0.0;  // K, face under the powder
+  double fresh_layer_temperature = 0.0;   // K, mean over the fresh layer
+  double max_temperature = 0.0;           // K, powder
+  double density_mean = 0.0;              // part, printed layers
+};
+
+struct BuildState {
+  int layers_done = 0;
+  double time = 0.0;                    // s
+  double platform_position = 0.0;       // m above the window's inner face
+  ColumnCells cells;
+  std::vector<LayerResult> layers;
+  std::vector<TimeseriesRow> timeseries;
+  double max_temperature = 0.0;
+  long solver_steps = 0, solver_rhs_evals = 0, solver_newton_iters = 0, solver_failures = 0;
+};
+
+// Thickness-weighted mean and standard deviation of packing over the cells
+// whose body is Layer and whose layer index is in [first, last].
+struct DensityStats { double mean = 0.0, std = 0.0, thickness = 0.0; };
+DensityStats density_stats(const ColumnCells& cells, int first_layer, int last_layer);
+
+}  // namespace sinter::coupling

@@ -1,0 +1,46 @@
+#pragma once
+// What models are built from: the validated scene, and the materials it
+// references resolved into the libraries' property structs.
+#include <map>
+#include <memory>
+#include <string>
+
+#include "sinter/coupling/parameters.hpp"
+#include "sinter/sintering/surface_tension.hpp"
+#include "sinter/sintering/viscosity.hpp"
+#include "sinter/thermal/materials.hpp"
+
+namespace sinter::coupling {
+
+struct PolymerSintering {
+  std::shared_ptr<const sintering::ViscosityModel> viscosity;
+  sintering::SurfaceTension surface_tension;
+};
+
+struct PowderKind {
+  std::string name;
+  std::string material;
+  double diameter = 0.0;  // m
+};
+
+struct MaterialLibrary {
+  std::map<std::string, thermal::SolidProperties> solids;
+  std::map<std::string, PolymerSintering> sintering;  // solids that sinter viscously
+  std::map<std::string, thermal::GasProperties> gases;
+  std::map<std::string, PowderKind> powders;
+};
+
+// Builds the library from a validated materials file. Throws
+// std::invalid_argument naming the key for inconsistent entries (a powder
+// whose material is not a solid, a non-increasing curve).
+MaterialLibrary make_material_library(const ParameterValues& materials);
+
+struct BuildContext {
+  ParameterValues scene;
+  MaterialLibrary materials;
+  PowderKind powder;                     // scene's powder.kind, resolved
+  const thermal::SolidProperties* powder_solid = nullptr;
+  const PolymerSintering* powder_sintering = nullptr;  // null: the powder does not sinter
+};
+
+}  // namespace sinter::coupling

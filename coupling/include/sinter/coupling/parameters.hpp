@@ -1,0 +1,84 @@
+#pragma once
+// Typed, documented parameters: the schema every scene and material file is
+// validated against, and the values models are built from. The scene loader
+// (src/) turns TOML into ParameterValues; models read them through a
+// ParameterView scoped at their own table.
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace sinter::coupling {
+
+using Table2 = std::vector<std::pair<double, double>>;  // e.g. k(T) as [[T, k], ...]
+using Value = std::variant<bool, std::int64_t, double, std::string, Table2>;
+
+enum class ParameterType { Boolean, Integer, Number, String, Curve };
+const char* type_name(ParameterType t);
+
+struct ParameterSpec {
+  std::string key;                        // relative to the owning table, may contain dots
+  ParameterType type = ParameterType::Number;
+  std::optional<Value> default_value;     // none: required
+  std::string unit;                       // SI unit, "" for dimensionless, "-" for none
+  std::string doc;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  bool max_exclusive = false;
+  std::vector<std::string> choices;       // for strings; empty = any
+  std::string reference;                  // for strings: must name an entry of this materials-file group
+
+  // Fluent helpers keep schema tables readable.
+  ParameterSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }
+  ParameterSpec& above(double lo) { min = lo; min_exclusive = true; return *this; }
+  ParameterSpec& at_least(double lo) { min = lo; return *this; }
+  ParameterSpec& below(double hi) { max = hi; max_exclusive = true; return *this; }
+  ParameterSpec& one_of(std::vector<std::string> c) { choices = std::move(c); return *this; }
+  ParameterSpec& refers_to(std::string group) { reference = std::move(group); return *this; }
+};
+
+ParameterSpec number(std::string key, std::optional<double> def, std::string unit, std::string doc);
+ParameterSpec integer(std::string key, std::optional<std::int64_t> def, std::string doc);
+ParameterSpec text(std::string key, std::optional<std::string> def, std::string doc);
+ParameterSpec boolean(std::string key, std::optional<bool> def, std::string doc);
+ParameterSpec curve(std::string key, std::optional<Table2> def, std::string unit, std::string doc);
+
+// A validated, fully resolved set of values keyed by their full dotted path.
+class ParameterValues {
+public:
+  void set(const std::string& full_key, Value v) { values_[full_key] = std::move(v); }
+  const Value* find(const std::string& full_key) const;
+  const std::map<std::string, Value>& all() const { return values_; }
+
+private:
+  std::map<std::string, Value> values_;
+};
+
+// Read access scoped at a table ("thermal", "solids.PS"). Throws
+// std::logic_error for a key the schema did not declare: after validation
+// that is a programming error, never a user error.
+class ParameterView {
+public:
+  ParameterView(const ParameterValues& values, std::string prefix);
+  double number(const std::string& key) const;
+  std::int64_t integer(const std::string& key) const;
+  const std::string& text(const std::string& key) const;
+  bool boolean(const std::string& key) const;
+  const Table2& curve(const std::string& key) const;
+  bool has(const std::string& key) const;
+  ParameterView sub(const std::string& key) const;
+  const std::string& prefix() const { return prefix_; }
+  const ParameterValues& values() const { return *values_; }
+
+private:
+  const Value& get(const std::string& key) const;
+  const ParameterValues* values_;
+  std::string prefix_;
+};
+
+}  // namespace sinter::coupling

@@ -1,0 +1,90 @@
+#pragma once
+// The five stages every layer passes through, each an interface whose
+// implementations are chosen by name in the scene (registry.hpp):
+//   Deposition -> Compression -> Heating -> Sintering -> Rise.
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sinter/coupling/build_state.hpp"
+
+namespace sinter::coupling {
+
+// A freshly deposited layer, before compression.
+struct FreshLayer {
+  double thickness = 0.0;     // m
+  double packing = 0.0;       // solid fraction
+  double temperature = 0.0;   // K
+  std::string powder_kind;    // "SS", "RS", ...
+};
+
+struct CompressedLayer {
+  double thickness = 0.0;
+  double packing = 0.0;
+  double escaped_solid_fraction = 0.0;  // of the deposited solid volume
+  double temperature = 0.0;
+};
+
+// Temperatures of all cells sampled during a layer's thermal cycle; the
+// sintering stage integrates its kinetics over these samples.
+struct TemperatureHistory {
+  std::size_t cells = 0;
+  std::vector<double> times;
+  std::vector<double> temperatures;   // row-major: times.size() x cells
+  void clear(std::size_t n_cells) { cells = n_cells; times.clear(); temperatures.clear(); }
+  void append(double t, std::span<const double> T);
+  std::span<const double> row(std::size_t k) const { return {temperatures.data() + k * cells, cells}; }
+};
+
+// Called by the thermal stage at every output sample, for the timeseries.
+struct ThermalSample {
+  double time;
+  bool lamp_on;
+  std::span<const double> temperature;
+};
+
+struct ThermalCycleResult {
+  double absorbed_powder = 0.0, absorbed_window = 0.0, boundary_losses = 0.0, stored_heat_change = 0.0;
+  long steps = 0, rhs_evals = 0, newton_iters = 0, failures = 0;
+};
+
+class DepositionModel {
+public:
+  virtual ~DepositionModel() = default;
+  virtual FreshLayer deposit(const BuildState& state, int layer_index) = 0;
+};
+
+class CompressionModel {
+public:
+  virtual ~CompressionModel() = default;
+  virtual CompressedLayer compress(const FreshLayer& layer) = 0;
+};
+
+class ThermalModel {
+public:
+  virtual ~ThermalModel() = default;
+  // One exposure: lamp on for the sintering time, then off until the next
+  // layer. Updates state.cells.temperature, fills history, reports samples.
+  virtual ThermalCycleResult run_cycle(BuildState& state, TemperatureHistory& history,
+                                       const std::function<void(const ThermalSample&)>& on_sample) = 0;
+  virtual double lamp_on_time() const = 0;
+  virtual double cycle_time() const = 0;
+  virtual double lamp_power() const = 0;
+};
+
+class SinteringModel {
+public:
+  virtual ~SinteringModel() = default;
+  // Advance every powder cell's sintering state over the history and update
+  // packing, neck ratio and (mass-conserving) thickness.
+  virtual void sinter(BuildState& state, const TemperatureHistory& history) = 0;
+};
+
+class RiseModel {
+public:
+  virtual ~RiseModel() = default;
+  virtual void rise(BuildState& state, const CompressedLayer& layer) = 0;
+};
+
+}  // namespace sinter::coupling

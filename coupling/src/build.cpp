@@ -1,0 +1,205 @@
+#include "sinter/coupling/build.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "sinter/coupling/registry.hpp"
+
+namespace sinter::coupling {
+
+namespace {
+constexpr auto kWindow = static_cast<std::int32_t>(CellBody::Window);
+constexpr auto kSubstrate = static_cast<std::int32_t>(CellBody::Substrate);
+constexpr auto kLayer = static_cast<std::int32_t>(CellBody::Layer);
+
+std::size_t window_cells(const ColumnCells& c) {
+  std::size_t n = 0;
+  while (n < c.size() && c.body[n] == kWindow) ++n;
+  return n;
+}
+
+template <class Model>
+std::unique_ptr<Model> make_stage(const Registry<Model>& reg, const std::string& table, const BuildContext& ctx) {
+  const ParameterView p(ctx.scene, table);
+  return reg.get(p.text("model")).make(p, ctx);
+}
+}  // namespace
+
+Build::Build(ParameterValues scene, ParameterValues materials) {
+  ctx_.scene = std::move(scene);
+  ctx_.materials = make_material_library(materials);
+  const ParameterView s(ctx_.scene, "");
+  const std::string kind = s.text("powder.kind");
+  auto pk = ctx_.materials.powders.find(kind);
+  if (pk == ctx_.materials.powders.end())
+    throw std::invalid_argument("powder.kind: '" + kind + "' is not in the materials file");
+  ctx_.powder = pk->second;
+  ctx_.powder_solid = &ctx_.materials.solids.at(ctx_.powder.material);
+  auto ps = ctx_.materials.sintering.find(ctx_.powder.material);
+  ctx_.powder_sintering = ps == ctx_.materials.sintering.end() ? nullptr : &ps->second;
+  if (!ctx_.materials.solids.count(s.text("apparatus.window.material")))
+    throw std::invalid_argument("apparatus.window.material: not a solid in the materials file");
+
+  layers_ = static_cast<int>(s.integer("build.layers"));
+  cells_per_layer_ = static_cast<int>(s.integer("build.cells_per_layer"));
+  const double d = s.number("apparatus.printing_diameter");
+  printing_area_ = std::numbers::pi * d * d / 4.0;
+  output_interval_ = s.number("output.interval");
+
+  deposition_ = make_stage(deposition_registry(), "deposition", ctx_);
+  compression_ = make_stage(compression_registry(), "compression", ctx_);
+  thermal_ = make_stage(thermal_registry(), "thermal", ctx_);
+  sintering_ = make_stage(sintering_registry(), "sintering", ctx_);
+  rise_ = make_stage(rise_registry(), "rise", ctx_);
+}
+
+Build::~Build() = default;
+
+BuildState Build::initial_state() const {
+  const ParameterView s(ctx_.scene, "");
+  BuildState st;
+  const double T0 = s.number("build.initial_temperature");
+  const auto nw = static_cast<std::size_t>(s.integer("apparatus.window.cells"));
+  const auto ns = static_cast<std::size_t>(s.integer("apparatus.substrate.cells"));
+  const double W = s.number("apparatus.window.thickness"), g = s.number("apparatus.window.grading");
+  const double hs = s.number("apparatus.substrate.thickness"), rho_s = s.number("apparatus.substrate.density");
+  ColumnCells& c = st.cells;
+  c.resize(nw + ns);
+  // Geometric grading, finest next to the powder (index nw-1) where gradients are steepest.
+  double sum = 0.0;
+  for (std::size_t i = 0; i < nw; ++i) sum += std::pow(g, static_cast<double>(nw - 1 - i));
+  for (std::size_t i = 0; i < nw; ++i) {
+    c.thickness[i] = W * std::pow(g, static_cast<double>(nw - 1 - i)) / sum;
+    c.body[i] = kWindow;
+    c.initial_packing[i] = c.packing[i] = 1.0;
+  }
+  for (std::size_t i = nw; i < nw + ns; ++i) {
+    c.thickness[i] = hs / static_cast<double>(ns);
+    c.body[i] = kSubstrate;
+    c.initial_packing[i] = c.packing[i] = rho_s;
+  }
+  for (std::size_t i = 0; i < c.size(); ++i) c.temperature[i] = c.peak_temperature[i] = T0;
+  st.platform_position = hs;
+  return st;
+}
+
+void Build::record(BuildState& state, const char* stage, double lamp_power, int layer) const {
+  record(state, stage, lamp_power, layer, state.time, state.cells.temperature);
+}
+
+void Build::record(BuildState& state, const char* stage, double lamp_power, int layer, double time,
+                   std::span<const double> T) const {
+  const ColumnCells& c = state.cells;
+  const std::size_t nw = window_cells(c);
+  TimeseriesRow r;
+  r.time = time;
+  r.layer = layer;
+  r.stage = stage;
+  r.lamp_power = lamp_power;
+  r.window_outer_temperature = nw ? T.front() : 0.0;
+  r.window_inner_temperature = nw ? T[nw - 1] : 0.0;
+  double w = 0.0, m = 0.0, tmax = 0.0;
+  for (std::size_t i = nw; i < c.size(); ++i) {
+    tmax = std::max(tmax, T[i]);
+    if (c.body[i] == kLayer && c.layer[i] == layer) { w += c.thickness[i]; m += c.thickness[i] * T[i]; }
+  }
+  r.fresh_layer_temperature = w > 0.0 ? m / w : 0.0;
+  r.max_temperature = tmax;
+  r.density_mean = density_stats(c, 1, std::max(1, layer)).mean;
+  state.timeseries.push_back(r);
+}
+
+void Build::run(BuildState& state, BuildObserver& observer) {
+  while (state.layers_done < layers_) run_layer(state, observer);
+}
+
+void Build::run_layer(BuildState& state, BuildObserver& observer) {
+  const int k = state.layers_done + 1;
+  ColumnCells& c = state.cells;
+  const std::size_t nw = window_cells(c);
+
+  observer.on_stage(state, k, "deposition");
+  const FreshLayer fresh = deposition_->deposit(state, k);
+  record(state, "deposition", 0.0, k);
+
+  observer.on_stage(state, k, "compression");
+  const CompressedLayer layer = compression_->compress(fresh);
+  const auto n = static_cast<std::size_t>(cells_per_layer_);
+  c.insert_cells(nw, n);
+  for (std::size_t i = nw; i < nw + n; ++i) {
+    c.thickness[i] = layer.thickness / static_cast<double>(n);
+    c.body[i] = kLayer;
+    c.layer[i] = k;
+    c.initial_packing[i] = c.packing[i] = layer.packing;
+    c.temperature[i] = c.peak_temperature[i] = layer.temperature;
+  }
+  record(state, "compression", 0.0, k);
+
+  observer.on_stage(state, k, "heating");
+  const std::vector<double> packing_before = c.packing;
+  const double t_start = state.time;
+  double next_output = t_start + output_interval_;
+  const double power = thermal_->lamp_power();
+  auto on_sample = [&](const ThermalSample& s) {
+    if (s.time + 1e-9 < next_output) return;
+    next_output += output_interval_ * std::floor((s.time - next_output) / output_interval_ + 1.0 + 1e-9);
+    record(state, s.lamp_on ? "heating" : "cooling", s.lamp_on ? power : 0.0, k, s.time, s.temperature);
+  };
+  ThermalCycleResult tr = thermal_->run_cycle(state, history_, on_sample);
+
+  LayerResult res;
+  res.index = k;
+  res.packing_deposited = fresh.packing;
+  res.packing_compressed = layer.packing;
+  res.escaped_solid_fraction = layer.escaped_solid_fraction;
+  for (std::size_t row = 0; row < history_.times.size(); ++row) {
+    const auto T = history_.row(row);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c.peak_temperature[i] = std::max(c.peak_temperature[i], T[i]);
+      if (c.body[i] == kWindow) res.max_window_temperature = std::max(res.max_window_temperature, T[i]);
+      else res.max_temperature = std::max(res.max_temperature, T[i]);
+    }
+  }
+  res.absorbed_powder = tr.absorbed_powder;
+  res.absorbed_window = tr.absorbed_window;
+  res.boundary_losses = tr.boundary_losses;
+  res.stored_heat_change = tr.stored_heat_change;
+  const double absorbed = tr.absorbed_powder + tr.absorbed_window;
+  const double imbalance = absorbed - tr.stored_heat_change - tr.boundary_losses;
+  const double scale = std::max({absorbed, std::abs(tr.stored_heat_change), std::abs(tr.boundary_losses), 1e-300});
+  res.energy_residual = imbalance / scale;
+  res.solver_steps = tr.steps;
+  state.solver_steps += tr.steps;
+  state.solver_rhs_evals += tr.rhs_evals;
+  state.solver_newton_iters += tr.newton_iters;
+  state.solver_failures += tr.failures;
+  state.max_temperature = std::max(state.max_temperature, res.max_temperature);
+
+  observer.on_stage(state, k, "sintering");
+  sintering_->sinter(state, history_);
+  // Sintered depth: contiguous powder from the window whose density rose by > 0.01 in this exposure.
+  for (std::size_t i = nw; i < c.size() && c.body[i] == kLayer; ++i) {
+    if (c.packing[i] - packing_before[i] <= 0.01) break;
+    res.sintered_depth += c.thickness[i];
+  }
+  state.time = t_start + thermal_->cycle_time();
+  record(state, "sintering", 0.0, k);
+
+  observer.on_stage(state, k, "rise");
+  rise_->rise(state, layer);
+  res.part_height = density_stats(c, 1, k).thickness;
+  state.layers.push_back(res);
+  // Earlier layers keep sintering while they are hot: refresh their densities.
+  for (auto& l : state.layers) {
+    const DensityStats ls = density_stats(c, l.index, l.index);
+    l.density_mean = ls.mean;
+    l.density_std = ls.std;
+  }
+  state.layers_done = k;
+  record(state, "rise", 0.0, k);
+  observer.on_layer_done(state);
+}
+
+}  // namespace sinter::coupling

@@ -1,0 +1,80 @@
+// Resolves a validated materials file into the libraries' property structs.
+#include <algorithm>
+#include <stdexcept>
+
+#include "sinter/coupling/context.hpp"
+#include "sinter/coupling/registry.hpp"
+#include "sinter/thermal/piecewise_linear.hpp"
+
+namespace sinter::coupling {
+
+const Registry<sintering::ViscosityModel>& viscosity_registry();
+
+namespace {
+thermal::PiecewiseLinear to_curve(const Table2& t, const std::string& key) {
+  try {
+    if (t.size() == 1) return thermal::PiecewiseLinear(t.front().second);
+    return thermal::PiecewiseLinear(t);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(key + ": " + e.what());
+  }
+}
+
+// Names of the entries of a group ("solids") present in the values.
+std::vector<std::string> names_in(const ParameterValues& v, const std::string& group) {
+  std::vector<std::string> names;
+  const std::string prefix = group + ".";
+  for (const auto& [key, value] : v.all()) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const std::string rest = key.substr(prefix.size());
+    const std::string name = rest.substr(0, rest.find('.'));
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return names;
+}
+}  // namespace
+
+MaterialLibrary make_material_library(const ParameterValues& values) {
+  MaterialLibrary lib;
+  for (const auto& name : names_in(values, "solids")) {
+    const ParameterView p(values, "solids." + name);
+    thermal::SolidProperties s;
+    s.name = name;
+    s.density = p.number("density");
+    s.conductivity = to_curve(p.curve("conductivity"), p.prefix() + ".conductivity");
+    s.specific_heat = to_curve(p.curve("specific_heat"), p.prefix() + ".specific_heat");
+    s.emissivity = p.number("emissivity");
+    lib.solids[name] = s;
+    if (p.has("sintering.viscosity.model")) {
+      const ParameterView q = p.sub("sintering");
+      PolymerSintering ps;
+      const auto& entry = viscosity_registry().get(q.text("viscosity.model"));
+      ps.viscosity = entry.make(q.sub("viscosity"), BuildContext{});
+      ps.surface_tension = {q.number("surface_tension"), q.number("surface_tension_T_ref"),
+                            q.number("surface_tension_slope")};
+      lib.sintering[name] = std::move(ps);
+    }
+  }
+  for (const auto& name : names_in(values, "gases")) {
+    const ParameterView p(values, "gases." + name);
+    thermal::GasProperties g;
+    g.name = name;
+    g.density = p.number("density");
+    g.conductivity = to_curve(p.curve("conductivity"), p.prefix() + ".conductivity");
+    g.specific_heat = p.number("specific_heat");
+    lib.gases[name] = g;
+  }
+  for (const auto& name : names_in(values, "powders")) {
+    const ParameterView p(values, "powders." + name);
+    PowderKind k;
+    k.name = name;
+    k.material = p.text("material");
+    k.diameter = p.number("diameter");
+    if (!lib.solids.count(k.material))
+      throw std::invalid_argument("powders." + name + ".material: '" + k.material + "' is not a solid in this file");
+    lib.powders[name] = k;
+  }
+  return lib;
+}
+
+}  // namespace sinter::coupling

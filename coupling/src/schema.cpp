@@ -1,0 +1,171 @@
+#include "sinter/coupling/schema.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sinter/coupling/context.hpp"
+#include "sinter/coupling/registry.hpp"
+#include "sinter/coupling/stages.hpp"
+
+namespace sinter::coupling {
+
+const Registry<sintering::ViscosityModel>& viscosity_registry();
+
+std::vector<ModelDescription> registry_models(const std::string& registry) {
+  if (registry == "deposition") return deposition_registry().describe();
+  if (registry == "compression") return compression_registry().describe();
+  if (registry == "thermal") return thermal_registry().describe();
+  if (registry == "sintering") return sintering_registry().describe();
+  if (registry == "rise") return rise_registry().describe();
+  if (registry == "viscosity") return viscosity_registry().describe();
+  throw std::invalid_argument("unknown registry '" + registry + "'");
+}
+
+const FileSchema& scene_schema() {
+  static const FileSchema s = [] {
+    FileSchema f;
+    f.name = "scene";
+    f.tables = {
+        {"scene", "What the scene is and where its material data lives.",
+         {text("name", "", "free-form name, copied to summary.json"),
+          text("description", "", "free-form description"),
+          text("materials", "materials.toml", "material data file, relative to the scene file")}},
+        {"build", "The layer-by-layer build.",
+         {integer("layers", std::nullopt, "number of layers to print").range(1, 10000),
+          integer("cells_per_layer", 10, "finite-volume cells across each layer's thickness").range(1, 1000),
+          number("initial_temperature", 298.15, "K", "temperature of the apparatus and substrate at the start").above(0.0)}},
+        {"apparatus", "The printer's geometry that the pipeline needs.",
+         {number("printing_diameter", 0.065, "m", "diameter of the printing platform (inner cylinder)").above(0.0)}},
+        {"apparatus.window", "The solidification window in the vibrating disc (two fused-silica plates).",
+         {text("material", "fused_silica", "window material ([solids.*] in the materials file)").refers_to("solids"),
+          number("thickness", 10e-3, "m", "total window thickness").above(0.0),
+          integer("cells", 24, "finite-volume cells across the window").range(1, 10000),
+          number("grading", 1.2, "", "size ratio of neighbouring window cells, finest at the powder").range(1.0, 3.0)}},
+        {"apparatus.substrate", "The oven-sintered substrate on the platform that the first layer sinters onto.",
+         {number("thickness", 2e-3, "m", "substrate thickness").above(0.0),
+          number("density", 0.70, "", "substrate relative density").range(0.0, 1.0).above(0.0),
+          integer("cells", 8, "finite-volume cells across the substrate").range(1, 10000)}},
+        {"powder", "The feedstock.",
+         {text("kind", std::nullopt, "powder kind ([powders.*] in the materials file), e.g. SS or RS")
+              .refers_to("powders")}},
+        {"deposition", "Stage 1: a fresh layer is deposited under the part.", {}, "deposition", "uniform"},
+        {"compression", "Stage 2: the platform compresses the fresh layer.", {}, "compression", "platform"},
+        {"thermal", "Stage 3: the lamp heats the layer through the window, then it cools.", {}, "thermal", "column1d"},
+        {"sintering", "Stage 4: temperature history to neck growth and density.", {}, "sintering", "frenkel"},
+        {"rise", "Stage 5: the part rises for the next layer.", {}, "rise", "platform"},
+        {"output", "What is written.",
+         {number("interval", 1.0, "s", "timeseries sampling interval").above(0.0)}},
+    };
+    return f;
+  }();
+  return s;
+}
+
+const FileSchema& materials_schema() {
+  static const FileSchema s = [] {
+    FileSchema f;
+    f.name = "materials";
+    f.tables = {
+        {"solids.*", "A dense solid: thermal properties (and, for polymers, sintering data).",
+         {number("density", std::nullopt, "kg/m^3", "density of the dense material").above(0.0),
+          curve("conductivity", std::nullopt, "W/(m K)", "k(T): a number or [[T, k], ...] with T in K"),
+          curve("specific_heat", std::nullopt, "J/(kg K)", "c_p(T): a number or [[T, c_p], ...] with T in K"),
+          number("emissivity", 0.9, "", "long-wave emissivity").range(0.0, 1.0),
+          text("source", "", "where the numbers come from")},
+         "", "", true},
+        {"solids.*.sintering", "Viscous sintering data of a polymer.",
+         {number("surface_tension", std::nullopt, "N/m", "melt surface tension at surface_tension_T_ref").above(0.0),
+          number("surface_tension_T_ref", std::nullopt, "K", "reference temperature of the surface tension").above(0.0),
+          number("surface_tension_slope", 0.0, "N/(m K)", "d gamma / d T"),
+          text("source", "", "where the numbers come from")},
+         "", "", true},
+        {"solids.*.sintering.viscosity", "Zero-shear melt viscosity eta(T).", {text("source", "", "where the numbers come from")},
+         "viscosity", "", true},
+        {"gases.*", "The gas in the pores.",
+         {number("density", std::nullopt, "kg/m^3", "density").at_least(0.0),
+          curve("conductivity", std::nullopt, "W/(m K)", "k(T): a number or [[T, k], ...]"),
+          number("specific_heat", std::nullopt, "J/(kg K)", "specific heat").at_least(0.0),
+          text("source", "", "where the numbers come from")},
+         "", "", true},
+        {"powders.*", "A powder kind: which solid, what particle size.",
+         {text("material", std::nullopt, "the solid the particles are made of").refers_to("solids"),
+          number("diameter", std::nullopt, "m", "particle diameter").above(0.0),
+          text("description", "", "free-form"),
+          text("source", "", "where the numbers come from")},
+         "", "", true},
+    };
+    return f;
+  }();
+  return s;
+}
+
+namespace {
+std::string format_value(const Value& v) {
+  std::ostringstream o;
+  std::visit(
+      [&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>) o << (x ? "true" : "false");
+        else if constexpr (std::is_same_v<T, std::string>) o << '"' << x << '"';
+        else if constexpr (std::is_same_v<T, Table2>) o << "(curve, " << x.size() << " points)";
+        else o << x;
+      },
+      v);
+  return o.str();
+}
+
+std::string format_range(const ParameterSpec& p) {
+  std::ostringstream o;
+  if (!p.choices.empty()) {
+    for (std::size_t i = 0; i < p.choices.size(); ++i) o << (i ? ", " : "one of ") << '`' << p.choices[i] << '`';
+    return o.str();
+  }
+  if (!p.reference.empty()) return "an entry of `[" + p.reference + ".*]`";
+  const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
+  if (lo) o << (p.min_exclusive ? "> " : ">= ") << p.min;
+  if (lo && hi) o << ", ";
+  if (hi) o << (p.max_exclusive ? "< " : "<= ") << p.max;
+  return o.str();
+}
+
+void table_rows(std::ostringstream& o, const std::vector<ParameterSpec>& params) {
+  o << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& p : params)
+    o << "| `" << p.key << "` | " << type_name(p.type) << " | " << (p.unit.empty() ? "1" : p.unit) << " | "
+      << (p.default_value ? format_value(*p.default_value) : "**required**") << " | " << format_range(p) << " | "
+      << p.doc << " |\n";
+}
+
+void file_markdown(std::ostringstream& o, const FileSchema& f) {
+  for (const auto& t : f.tables) {
+    o << "### `[" << t.path << "]`\n\n" << t.doc << (t.optional ? " (optional table)" : "") << "\n\n";
+    if (!t.parameters.empty()) table_rows(o, t.parameters);
+    if (!t.model_registry.empty()) {
+      o << "\n`model` selects the " << t.model_registry << " model"
+        << (t.default_model.empty() ? " (required)" : " (default `" + t.default_model + "`)") << ":\n\n";
+      for (const auto& m : registry_models(t.model_registry)) {
+        o << "#### `" << t.path << ".model = \"" << m.name << "\"`\n\n" << m.doc << "\n\n";
+        if (m.parameters.empty()) o << "No parameters.\n\n";
+        else { table_rows(o, m.parameters); o << "\n"; }
+      }
+    }
+    o << "\n";
+  }
+}
+}  // namespace
+
+std::string schema_markdown() {
+  std::ostringstream o;
+  o << "# Scene and material file reference\n\n"
+       "Generated by `sinter schema` from the schema the program validates against; do not edit by hand.\n"
+       "All quantities are SI. A curve is either a number (constant) or a list of `[x, y]` points, linear between\n"
+       "them and constant beyond. Keys of a model's table are allowed only when that model is selected.\n\n"
+       "## Scene files (`cases/*.toml`)\n\n";
+  file_markdown(o, scene_schema());
+  o << "## Material files (`cases/materials.toml`)\n\nA `*` stands for any name, e.g. `[solids.PS]`.\n\n";
+  file_markdown(o, materials_schema());
+  return o.str();
+}
+
+}  // namespace sinter::coupling

@@ -1,0 +1,9 @@
+add_library(sinter_sintering STATIC
+  src/viscosity.cpp
+  src/surface_tension.cpp
+  src/sintering_clock.cpp
+  src/frenkel_neck_growth.cpp
+  src/neck_growth_registry.cpp)
+add_library(sinter::sintering ALIAS sinter_sintering)
+target_include_directories(sinter_sintering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sinter_sintering PRIVATE sinter_warnings)

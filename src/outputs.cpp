@@ -1,0 +1,301 @@
+#include "outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "atomic_file.hpp"
+#include "hdf5_file.hpp"
+#include "version.hpp"
+
+namespace sinter::app {
+using coupling::BuildState;
+using coupling::CellBody;
+
+std::string summary_json(const BuildState& state, const RunInfo& info) {
+  nlohmann::ordered_json j;
+  j["program"] = "sinter";
+  j["version"] = kVersion;
+  j["scene_name"] = info.scene_name;
+  j["scene_hash"] = info.scene_hash;
+  j["resumed"] = info.resumed;
+  j["wall_seconds"] = info.wall_seconds;
+  j["units"] = {{"density", "1 (solid volume fraction)"}, {"temperature", "K"}, {"length", "m"},
+                {"energy_per_area", "J/m^2"}, {"energy", "J"}, {"time", "s"}};
+  const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
+  j["layers_done"] = state.layers_done;
+  j["density_mean"] = part.mean;
+  j["density_std"] = part.std;
+  j["max_temperature"] = state.max_temperature;
+  j["part_height"] = part.thickness;
+  j["build_time"] = state.time;
+  double absorbed = 0.0, losses = 0.0, stored = 0.0, worst = 0.0;
+  auto layers = nlohmann::ordered_json::array();
+  for (const auto& l : state.layers) {
+    absorbed += l.absorbed_powder + l.absorbed_window;
+    losses += l.boundary_losses;
+    stored += l.stored_heat_change;
+    worst = std::max(worst, std::abs(l.energy_residual));
+    layers.push_back({{"index", l.index},
+                      {"density_mean", l.density_mean},
+                      {"density_std", l.density_std},
+                      {"packing_deposited", l.packing_deposited},
+                      {"packing_compressed", l.packing_compressed},
+                      {"escaped_solid_fraction", l.escaped_solid_fraction},
+                      {"max_temperature", l.max_temperature},
+                      {"max_window_temperature", l.max_window_temperature},
+                      {"sintered_depth", l.sintered_depth},
+                      {"part_height", l.part_height},
+                      {"absorbed_powder", l.absorbed_powder},
+                      {"absorbed_window", l.absorbed_window},
+                      {"boundary_losses", l.boundary_losses},
+                      {"stored_heat_change", l.stored_heat_change},
+                      {"energy_residual", l.energy_residual},
+                      {"solver_steps", l.solver_steps}});
+  }
+  j["energy"] = {{"absorbed_per_area", absorbed},
+                 {"boundary_losses_per_area", losses},
+                 {"stored_heat_change_per_area", stored},
+                 {"absorbed_over_printing_area", absorbed * info.printing_area},
+                 {"max_relative_residual", worst}};
+  j["solver"] = {{"integrator", "CVODE BDF"},
+                 {"steps", state.solver_steps},
+                 {"rhs_evals", state.solver_rhs_evals},
+                 {"newton_iters", state.solver_newton_iters},
+                 {"failures", state.solver_failures}};
+  j["layers"] = layers;
+  return j.dump(2) + "\n";
+}
+
+std::string timeseries_csv(const BuildState& state) {
+  std::string out =
+      "time[s],layer[-],stage[-],lamp_power[W],T_window_outer[K],T_window_inner[K],T_fresh_layer[K],T_max[K],"
+      "density_mean[-]\n";
+  for (const auto& r : state.timeseries)
+    out += fmt::format("{:.6f},{},{},{:.6g},{:.6f},{:.6f},{:.6f},{:.6f},{:.8f}\n", r.time, r.layer, r.stage,
+                       r.lamp_power, r.window_outer_temperature, r.window_inner_temperature, r.fresh_layer_temperature,
+                       r.max_temperature, r.density_mean);
+  return out;
+}
+
+namespace {
+std::vector<double> cell_faces(const coupling::ColumnCells& c) {
+  // z = 0 at the window's inner face (the powder side); the window lies below.
+  std::size_t nw = 0;
+  double w = 0.0;
+  while (nw < c.size() && c.body[nw] == static_cast<std::int32_t>(CellBody::Window)) w += c.thickness[nw++];
+  std::vector<double> z(c.size() + 1);
+  z[0] = -w;
+  for (std::size_t i = 0; i < c.size(); ++i) z[i + 1] = z[i] + c.thickness[i];
+  return z;
+}
+
+std::string xdmf(const std::string& h5name, std::size_t n, double width) {
+  std::string s = fmt::format(
+      "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"column\" GridType=\"Uniform\">\n"
+      "   <Topology TopologyType=\"3DRectMesh\" Dimensions=\"{0} 2 2\"/>\n"
+      "   <Geometry GeometryType=\"VXVYVZ\">\n"
+      "    <DataItem Dimensions=\"2\" Format=\"XML\">0 {1}</DataItem>\n"
+      "    <DataItem Dimensions=\"2\" Format=\"XML\">0 {1}</DataItem>\n"
+      "    <DataItem Dimensions=\"{0}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}:/grid/z_faces</DataItem>\n"
+      "   </Geometry>\n",
+      n + 1, width, h5name);
+  for (const char* f : {"density", "temperature", "peak_temperature", "neck_ratio", "initial_packing"})
+    s += fmt::format(
+        "   <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        "    <DataItem Dimensions=\"{1} 1 1\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}:/fields/{0}</DataItem>\n"
+        "   </Attribute>\n",
+        f, n, h5name);
+  for (const char* f : {"layer", "body"})
+    s += fmt::format(
+        "   <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        "    <DataItem Dimensions=\"{1} 1 1\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{2}:/fields/{0}</DataItem>\n"
+        "   </Attribute>\n",
+        f, n, h5name);
+  s += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  return s;
+}
+}  // namespace
+
+void write_fields(const std::filesystem::path& dir, const BuildState& state) {
+  const auto& c = state.cells;
+  write_atomic(dir / "fields.h5", [&](const std::filesystem::path& tmp) {
+    auto f = H5File::create(tmp);
+    f.attribute("/", "description",
+                std::string("sinter column fields at the end of the build; z = 0 at the window's inner face, "
+                            "window below, part above"));
+    f.create_group("/grid");
+    f.write("/grid/z_faces", cell_faces(c), "m");
+    f.write("/grid/thickness", c.thickness, "m");
+    f.create_group("/fields");
+    f.write("/fields/density", c.packing, "1");
+    f.write("/fields/initial_packing", c.initial_packing, "1");
+    f.write("/fields/temperature", c.temperature, "K");
+    f.write("/fields/peak_temperature", c.peak_temperature, "K");
+    f.write("/fields/neck_ratio", c.neck_ratio, "1");
+    f.write("/fields/sintering_clock", c.tau, "1");
+    f.write("/fields/layer", c.layer, "1");
+    f.write("/fields/body", c.body, "0 window, 1 substrate, 2 printed layer");
+  });
+  // The column is drawn as a 1 mm wide prism so ParaView shows it as a solid.
+  write_text_atomic(dir / "fields.xdmf", xdmf("fields.h5", c.size(), 1e-3));
+}
+
+namespace {
+const char* const kStages[] = {"deposition", "compression", "heating", "cooling", "sintering", "rise"};
+std::int32_t stage_code(const std::string& s) {
+  for (std::int32_t i = 0; i < 6; ++i)
+    if (s == kStages[i]) return i;
+  throw std::logic_error("unknown stage " + s);
+}
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& path, const BuildState& s, const std::string& hash,
+                      double wall_seconds) {
+  write_atomic(path, [&](const std::filesystem::path& tmp) {
+    auto f = H5File::create(tmp);
+    f.attribute("/", "format", std::string("sinter-checkpoint-1"));
+    f.attribute("/", "scene_hash", hash);
+    f.attribute("/", "layers_done", static_cast<std::int64_t>(s.layers_done));
+    f.attribute("/", "time", s.time);
+    f.attribute("/", "platform_position", s.platform_position);
+    f.attribute("/", "max_temperature", s.max_temperature);
+    f.attribute("/", "wall_seconds", wall_seconds);
+    f.write("/solver", std::vector<std::int64_t>{s.solver_steps, s.solver_rhs_evals, s.solver_newton_iters,
+                                                 s.solver_failures},
+            "steps, rhs_evals, newton_iters, failures");
+    f.create_group("/cells");
+    const auto& c = s.cells;
+    f.write("/cells/thickness", c.thickness, "m");
+    f.write("/cells/body", c.body, "1");
+    f.write("/cells/layer", c.layer, "1");
+    f.write("/cells/initial_packing", c.initial_packing, "1");
+    f.write("/cells/packing", c.packing, "1");
+    f.write("/cells/tau", c.tau, "1");
+    f.write("/cells/neck_ratio", c.neck_ratio, "1");
+    f.write("/cells/temperature", c.temperature, "K");
+    f.write("/cells/peak_temperature", c.peak_temperature, "K");
+    f.create_group("/layers");
+    auto col = [&](auto member) {
+      std::vector<double> v;
+      for (const auto& l : s.layers) v.push_back(static_cast<double>(l.*member));
+      return v;
+    };
+    using L = coupling::LayerResult;
+    f.write("/layers/index", col(&L::index), "1");
+    f.write("/layers/density_mean", col(&L::density_mean), "1");
+    f.write("/layers/density_std", col(&L::density_std), "1");
+    f.write("/layers/packing_deposited", col(&L::packing_deposited), "1");
+    f.write("/layers/packing_compressed", col(&L::packing_compressed), "1");
+    f.write("/layers/escaped_solid_fraction", col(&L::escaped_solid_fraction), "1");
+    f.write("/layers/max_temperature", col(&L::max_temperature), "K");
+    f.write("/layers/max_window_temperature", col(&L::max_window_temperature), "K");
+    f.write("/layers/sintered_depth", col(&L::sintered_depth), "m");
+    f.write("/layers/absorbed_powder", col(&L::absorbed_powder), "J/m^2");
+    f.write("/layers/absorbed_window", col(&L::absorbed_window), "J/m^2");
+    f.write("/layers/boundary_losses", col(&L::boundary_losses), "J/m^2");
+    f.write("/layers/stored_heat_change", col(&L::stored_heat_change), "J/m^2");
+    f.write("/layers/energy_residual", col(&L::energy_residual), "1");
+    f.write("/layers/part_height", col(&L::part_height), "m");
+    f.write("/layers/solver_steps", col(&L::solver_steps), "1");
+    f.create_group("/timeseries");
+    auto tcol = [&](auto member) {
+      std::vector<double> v;
+      for (const auto& r : s.timeseries) v.push_back(static_cast<double>(r.*member));
+      return v;
+    };
+    using R = coupling::TimeseriesRow;
+    std::vector<std::int32_t> stages;
+    for (const auto& r : s.timeseries) stages.push_back(stage_code(r.stage));
+    f.write("/timeseries/time", tcol(&R::time), "s");
+    f.write("/timeseries/layer", tcol(&R::layer), "1");
+    f.write("/timeseries/stage", stages, "0 deposition,1 compression,2 heating,3 cooling,4 sintering,5 rise");
+    f.write("/timeseries/lamp_power", tcol(&R::lamp_power), "W");
+    f.write("/timeseries/window_outer_temperature", tcol(&R::window_outer_temperature), "K");
+    f.write("/timeseries/window_inner_temperature", tcol(&R::window_inner_temperature), "K");
+    f.write("/timeseries/fresh_layer_temperature", tcol(&R::fresh_layer_temperature), "K");
+    f.write("/timeseries/max_temperature", tcol(&R::max_temperature), "K");
+    f.write("/timeseries/density_mean", tcol(&R::density_mean), "1");
+  });
+}
+
+BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash, double* wall_seconds) {
+  auto f = H5File::open_read(path);
+  if (f.attribute_string("/", "format") != "sinter-checkpoint-1")
+    throw std::runtime_error(path.string() + ": not a sinter checkpoint");
+  const std::string hash = f.attribute_string("/", "scene_hash");
+  if (hash != expected_hash)
+    throw std::runtime_error(fmt::format("{}: checkpoint is of scene {} but the resolved scene is {}", path.string(),
+                                         hash, expected_hash));
+  BuildState s;
+  s.layers_done = static_cast<int>(f.attribute_int("/", "layers_done"));
+  s.time = f.attribute_double("/", "time");
+  s.platform_position = f.attribute_double("/", "platform_position");
+  s.max_temperature = f.attribute_double("/", "max_temperature");
+  if (wall_seconds) *wall_seconds = f.attribute_double("/", "wall_seconds");
+  const auto solver = f.read_int64("/solver");
+  s.solver_steps = solver.at(0);
+  s.solver_rhs_evals = solver.at(1);
+  s.solver_newton_iters = solver.at(2);
+  s.solver_failures = solver.at(3);
+  auto& c = s.cells;
+  c.thickness = f.read_doubles("/cells/thickness");
+  c.body = f.read_int32("/cells/body");
+  c.layer = f.read_int32("/cells/layer");
+  c.initial_packing = f.read_doubles("/cells/initial_packing");
+  c.packing = f.read_doubles("/cells/packing");
+  c.tau = f.read_doubles("/cells/tau");
+  c.neck_ratio = f.read_doubles("/cells/neck_ratio");
+  c.temperature = f.read_doubles("/cells/temperature");
+  c.peak_temperature = f.read_doubles("/cells/peak_temperature");
+  const auto idx = f.read_doubles("/layers/index");
+  s.layers.resize(idx.size());
+  auto lcol = [&](const char* name, auto member) {
+    const auto v = f.read_doubles(std::string("/layers/") + name);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      auto& m = s.layers[i].*member;
+      m = static_cast<std::remove_reference_t<decltype(m)>>(v[i]);
+    }
+  };
+  using L = coupling::LayerResult;
+  lcol("index", &L::index);
+  lcol("density_mean", &L::density_mean);
+  lcol("density_std", &L::density_std);
+  lcol("packing_deposited", &L::packing_deposited);
+  lcol("packing_compressed", &L::packing_compressed);
+  lcol("escaped_solid_fraction", &L::escaped_solid_fraction);
+  lcol("max_temperature", &L::max_temperature);
+  lcol("max_window_temperature", &L::max_window_temperature);
+  lcol("sintered_depth", &L::sintered_depth);
+  lcol("absorbed_powder", &L::absorbed_powder);
+  lcol("absorbed_window", &L::absorbed_window);
+  lcol("boundary_losses", &L::boundary_losses);
+  lcol("stored_heat_change", &L::stored_heat_change);
+  lcol("energy_residual", &L::energy_residual);
+  lcol("part_height", &L::part_height);
+  lcol("solver_steps", &L::solver_steps);
+  const auto t = f.read_doubles("/timeseries/time");
+  s.timeseries.resize(t.size());
+  auto tcol = [&](const char* name, auto member) {
+    const auto v = f.read_doubles(std::string("/timeseries/") + name);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      auto& m = s.timeseries[i].*member;
+      m = static_cast<std::remove_reference_t<decltype(m)>>(v[i]);
+    }
+  };
+  using R = coupling::TimeseriesRow;
+  tcol("time", &R::time);
+  tcol("layer", &R::layer);
+  tcol("lamp_power", &R::lamp_power);
+  tcol("window_outer_temperature", &R::window_outer_temperature);
+  tcol("window_inner_temperature", &R::window_inner_temperature);
+  tcol("fresh_layer_temperature", &R::fresh_layer_temperature);
+  tcol("max_temperature", &R::max_temperature);
+  tcol("density_mean", &R::density_mean);
+  const auto stages = f.read_int32("/timeseries/stage");
+  for (std::size_t i = 0; i < stages.size(); ++i) s.timeseries[i].stage = kStages[stages.at(i)];
+  return s;
+}
+
+}  // namespace sinter::app

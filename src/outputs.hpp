@@ -1,0 +1,30 @@
+#pragma once
+// The files a run leaves in its output directory, each written atomically:
+// summary.json, timeseries.csv, fields.h5 (+ fields.xdmf for ParaView) and
+// checkpoint.h5 (the full build state at the last completed layer).
+#include <filesystem>
+#include <string>
+
+#include "sinter/coupling/build.hpp"
+#include "sinter/coupling/build_state.hpp"
+
+namespace sinter::app {
+
+struct RunInfo {
+  std::string scene_name;
+  std::string scene_hash;
+  double wall_seconds = 0.0;
+  double printing_area = 0.0;  // m^2
+  bool resumed = false;
+};
+
+std::string summary_json(const coupling::BuildState& state, const RunInfo& info);
+std::string timeseries_csv(const coupling::BuildState& state);
+void write_fields(const std::filesystem::path& dir, const coupling::BuildState& state);
+void write_checkpoint(const std::filesystem::path& path, const coupling::BuildState& state, const std::string& hash,
+                      double wall_seconds);
+// Throws std::runtime_error if the checkpoint belongs to another scene.
+coupling::BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash,
+                                     double* wall_seconds);
+
+}  // namespace sinter::app

@@ -1,0 +1,112 @@
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+
+#include "atomic_file.hpp"
+#include "commands.hpp"
+#include "outputs.hpp"
+#include "progress.hpp"
+#include "scene_loader.hpp"
+#include "sinter/coupling/build.hpp"
+
+namespace sinter::app {
+namespace fs = std::filesystem;
+
+namespace {
+// Writes a checkpoint after every layer and feeds the progress line.
+class RunObserver final : public coupling::BuildObserver {
+public:
+  RunObserver(fs::path checkpoint, std::string hash, Progress& progress, double wall_before,
+              std::chrono::steady_clock::time_point start)
+      : checkpoint_(std::move(checkpoint)), hash_(std::move(hash)), progress_(progress), wall_before_(wall_before),
+        start_(start) {}
+  void on_stage(const coupling::BuildState&, int layer, const char* stage) override { progress_.stage(layer, stage); }
+  void on_layer_done(const coupling::BuildState& s) override {
+    write_checkpoint(checkpoint_, s, hash_, wall());
+    progress_.layer_done(s.layers_done);
+  }
+  double wall() const {
+    return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+private:
+  fs::path checkpoint_;
+  std::string hash_;
+  Progress& progress_;
+  double wall_before_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5"};
+}  // namespace
+
+int check_command(const fs::path& scene, const std::vector<std::string>& overrides) {
+  LoadedScene s = load_scene(scene, overrides);
+  try {
+    coupling::Build build(s.scene, s.materials);  // cross-checks between keys
+  } catch (const std::invalid_argument& e) {
+    throw InputError(scene.string() + ": " + e.what());
+  }
+  fmt::print("{}: valid (scene hash {})\n", scene.string(), s.hash);
+  return 0;
+}
+
+int run_command(const RunOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadedScene scene;
+  if (o.resume) {
+    if (!o.overrides.empty()) throw InputError("--resume continues a run as it was: --set is not allowed");
+    scene = load_scene(o.out / "scene.resolved.toml");
+  } else {
+    scene = load_scene(o.scene, o.overrides);
+  }
+  std::unique_ptr<coupling::Build> build;
+  try {
+    build = std::make_unique<coupling::Build>(scene.scene, scene.materials);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(scene.path.string() + ": " + e.what());
+  }
+
+  coupling::BuildState state;
+  double wall_before = 0.0;
+  if (o.resume) {
+    const fs::path cp = o.out / "checkpoint.h5";
+    if (fs::exists(cp)) state = read_checkpoint(cp, scene.hash, &wall_before);
+    else state = build->initial_state();  // killed before the first layer finished
+    if (fs::exists(o.out / "summary.json") && state.layers_done >= build->total_layers()) {
+      fmt::print("{}: run already complete\n", o.out.string());
+      return 0;
+    }
+  } else {
+    // Everything is validated before the output directory is touched.
+    fs::create_directories(o.out);
+    for (const char* f : kOutputs) fs::remove(o.out / f);
+    write_text_atomic(o.out / "materials.resolved.toml", scene.resolved_materials_toml);
+    write_text_atomic(o.out / "scene.resolved.toml", scene.resolved_scene_toml);
+    state = build->initial_state();
+  }
+
+  Progress progress(build->total_layers(), state.layers_done + 1, o.quiet);
+  RunObserver observer(o.out / "checkpoint.h5", scene.hash, progress, wall_before, start);
+  build->run(state, observer);
+  progress.finish();
+
+  RunInfo info;
+  info.scene_name = std::get<std::string>(*scene.scene.find("scene.name"));
+  info.scene_hash = scene.hash;
+  info.printing_area = build->printing_area();
+  info.resumed = o.resume;
+  write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
+  write_fields(o.out, state);
+  info.wall_seconds = observer.wall();
+  write_text_atomic(o.out / "summary.json", summary_json(state, info));  // last: its presence means complete
+
+  const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
+  fmt::print("predicted part density {:.4f} +/- {:.4f} over {} layers (max temperature {:.1f} K); outputs in {}\n",
+             part.mean, part.std, state.layers_done, state.max_temperature, o.out.string());
+  return 0;
+}
+
+}  // namespace sinter::app

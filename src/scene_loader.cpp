@@ -1,0 +1,418 @@
+#include "scene_loader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "sinter/coupling/registry.hpp"
+#include "sinter/coupling/schema.hpp"
+
+namespace sinter::app {
+namespace {
+using coupling::FileSchema;
+using coupling::ParameterSpec;
+using coupling::ParameterType;
+using coupling::ParameterValues;
+using coupling::TableSpec;
+using coupling::Value;
+
+std::vector<std::string> split_key(const std::string& key) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    out.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return out;
+}
+
+std::string join(const std::vector<std::string>& parts, std::size_t n) {
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) s += (i ? "." : "") + parts[i];
+  return s;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Validates one TOML document against one file schema.
+class Validator {
+public:
+  Validator(const FileSchema& schema, const toml::table& doc, std::string file,
+            const std::map<std::string, std::string>& overrides)
+      : schema_(schema), doc_(doc), file_(std::move(file)), overrides_(overrides) {}
+
+  ParameterValues run() {
+    instantiate();
+    walk(doc_, "");
+    resolve();
+    return std::move(values_);
+  }
+  // Specs of resolved keys that refer to material-file groups.
+  const std::vector<std::pair<std::string, std::string>>& references() const { return references_; }
+
+  [[noreturn]] void fail_at(const toml::node* node, const std::string& key, const std::string& what) const {
+    throw InputError(fmt::format("{}: key '{}': {}", where(node, key), key, what));
+  }
+
+  std::string where(const toml::node* node, const std::string& key) const {
+    auto o = overrides_.find(key);
+    if (o != overrides_.end()) return fmt::format("{} (from --set {})", file_, o->second);
+    if (node && node->source().begin.line > 0)
+      return fmt::format("{}:{}:{}", file_, node->source().begin.line, node->source().begin.column);
+    return file_;
+  }
+
+private:
+  struct Instance {
+    std::string path;
+    const TableSpec* spec;
+  };
+
+  const toml::node* node_at(const std::string& full) const {
+    const toml::node* n = &doc_;
+    for (const auto& part : split_key(full)) {
+      const auto* t = n->as_table();
+      if (!t) return nullptr;
+      n = t->get(part);
+      if (!n) return nullptr;
+    }
+    return n;
+  }
+
+  // Concrete table paths for a spec path with '*' segments.
+  void expand(const std::vector<std::string>& parts, std::size_t i, const toml::table& t, const std::string& prefix,
+              std::vector<std::string>& out) const {
+    if (i == parts.size()) { out.push_back(prefix); return; }
+    auto next = [&](const std::string& key, const toml::node& n) {
+      const auto* sub = n.as_table();
+      if (!sub) fail_at(&n, prefix.empty() ? key : prefix + "." + key, "expected a table");
+      expand(parts, i + 1, *sub, prefix.empty() ? key : prefix + "." + key, out);
+    };
+    if (parts[i] == "*") {
+      for (const auto& [k, n] : t) next(std::string(k.str()), n);
+    } else if (const auto* n = t.get(parts[i])) {
+      next(parts[i], *n);
+    }
+  }
+
+  void instantiate() {
+    for (const auto& spec : schema_.tables) {
+      const auto parts = split_key(spec.path);
+      const bool wildcard = std::find(parts.begin(), parts.end(), "*") != parts.end();
+      if (!wildcard && !spec.optional) {
+        add_instance(spec.path, spec);
+        continue;
+      }
+      std::vector<std::string> found;
+      expand(parts, 0, doc_, "", found);
+      for (const auto& p : found) add_instance(p, spec);
+    }
+  }
+
+  void add_instance(const std::string& path, const TableSpec& spec) {
+    instances_.push_back({path, &spec});
+    tables_.insert(path);
+    auto declare = [&](const ParameterSpec& p) {
+      const std::string full = path + "." + p.key;
+      allowed_[full] = p;
+      const auto parts = split_key(full);
+      for (std::size_t n = 1; n < parts.size(); ++n) tables_.insert(join(parts, n));
+    };
+    for (const auto& p : spec.parameters) declare(p);
+    if (!spec.model_registry.empty()) {
+      const std::string key = path + ".model";
+      std::vector<std::string> names;
+      const auto models = coupling::registry_models(spec.model_registry);
+      for (const auto& m : models) names.push_back(m.name);
+      ParameterSpec model = coupling::text("model", spec.default_model.empty() ? std::nullopt
+                                                                                : std::optional<std::string>(spec.default_model),
+                                           "model name");
+      model.one_of(names);
+      declare(model);
+      std::string chosen = spec.default_model;
+      if (const auto* n = node_at(key)) {
+        if (!n->is_string()) fail_at(n, key, "expected a string naming the model");
+        chosen = n->as_string()->get();
+      }
+      if (chosen.empty()) fail_at(node_at(path), key, fmt::format("required: one of {}", fmt::join(names, ", ")));
+      auto it = std::find_if(models.begin(), models.end(), [&](const auto& m) { return m.name == chosen; });
+      if (it == models.end())
+        fail_at(node_at(key), key, fmt::format("unknown model '{}', expected one of {}", chosen, fmt::join(names, ", ")));
+      for (const auto& p : it->parameters) declare(p);
+    }
+    for (std::size_t n = 1; n < split_key(path).size(); ++n) tables_.insert(join(split_key(path), n));
+  }
+
+  void walk(const toml::table& t, const std::string& prefix) {
+    for (const auto& [k, node] : t) {
+      const std::string full = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (allowed_.count(full)) continue;  // a value; checked in resolve()
+      if (node.is_table() && tables_.count(full)) {
+        walk(*node.as_table(), full);
+        continue;
+      }
+      fail_at(&node, full, unknown_message(full, node.is_table()));
+    }
+  }
+
+  std::string unknown_message(const std::string& full, bool is_table) const {
+    std::string best;
+    std::size_t best_d = 4;
+    auto consider = [&](const std::string& cand) {
+      const std::size_t d = edit_distance(full, cand);
+      if (d < best_d) { best_d = d; best = cand; }
+    };
+    for (const auto& [key, spec] : allowed_) consider(key);
+    for (const auto& tab : tables_) consider(tab);
+    std::string msg = is_table ? "unknown table" : "unknown key";
+    if (!best.empty()) msg += fmt::format(" (did you mean '{}'?)", best);
+    else msg += " (see docs/scenes.md for the keys this table accepts)";
+    return msg;
+  }
+
+  static bool is_integral(double v) { return std::isfinite(v) && std::floor(v) == v; }
+
+  Value convert(const ParameterSpec& spec, const toml::node& n, const std::string& key) const {
+    switch (spec.type) {
+      case ParameterType::Boolean:
+        if (auto b = n.value_exact<bool>()) return *b;
+        fail_at(&n, key, "expected a boolean (true or false)");
+      case ParameterType::Integer:
+        if (auto i = n.value_exact<std::int64_t>()) return *i;
+        fail_at(&n, key, "expected an integer");
+      case ParameterType::Number:
+        if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
+        if (n.is_floating_point()) return n.as_floating_point()->get();
+        fail_at(&n, key, "expected a number");
+      case ParameterType::String:
+        if (auto s = n.value_exact<std::string>()) return *s;
+        fail_at(&n, key, "expected a string");
+      case ParameterType::Curve: {
+        if (n.is_number()) return coupling::Table2{{0.0, *n.value<double>()}};
+        const auto* arr = n.as_array();
+        if (!arr || arr->empty()) fail_at(&n, key, "expected a number or a non-empty list of [x, y] pairs");
+        coupling::Table2 t;
+        for (const auto& e : *arr) {
+          const auto* pair = e.as_array();
+          if (!pair || pair->size() != 2 || !(*pair)[0].is_number() || !(*pair)[1].is_number())
+            fail_at(&e, key, "expected each curve point as [x, y] with two numbers");
+          t.emplace_back(*(*pair)[0].value<double>(), *(*pair)[1].value<double>());
+          if (t.size() > 1 && !(t.back().first > t[t.size() - 2].first))
+            fail_at(&e, key, "curve points must have strictly increasing x");
+        }
+        return t;
+      }
+    }
+    fail_at(&n, key, "unsupported type");
+  }
+
+  void check_range(const ParameterSpec& spec, const Value& v, const toml::node* n, const std::string& key) const {
+    double x = 0.0;
+    if (const auto* d = std::get_if<double>(&v)) x = *d;
+    else if (const auto* i = std::get_if<std::int64_t>(&v)) x = static_cast<double>(*i);
+    else if (const auto* s = std::get_if<std::string>(&v)) {
+      if (!spec.choices.empty() && std::find(spec.choices.begin(), spec.choices.end(), *s) == spec.choices.end())
+        fail_at(n, key, fmt::format("'{}' is not allowed, expected one of {}", *s, fmt::join(spec.choices, ", ")));
+      return;
+    } else if (const auto* t = std::get_if<coupling::Table2>(&v)) {
+      for (const auto& [px, py] : *t)
+        if (!std::isfinite(px) || !std::isfinite(py)) fail_at(n, key, "curve points must be finite");
+      return;
+    } else {
+      return;
+    }
+    const bool lo_bad = spec.min_exclusive ? !(x > spec.min) : !(x >= spec.min);
+    const bool hi_bad = spec.max_exclusive ? !(x < spec.max) : !(x <= spec.max);
+    if (!std::isfinite(x) || lo_bad || hi_bad) {
+      std::string range;
+      if (std::isfinite(spec.min)) range += fmt::format("{} {}", spec.min_exclusive ? ">" : ">=", spec.min);
+      if (std::isfinite(spec.min) && std::isfinite(spec.max)) range += " and ";
+      if (std::isfinite(spec.max)) range += fmt::format("{} {}", spec.max_exclusive ? "<" : "<=", spec.max);
+      fail_at(n, key, fmt::format("value {} is out of range, expected {}{}", x, range.empty() ? "a finite value" : range,
+                                  spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit));
+    }
+  }
+
+  void resolve() {
+    for (const auto& [full, spec] : allowed_) {
+      const toml::node* n = node_at(full);
+      Value v;
+      if (n) {
+        v = convert(spec, *n, full);
+      } else if (spec.default_value) {
+        v = *spec.default_value;
+      } else {
+        const auto parts = split_key(full);
+        const toml::node* parent = nullptr;
+        for (std::size_t k = parts.size() - 1; k > 0 && !parent; --k) parent = node_at(join(parts, k));
+        throw InputError(fmt::format("{}: key '{}': required key is missing ({}{}; {})", where(parent, full), full,
+                                     coupling::type_name(spec.type),
+                                     spec.unit.empty() || spec.unit == "-" ? "" : ", " + spec.unit, spec.doc));
+      }
+      check_range(spec, v, n, full);
+      if (!spec.reference.empty()) references_.emplace_back(full, spec.reference);
+      values_.set(full, std::move(v));
+    }
+  }
+
+  const FileSchema& schema_;
+  const toml::table& doc_;
+  std::string file_;
+  const std::map<std::string, std::string>& overrides_;
+  std::vector<Instance> instances_;
+  std::map<std::string, ParameterSpec> allowed_;
+  std::set<std::string> tables_;
+  ParameterValues values_;
+  std::vector<std::pair<std::string, std::string>> references_;
+};
+
+toml::table parse_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open file", path.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return toml::parse(ss.str(), path.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", path.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
+void apply_override(toml::table& doc, const std::string& assignment, std::map<std::string, std::string>& record) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set {}: expected key=value, e.g. thermal.lamp.power=300", assignment));
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  toml::table parsed;
+  bool ok = true;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    ok = false;
+  }
+  const auto parts = split_key(key);
+  toml::table* t = &doc;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (!n) n = t->insert_or_assign(parts[i], toml::table{}).first->second.as_table();
+    if (!n->is_table())
+      throw InputError(fmt::format("--set {}: '{}' is a value, not a table", assignment, join(parts, i + 1)));
+    t = n->as_table();
+  }
+  if (ok && parsed.get("v")) t->insert_or_assign(parts.back(), *parsed.get("v"));
+  else t->insert_or_assign(parts.back(), text);  // a bare word is a string
+  record[key] = assignment;
+}
+
+// Builds a TOML document with every resolved value, for scene.resolved.toml.
+toml::table to_toml(const ParameterValues& values) {
+  toml::table root;
+  for (const auto& [key, value] : values.all()) {
+    const auto parts = split_key(key);
+    toml::table* t = &root;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      toml::node* n = t->get(parts[i]);
+      if (!n) n = t->insert_or_assign(parts[i], toml::table{}).first->second.as_table();
+      t = n->as_table();
+    }
+    std::visit(
+        [&](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, coupling::Table2>) {
+            toml::array arr;
+            for (const auto& [a, b] : x) arr.push_back(toml::array{a, b});
+            t->insert_or_assign(parts.back(), std::move(arr));
+          } else {
+            t->insert_or_assign(parts.back(), x);
+          }
+        },
+        value);
+  }
+  return root;
+}
+
+std::string fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) { h ^= c; h *= 1099511628211ULL; }
+  return fmt::format("{:016x}", h);
+}
+
+std::set<std::string> group_names(const ParameterValues& v, const std::string& group) {
+  std::set<std::string> names;
+  for (const auto& [key, value] : v.all())
+    if (key.rfind(group + ".", 0) == 0) names.insert(split_key(key)[1]);
+  return names;
+}
+}  // namespace
+
+LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  LoadedScene out;
+  out.path = path;
+  toml::table doc = parse_file(path);
+  std::map<std::string, std::string> set_keys;
+  for (const auto& o : overrides) apply_override(doc, o, set_keys);
+  Validator scene_check(coupling::scene_schema(), doc, path.string(), set_keys);
+  out.scene = scene_check.run();
+
+  const auto& mat_name = std::get<std::string>(*out.scene.find("scene.materials"));
+  out.materials_path = std::filesystem::path(mat_name).is_absolute() ? std::filesystem::path(mat_name)
+                                                                       : path.parent_path() / mat_name;
+  const toml::table mdoc = parse_file(out.materials_path);
+  const std::map<std::string, std::string> none;
+  Validator mat_check(coupling::materials_schema(), mdoc, out.materials_path.string(), none);
+  out.materials = mat_check.run();
+
+  auto check_refs = [&](const Validator& v, const ParameterValues& values, const toml::table& d) {
+    for (const auto& [key, group] : v.references()) {
+      const auto& name = std::get<std::string>(*values.find(key));
+      const auto names = group_names(out.materials, group);
+      if (!names.count(name)) {
+        const toml::node* n = toml::node_view<const toml::node>(d.at_path(key)).node();
+        v.fail_at(n, key,
+                  fmt::format("'{}' is not defined in {} (expected one of [{}.*]: {})", name,
+                              out.materials_path.string(), group, fmt::join(names, ", ")));
+      }
+    }
+  };
+  check_refs(scene_check, out.scene, doc);
+  check_refs(mat_check, out.materials, mdoc);
+
+  // The resolved copy names the resolved materials file written beside it.
+  coupling::ParameterValues resolved = out.scene;
+  resolved.set("scene.materials", std::string("materials.resolved.toml"));
+  std::ostringstream s1, s2;
+  s1 << "# Resolved scene: every key with its value, as run. Written by sinter.\n" << to_toml(resolved) << "\n";
+  s2 << "# Resolved materials, as run. Written by sinter.\n" << to_toml(out.materials) << "\n";
+  out.resolved_scene_toml = s1.str();
+  out.resolved_materials_toml = s2.str();
+  // Hash what determines the computation: the values, not the file names.
+  coupling::ParameterValues hashed = out.scene;
+  hashed.set("scene.materials", std::string());
+  std::ostringstream h;
+  h << to_toml(hashed) << "\n" << to_toml(out.materials);
+  out.hash = fnv1a64(h.str());
+  return out;
+}
+
+}  // namespace sinter::app

@@ -1,0 +1,4 @@
+#pragma once
+namespace sinter::app {
+inline constexpr const char* kVersion = "0.1.0";
+}

@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_subdirectory(thermal)
+
+add_executable(test_unit
+  unit/test_sintering.cpp
+  unit/test_granular.cpp
+  unit/test_pipeline.cpp
+  unit/test_scene_loader.cpp
+  unit/test_outputs.cpp)
+target_link_libraries(test_unit PRIVATE sinter_app GTest::gtest_main)
+target_compile_definitions(test_unit PRIVATE SINTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60)
+
+# End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
+set(SINTER_EXE $<TARGET_FILE:sinter>)
+foreach(t bad_scenes resume sweep outputs)
+  add_test(NAME cli.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
+                   ${PROJECT_SOURCE_DIR})
+endforeach()
+
+# Layer-count regression against tests/gold (see tests/gold/README.md).
+foreach(n 01 05 15 20)
+  add_test(NAME gold.layers_${n}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/run_gold.py ${SINTER_EXE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regression/layers_${n}.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/layers_${n}.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n})
+endforeach()

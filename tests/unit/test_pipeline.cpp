@@ -1,0 +1,127 @@
+// The layer pipeline asserted against conservation laws and the physics'
+// monotonicity: energy balance, mass through compression and sintering,
+// zero power, lamp power and sintering time, layer counts, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene_loader.hpp"
+#include "sinter/coupling/build.hpp"
+#include "sinter/coupling/context.hpp"
+#include "sinter/coupling/registry.hpp"
+
+using namespace sinter;
+
+namespace {
+const std::string kScene = std::string(SINTER_SOURCE_DIR) + "/cases/paper_ss_ground.toml";
+
+// A small, fast variant of the paper's case.
+std::vector<std::string> fast(std::vector<std::string> extra = {}) {
+  std::vector<std::string> o = {"build.layers=1", "build.cells_per_layer=6", "apparatus.window.cells=12",
+                                "apparatus.substrate.cells=4", "thermal.history_interval=0.1"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return o;
+}
+
+coupling::BuildState run(const std::vector<std::string>& overrides) {
+  const auto scene = app::load_scene(kScene, overrides);
+  coupling::Build build(scene.scene, scene.materials);
+  auto state = build.initial_state();
+  coupling::BuildObserver none;
+  build.run(state, none);
+  return state;
+}
+
+double part_density(const coupling::BuildState& s) { return coupling::density_stats(s.cells, 1, s.layers_done).mean; }
+}  // namespace
+
+TEST(Compression, ConservesSolidVolumeAndCapsAtMaxPacking) {
+  coupling::ParameterValues v;
+  v.set("c.descent", 500e-6);
+  v.set("c.max_packing", 0.64);
+  const coupling::BuildContext ctx;
+  auto model = coupling::compression_registry().get("platform").make(coupling::ParameterView(v, "c"), ctx);
+  // Below the cap: phi_c h_c = phi_d h_d exactly, nothing escapes.
+  auto c = model->compress({1000e-6, 0.30, 300.0, "SS"});
+  EXPECT_NEAR(c.packing * c.thickness, 0.30 * 1000e-6, 1e-18);
+  EXPECT_EQ(c.escaped_solid_fraction, 0.0);
+  EXPECT_NEAR(c.thickness, 500e-6, 1e-18);
+  // Above the cap: solid in the layer + escaped solid = deposited solid.
+  c = model->compress({1000e-6, 0.55, 300.0, "SS"});
+  EXPECT_EQ(c.packing, 0.64);
+  const double deposited = 0.55 * 1000e-6;
+  EXPECT_NEAR(c.packing * c.thickness + c.escaped_solid_fraction * deposited, deposited, 1e-18);
+  EXPECT_NEAR(c.escaped_solid_fraction, 1.0 - 0.64 * 0.5 / 0.55, 1e-14);
+}
+
+TEST(Pipeline, EnergyBalanceClosesOverEveryLayerCycle) {
+  const auto s = run(fast({"build.layers=3", "thermal.rtol=1e-9", "thermal.atol=1e-9"}));
+  ASSERT_EQ(s.layers.size(), 3u);
+  for (const auto& l : s.layers) {
+    EXPECT_GT(l.absorbed_powder, 0.0);
+    // absorbed lamp energy = change of stored heat + boundary losses, to solver tolerance
+    EXPECT_LT(std::abs(l.energy_residual), 1e-6) << "layer " << l.index;
+  }
+}
+
+TEST(Pipeline, ZeroLampPowerLeavesDensityAtItsDepositedValue) {
+  const auto s = run(fast({"build.layers=2", "thermal.lamp.power=0"}));
+  for (const auto& l : s.layers) {
+    EXPECT_EQ(l.density_mean, l.packing_compressed);
+    EXPECT_EQ(l.density_std, 0.0);
+    EXPECT_EQ(l.absorbed_powder, 0.0);
+  }
+}
+
+TEST(Pipeline, DensityRisesMonotonicallyWithLampPower) {
+  double last = 0.0;
+  for (double P : {300.0, 400.0, 500.0, 600.0, 700.0}) {
+    const double rho = part_density(run(fast({"thermal.lamp.power=" + std::to_string(P)})));
+    EXPECT_GT(rho, last) << "at " << P << " W";
+    last = rho;
+  }
+  EXPECT_GT(last, 0.64);
+}
+
+TEST(Pipeline, DensityRisesMonotonicallyWithSinteringTimeAtFixedPower) {
+  double last = 0.0;
+  for (double t : {10.0, 15.0, 20.0, 25.0}) {
+    const double rho = part_density(run(fast({"thermal.sintering_time=" + std::to_string(t)})));
+    EXPECT_GT(rho, last) << "at " << t << " s";
+    last = rho;
+  }
+}
+
+TEST(Pipeline, SinteringConservesSolidVolumeOfEveryLayer) {
+  const auto s = run(fast({"build.layers=3"}));
+  for (int k = 1; k <= 3; ++k) {
+    double solid = 0.0;
+    for (std::size_t i = 0; i < s.cells.size(); ++i)
+      if (s.cells.layer[i] == k) solid += s.cells.packing[i] * s.cells.thickness[i];
+    const auto& l = s.layers[static_cast<std::size_t>(k - 1)];
+    EXPECT_NEAR(solid / (l.packing_compressed * 500e-6), 1.0, 1e-12) << "layer " << k;
+    EXPECT_GT(l.density_mean, l.packing_compressed);
+  }
+}
+
+TEST(Pipeline, BuildWithNLayersReportsNLayers) {
+  for (int n : {1, 4}) {
+    const auto s = run(fast({"build.layers=" + std::to_string(n)}));
+    EXPECT_EQ(s.layers_done, n);
+    EXPECT_EQ(static_cast<int>(s.layers.size()), n);
+    EXPECT_NEAR(s.time, n * 40.0, 1e-9);
+  }
+}
+
+TEST(Pipeline, EarlierLayersKeepSinteringWhileTheNextIsHeated) {
+  const auto one = run(fast({"build.layers=1"}));
+  const auto two = run(fast({"build.layers=2"}));
+  EXPECT_GT(two.layers[0].density_mean, one.layers[0].density_mean);
+}
+
+TEST(Pipeline, SameSceneSameResultBitwise) {
+  const auto a = run(fast({"build.layers=2"}));
+  const auto b = run(fast({"build.layers=2"}));
+  EXPECT_EQ(a.cells.packing, b.cells.packing);
+  EXPECT_EQ(a.cells.temperature, b.cells.temperature);
+}
