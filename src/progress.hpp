@@ -14,7 +14,7 @@ public:
   void finish();
 
 private:
-  void print(int layer, const char* stage);
+  void print(int layer, const char* stage, int completed);
   int total_, first_;
   bool quiet_, tty_;
   std::chrono::steady_clock::time_point start_;

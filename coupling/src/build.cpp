@@ -53,6 +53,9 @@ Build::Build(ParameterValues scene, ParameterValues materials) {
   thermal_ = make_stage(thermal_registry(), "thermal", ctx_);
   sintering_ = make_stage(sintering_registry(), "sintering", ctx_);
   rise_ = make_stage(rise_registry(), "rise", ctx_);
+  // Dry-run the first two stages so inconsistent geometry (a descent larger
+  // than the deposited layer) is refused before any output is written.
+  compression_->compress(deposition_->deposit(initial_state(), 1));
 }
 
 Build::~Build() = default;

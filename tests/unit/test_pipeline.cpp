@@ -18,7 +18,9 @@ const std::string kScene = std::string(SINTER_SOURCE_DIR) + "/cases/paper_ss_gro
 // A small, fast variant of the paper's case.
 std::vector<std::string> fast(std::vector<std::string> extra = {}) {
   std::vector<std::string> o = {"build.layers=1", "build.cells_per_layer=6", "apparatus.window.cells=12",
-                                "apparatus.substrate.cells=4", "thermal.history_interval=0.1"};
+                                "apparatus.substrate.cells=4", "thermal.history_interval=0.1",
+                                // apparatus preheated to 400 K, as after a few layers: the first layer sinters
+                                "build.initial_temperature=400"};
   o.insert(o.end(), extra.begin(), extra.end());
   return o;
 }
@@ -65,7 +67,8 @@ TEST(Pipeline, EnergyBalanceClosesOverEveryLayerCycle) {
 }
 
 TEST(Pipeline, ZeroLampPowerLeavesDensityAtItsDepositedValue) {
-  const auto s = run(fast({"build.layers=2", "thermal.lamp.power=0"}));
+  // A cold apparatus at ambient temperature with the lamp off: nothing may change.
+  const auto s = run(fast({"build.layers=2", "thermal.lamp.power=0", "build.initial_temperature=298.15"}));
   for (const auto& l : s.layers) {
     EXPECT_EQ(l.density_mean, l.packing_compressed);
     EXPECT_EQ(l.density_std, 0.0);

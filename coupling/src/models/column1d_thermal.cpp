@@ -18,15 +18,22 @@ ModelDescription Column1DThermal::description() {
           number("rtol", 1e-6, "", "CVODE relative tolerance").range(1e-12, 1e-2),
           number("atol", 1e-6, "K", "CVODE absolute tolerance").range(1e-14, 1.0),
           number("max_step", 0.0, "s", "largest CVODE step, 0 = unlimited").at_least(0.0),
+          integer("max_steps", 100000, "most CVODE steps per lamp-on or lamp-off segment").range(1, 100000000),
           number("lamp.power", 500.0, "W", "electrical lamp power").at_least(0.0),
           number("lamp.efficiency", 0.85, "", "fraction of the lamp power radiated towards the window").range(0.0, 1.0),
-          number("lamp.irradiated_area", 0.01, "m^2", "area over which the radiated power is spread at the window").above(0.0),
+          number("lamp.irradiated_area", 0.006, "m^2",
+                 "area over which the radiated power is spread at the window; default chosen so the paper's SS case "
+                 "(500 W, 20 s) prints near 0.70 with the default materials (not a measured value)")
+              .above(0.0),
           number("lamp.window_reflectance", 0.07, "", "fraction reflected at the window's faces (Fresnel, 4 faces)").range(0.0, 1.0),
           number("lamp.window_absorbed_fraction", 0.12, "",
                  "fraction absorbed in the fused silica (the lamp's tail beyond ~3.5-4 um)").range(0.0, 1.0),
           number("lamp.powder_absorptivity", 0.2, "", "fraction of the irradiance reaching the powder that it absorbs").range(0.0, 1.0),
           number("lamp.extinction_scale", 1.0, "", "multiplies the bed extinction coefficient 1.5 phi/((1-phi) d)").above(0.0),
-          number("bottom.h", 10.0, "W/(m^2 K)", "convection from the window's outer face to the lamp chamber").at_least(0.0),
+          number("bottom.h", 60.0, "W/(m^2 K)",
+                 "heat transfer from the window's outer face to the (fan-cooled) lamp chamber, lumping the "
+                 "lateral losses to the aluminium disc a 1D column cannot represent")
+              .at_least(0.0),
           number("bottom.emissivity", 0.9, "", "long-wave emissivity of the window's outer face").range(0.0, 1.0),
           number("bottom.temperature", 298.15, "K", "lamp chamber temperature").above(0.0),
           number("top.h", 200.0, "W/(m^2 K)", "contact conductance from the substrate to the aluminium platform").at_least(0.0),
@@ -53,6 +60,7 @@ Column1DThermal::Column1DThermal(const ParameterView& p, const BuildContext& ctx
   options_.rtol = p.number("rtol");
   options_.atol = p.number("atol");
   options_.max_step = p.number("max_step");
+  options_.max_steps = static_cast<long>(p.integer("max_steps"));
   power_ = p.number("lamp.power");
   irradiance_ = power_ * p.number("lamp.efficiency") / p.number("lamp.irradiated_area");
   on_time_ = p.number("sintering_time");

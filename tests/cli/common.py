@@ -1,0 +1,55 @@
+"""Shared helpers for the end-to-end tests of the sinter program."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+SINTER = os.path.abspath(sys.argv[1])
+SOURCE = os.path.abspath(sys.argv[2])
+CASES = os.path.join(SOURCE, "cases")
+FAILURES = []
+
+
+def run(*args, check=None):
+    p = subprocess.run([SINTER, *args], capture_output=True, text=True)
+    if check is not None and p.returncode != check:
+        fail(f"sinter {' '.join(args)}: exit {p.returncode}, expected {check}\nstdout: {p.stdout}\nstderr: {p.stderr}")
+    return p
+
+
+def fail(msg):
+    FAILURES.append(msg)
+    print("FAIL:", msg)
+
+
+def expect(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def tmpdir(name):
+    d = tempfile.mkdtemp(prefix=f"sinter_{name}_")
+    return d
+
+
+def scene_dir():
+    """A temporary directory holding a copy of the materials file."""
+    d = tmpdir("scenes")
+    shutil.copy(os.path.join(CASES, "materials.toml"), d)
+    return d
+
+
+def load_summary(out):
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+FAST = ["--set", "build.cells_per_layer=6", "--set", "apparatus.window.cells=12",
+        "--set", "apparatus.substrate.cells=4"]
+
+
+def finish(name, checks):
+    print(f"{name}: {checks - len(FAILURES)} passed, {len(FAILURES)} failed")
+    sys.exit(1 if FAILURES else 0)

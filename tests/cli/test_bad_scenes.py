@@ -1,0 +1,47 @@
+"""Bad scenes are refused with file, line and key, exit status 2, and nothing written."""
+import os
+
+from common import *  # noqa: F401,F403
+
+d = scene_dir()
+good = '[build]\nlayers = 2\n\n[powder]\nkind = "SS"\n'
+cases = {
+    # name: (scene text, extra args, strings the message must contain)
+    "unknown_key": (good + "\n[thermal.lamp]\npowr = 300\n", [], [":8:", "thermal.lamp.powr", "did you mean"]),
+    "wrong_type": ('[build]\nlayers = "two"\n\n[powder]\nkind = "SS"\n', [], [":2:", "build.layers", "expected an integer"]),
+    "negative_thickness": (good + "[deposition]\nthickness = -5e-4\n", [], [":7:", "deposition.thickness", "> 0"]),
+    "missing_material": ('[build]\nlayers = 2\n\n[powder]\nkind = "PMMA"\n', [], [":5:", "powder.kind", "'PMMA' is not defined"]),
+    "missing_required": ("[build]\nlayers = 2\n", [], ["powder.kind", "required key is missing"]),
+    "unknown_model": (good + '[thermal]\nmodel = "fv9d"\n', [], [":7:", "unknown model 'fv9d'"]),
+    "syntax": ("[build\nlayers = 2\n", [], [":1:", "TOML syntax error"]),
+    "bad_set": (good, ["--set", "thermal.lamp.power=-1"], ["--set thermal.lamp.power=-1", "out of range"]),
+    "descent_too_large": (good + "[compression]\ndescent = 2e-3\n", [], ["compression.descent"]),
+}
+checks = 0
+for name, (text, extra, needles) in cases.items():
+    path = os.path.join(d, f"{name}.toml")
+    with open(path, "w") as f:
+        f.write(text)
+    out = os.path.join(d, f"out_{name}")
+    for cmd in (["run", path, "--out", out, "-q", *extra], ["check", path, *extra]):
+        checks += 1
+        p = run(*cmd)
+        expect(p.returncode == 2, f"{name}: sinter {cmd[0]} exit {p.returncode}, expected 2; stderr: {p.stderr}")
+        for n in needles:
+            expect(n in p.stderr, f"{name}: message lacks '{n}': {p.stderr.strip()}")
+        if name != "missing_required" and name != "bad_set" and name != "descent_too_large":
+            expect(path in p.stderr, f"{name}: message does not name the file: {p.stderr.strip()}")
+        expect(not os.path.exists(out), f"{name}: output directory was created for a bad scene")
+
+# A good scene checks clean and writes nothing.
+path = os.path.join(d, "good.toml")
+with open(path, "w") as f:
+    f.write(good)
+checks += 1
+p = run("check", path, check=0)
+expect("valid" in p.stdout, "check of a good scene does not say valid")
+
+# Usage errors are exit status 2 too.
+checks += 1
+expect(run("run").returncode == 2, "sinter run without arguments must exit 2")
+finish("bad_scenes", checks)

@@ -1,0 +1,64 @@
+"""What a run writes: files, keys, units, ParaView's XDMF, atomicity, failures."""
+import csv
+import json
+import os
+import xml.etree.ElementTree as ET
+
+import h5py
+
+from common import *  # noqa: F401,F403
+
+scene = os.path.join(CASES, "paper_ss_ground.toml")
+out = tmpdir("outputs")
+p = run("run", scene, "--out", out, "--set", "build.layers=3", *FAST, check=0)
+checks = 1
+expect("predicted part density" in p.stdout, "run does not print the predicted density")
+for f in ("summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5", "scene.resolved.toml",
+          "materials.resolved.toml"):
+    checks += 1
+    expect(os.path.exists(os.path.join(out, f)), f"missing output {f}")
+checks += 1
+expect(not [f for f in os.listdir(out) if f.startswith(".")], f"temporary files left: {os.listdir(out)}")
+
+s = load_summary(out)
+for k in ("version", "scene_hash", "wall_seconds", "layers", "density_mean", "density_std", "max_temperature"):
+    checks += 1
+    expect(k in s, f"summary.json lacks {k}")
+checks += 1
+expect(len(s["layers"]) == 3 and all("density_mean" in l and "density_std" in l for l in s["layers"]),
+       "layers[] must have one entry per layer with density_mean and density_std")
+
+with open(os.path.join(out, "timeseries.csv")) as f:
+    rd = csv.reader(f)
+    header = next(rd)
+    body = list(rd)
+checks += 1
+expect(all("[" in h and h.endswith("]") for h in header), f"CSV header without units: {header}")
+checks += 1
+expect({r[2] for r in body} >= {"deposition", "compression", "heating", "cooling", "sintering", "rise"},
+       "timeseries lacks stages")
+
+root = ET.parse(os.path.join(out, "fields.xdmf")).getroot()
+with h5py.File(os.path.join(out, "fields.h5"), "r") as h:
+    for item in root.iter("DataItem"):
+        if item.get("Format") == "HDF":
+            fname, path = item.text.strip().split(":")
+            checks += 1
+            expect(fname == "fields.h5" and path in h, f"XDMF references missing dataset {item.text}")
+            checks += 1
+            expect("units" in h[path].attrs, f"{path} has no units attribute")
+
+# The resolved scene is itself a valid scene.
+checks += 1
+run("check", os.path.join(out, "scene.resolved.toml"), check=0)
+
+# A run that fails leaves no output that looks complete, and says why.
+bad = tmpdir("outputs_fail")
+p = run("run", scene, "--out", bad, "--set", "thermal.max_steps=3", *FAST)
+checks += 1
+expect(p.returncode == 1, f"solver failure must exit 1, got {p.returncode}")
+checks += 1
+expect("CV_TOO_MUCH_WORK" in p.stderr, f"failure does not say why: {p.stderr}")
+checks += 1
+expect(not os.path.exists(os.path.join(bad, "summary.json")), "failed run wrote summary.json")
+finish("outputs", checks)

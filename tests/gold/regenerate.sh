@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Regenerates every gold file from the current build: run it only on purpose,
+# after checking why the numbers moved, and say why in the commit message.
+#   tests/gold/regenerate.sh [BUILD_DIR]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-build}
+for scene in "$here"/../regression/layers_*.toml; do
+  name=$(basename "$scene" .toml)
+  python3 "$here/run_gold.py" "$build/sinter" "$scene" "$here/$name.json" "$build/gold_regen/$name" --regenerate
+done
