@@ -33,3 +33,8 @@ foreach(n 01 05 15 20)
                    ${CMAKE_CURRENT_SOURCE_DIR}/regression/layers_${n}.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/layers_${n}.json
                    ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n})
 endforeach()
+
+# docs/scenes.md is generated from the schema; it must not drift.
+add_test(NAME docs.scenes_reference_is_current
+         COMMAND ${CMAKE_COMMAND} -DSINTER=$<TARGET_FILE:sinter> -DDOC=${PROJECT_SOURCE_DIR}/docs/scenes.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_scenes_doc.cmake)
