@@ -38,3 +38,8 @@ endforeach()
 add_test(NAME docs.scenes_reference_is_current
          COMMAND ${CMAKE_COMMAND} -DSINTER=$<TARGET_FILE:sinter> -DDOC=${PROJECT_SOURCE_DIR}/docs/scenes.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_scenes_doc.cmake)
+
+# DEM engine verification (granular/).
+add_executable(test_dem unit/test_dem.cpp)
+target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,140 @@
+#pragma once
+// The DEM engine: spheres in structure-of-arrays storage, a cell list with a
+// Verlet skin (rebuilt when a particle has moved half the skin), contact
+// history kept contiguously beside the neighbour list and carried across
+// rebuilds, velocity-Verlet time integration of translation and rotation.
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sinter/granular/contact_law.hpp"
+#include "sinter/granular/particle_store.hpp"
+#include "sinter/granular/walls.hpp"
+
+namespace sinter::granular {
+
+struct MaterialType {
+  double density = 1050.0;         // kg/m^3
+  double youngs_modulus = 5e6;     // Pa (material form)
+  double poisson = 0.3;
+};
+
+// A numerical blow-up: non-finite values, excessive overlap or an energy jump.
+class DemBlowUp : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct GravityChange {
+  double time;     // s: from this time on
+  double g[3];     // m/s^2
+};
+
+struct StabilityReport {
+  double hertz_time = 0.0;       // s, contact duration at the largest expected impact speed
+  double rayleigh_time = 0.0;    // s, 0 if not defined (stiffness forms)
+  double damping_limit = 0.0;    // s, 2 m*/c at the expected maximum overlap
+  double oscillation_limit = 0.0;// s, 2/omega of the linearised contact at that overlap
+  double safe_dt = 0.0;          // s
+  std::string limiting;          // name of the term that sets safe_dt
+};
+
+struct DemSettings {
+  double dt = 1e-6;
+  double skin = 0.0;                   // m; 0 = 0.1 * largest diameter
+  double max_overlap_fraction = 0.2;   // blow-up if overlap / radius exceeds it
+  double kinetic_jump_factor = 1e6;    // blow-up if KE grows by this factor within one check
+  int check_interval = 100;            // steps between blow-up checks
+  double max_impact_speed = 1.0;       // m/s, for the stability analysis
+};
+
+class DemSystem {
+public:
+  // types[t-1] describes material type t; pair(t1, t2) parameters via set_pair.
+  DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings);
+
+  void set_pair(std::int32_t t1, std::int32_t t2, const PairParameters& p);
+  void add_plane(const PlaneWall& w);
+  void add_cylinder(const CylinderWall& w);
+  void set_gravity(double gx, double gy, double gz);
+  void schedule_gravity(const GravityChange& c);  // applied when time reaches c.time
+
+  // Critical time step analysis of the current parameters; check_time_step()
+  // throws std::invalid_argument naming the limiting term and a safe dt.
+  StabilityReport stability() const;
+  void check_time_step() const;
+
+  void step();
+  void run(long steps);
+
+  const ParticleStore& particles() const { return p_; }
+  ParticleStore& particles() { return p_; }
+  double time() const { return time_; }
+  long steps_done() const { return steps_; }
+  double dt() const { return settings_.dt; }
+  double translational_energy() const;
+  double rotational_energy() const;
+  double potential_energy() const;  // gravitational, relative to z = 0
+  // Elastic energy stored in the normal springs, sum of 2/5 K d^2.5 over contacts
+  // (exact for the Hertz forms; the tangential spring is not included).
+  double elastic_energy() const;
+  long contact_count() const { return contacts_; }
+  double max_overlap() const { return max_overlap_; }
+  const std::vector<double>& force_x() const { return fx_; }
+  const std::vector<double>& force_y() const { return fy_; }
+  const std::vector<double>& force_z() const { return fz_; }
+  const std::vector<std::int32_t>& contacts_per_particle() const { return ncontact_; }
+  // Force and torque (about the origin) exerted by the particles on a wall.
+  std::array<double, 6> plane_load(std::size_t w) const { return plane_load_.at(w); }
+  std::array<double, 6> cylinder_load(std::size_t w) const { return cylinder_load_.at(w); }
+  PlaneWall& plane(std::size_t w) { return planes_.at(w); }
+  CylinderWall& cylinder(std::size_t w) { return cylinders_.at(w); }
+  long neighbour_builds() const { return builds_; }
+  double mass(std::size_t i) const { return mass_[i]; }
+
+private:
+  void compute_forces();
+  void build_neighbours();
+  bool needs_rebuild() const;
+  void check_health();
+  const PairCoefficients& coeff(std::int32_t ti, std::int32_t tj) const {
+    return coeffs_[static_cast<std::size_t>((ti - 1) * ntypes_ + (tj - 1))];
+  }
+
+  ParticleStore p_;
+  std::vector<MaterialType> types_;
+  int ntypes_;
+  DemSettings settings_;
+  std::vector<PairCoefficients> coeffs_;
+  std::vector<PairParameters> params_;
+  std::vector<bool> pair_set_;
+  std::vector<double> mass_, inertia_;
+  std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;
+  std::vector<std::int32_t> ncontact_;
+  double g_[3] = {0, 0, 0};
+  std::vector<GravityChange> gravity_schedule_;
+
+  // Neighbour list (half list, CSR) and its contact history, contiguous.
+  std::vector<std::int64_t> nbr_offset_;
+  std::vector<std::int32_t> nbr_;
+  std::vector<double> shear_, roll_;     // 3 per neighbour slot
+  std::vector<double> x0_, y0_, z0_;     // positions at the last build
+  std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
+  std::vector<std::int32_t> cell_next_;
+
+  std::vector<PlaneWall> planes_;
+  std::vector<CylinderWall> cylinders_;
+  std::vector<double> wall_shear_, wall_roll_;  // 3 per (particle, wall)
+  std::vector<std::array<double, 6>> plane_load_, cylinder_load_;
+
+  double skin_ = 0.0;
+  double time_ = 0.0;
+  long steps_ = 0, builds_ = 0, contacts_ = 0;
+  double max_overlap_ = 0.0;
+  double peak_overlap_ = 0.0;  // largest overlap since the last health check
+  double last_ke_ = -1.0;
+};
+
+}  // namespace sinter::granular

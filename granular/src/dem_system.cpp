@@ -1,0 +1,532 @@
+#include "sinter/granular/dem_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace sinter::granular {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+}
+
+DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings)
+    : p_(std::move(particles)), types_(std::move(types)), ntypes_(static_cast<int>(types_.size())),
+      settings_(settings) {
+  if (types_.empty()) throw std::invalid_argument("DEM: at least one material type is required");
+  if (!(settings_.dt > 0.0)) throw std::invalid_argument("DEM: dt must be positive");
+  const std::size_t n = p_.size();
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.type[i] < 1 || p_.type[i] > ntypes_)
+      throw std::invalid_argument("DEM: particle " + std::to_string(i) + " has type " + std::to_string(p_.type[i]) +
+                                  ", but only " + std::to_string(ntypes_) + " material types are defined");
+    rmax = std::max(rmax, p_.radius[i]);
+  }
+  skin_ = settings_.skin > 0.0 ? settings_.skin : 0.2 * rmax;
+  mass_.resize(n);
+  inertia_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = p_.radius[i];
+    mass_[i] = types_[static_cast<std::size_t>(p_.type[i] - 1)].density * 4.0 / 3.0 * kPi * r * r * r;
+    inertia_[i] = 0.4 * mass_[i] * r * r;
+  }
+  for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->assign(n, 0.0);
+  ncontact_.assign(n, 0);
+  const auto nt = static_cast<std::size_t>(ntypes_ * ntypes_);
+  coeffs_.resize(nt);
+  params_.resize(nt);
+  pair_set_.assign(nt, false);
+}
+
+void DemSystem::set_pair(std::int32_t t1, std::int32_t t2, const PairParameters& p) {
+  if (t1 < 1 || t2 < 1 || t1 > ntypes_ || t2 > ntypes_) throw std::invalid_argument("DEM: pair type out of range");
+  PairParameters q = p;
+  if (q.normal == NormalModel::HertzMaterial) {
+    const auto& a = types_[static_cast<std::size_t>(t1 - 1)];
+    const auto& b = types_[static_cast<std::size_t>(t2 - 1)];
+    q.youngs_modulus_i = a.youngs_modulus;
+    q.poisson_i = a.poisson;
+    q.youngs_modulus_j = b.youngs_modulus;
+    q.poisson_j = b.poisson;
+  }
+  const PairCoefficients c = make_coefficients(q);
+  for (auto [u, v] : {std::pair{t1, t2}, std::pair{t2, t1}}) {
+    const auto k = static_cast<std::size_t>((u - 1) * ntypes_ + (v - 1));
+    coeffs_[k] = c;
+    params_[k] = q;
+    pair_set_[k] = true;
+  }
+}
+
+void DemSystem::add_plane(const PlaneWall& w) {
+  const double n = std::sqrt(w.normal[0] * w.normal[0] + w.normal[1] * w.normal[1] + w.normal[2] * w.normal[2]);
+  if (!(n > 0.0)) throw std::invalid_argument("DEM: plane normal must be non-zero");
+  PlaneWall u = w;
+  for (double& c : u.normal) c /= n;
+  planes_.push_back(u);
+  plane_load_.push_back({});
+  wall_shear_.assign(p_.size() * 3 * (planes_.size() + cylinders_.size()), 0.0);
+  wall_roll_ = wall_shear_;
+}
+
+void DemSystem::add_cylinder(const CylinderWall& w) {
+  if (!(w.radius > 0.0)) throw std::invalid_argument("DEM: cylinder radius must be positive");
+  cylinders_.push_back(w);
+  cylinder_load_.push_back({});
+  wall_shear_.assign(p_.size() * 3 * (planes_.size() + cylinders_.size()), 0.0);
+  wall_roll_ = wall_shear_;
+}
+
+void DemSystem::set_gravity(double gx, double gy, double gz) {
+  g_[0] = gx;
+  g_[1] = gy;
+  g_[2] = gz;
+}
+
+void DemSystem::schedule_gravity(const GravityChange& c) {
+  gravity_schedule_.push_back(c);
+  std::sort(gravity_schedule_.begin(), gravity_schedule_.end(),
+            [](const GravityChange& a, const GravityChange& b) { return a.time < b.time; });
+}
+
+StabilityReport DemSystem::stability() const {
+  StabilityReport best;
+  best.safe_dt = std::numeric_limits<double>::infinity();
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double r : p_.radius) rmin = std::min(rmin, r);
+  if (!std::isfinite(rmin)) return best;
+  const double v = settings_.max_impact_speed;
+  for (int a = 1; a <= ntypes_; ++a)
+    for (int b = a; b <= ntypes_; ++b) {
+      const auto k = static_cast<std::size_t>((a - 1) * ntypes_ + (b - 1));
+      if (!pair_set_[k]) continue;
+      const PairParameters& p = params_[k];
+      const PairCoefficients& c = coeffs_[k];
+      const double rho = std::max(types_[static_cast<std::size_t>(a - 1)].density,
+                                  types_[static_cast<std::size_t>(b - 1)].density);
+      const double m = rho * 4.0 / 3.0 * kPi * rmin * rmin * rmin;
+      const double meff = 0.5 * m, reff = 0.5 * rmin;
+      StabilityReport s;
+      double K = 0.0;  // F = K d^1.5
+      if (p.normal == NormalModel::HertzPaper) K = c.a_kn;
+      else K = c.a_kn * std::sqrt(reff);
+      const double y_equiv = 0.75 * K / std::sqrt(reff);
+      s.hertz_time = hertz_contact_time(meff, reff, y_equiv, v);
+      const double dmax = hertz_max_overlap(meff, reff, y_equiv, v);
+      const double klin = 1.5 * K * std::sqrt(dmax);
+      s.oscillation_limit = 2.0 / std::sqrt(klin / meff);
+      double damping = 0.0;
+      if (p.normal == NormalModel::HertzPaper) damping = c.a_gn * std::pow(dmax, 0.25);
+      else if (p.normal == NormalModel::HertzStiffness) damping = c.a_gn * meff * std::sqrt(reff * dmax);
+      else damping = c.a_gn * std::sqrt(std::sqrt(reff * dmax) * meff);
+      s.damping_limit = damping > 0.0 ? 2.0 * meff / damping : std::numeric_limits<double>::infinity();
+      if (p.normal == NormalModel::HertzMaterial) {
+        const double nu = std::max(p.poisson_i, p.poisson_j);
+        const double G = std::min(p.youngs_modulus_i, p.youngs_modulus_j) / (2.0 * (1.0 + nu));
+        s.rayleigh_time = kPi * rmin * std::sqrt(rho / G) / (0.1631 * nu + 0.8766);
+      }
+      // Accuracy and stability bounds; the smallest sets the safe step.
+      const std::pair<double, const char*> limits[] = {
+          {s.hertz_time / 50.0, "Hertz contact time / 50 at the largest impact speed"},
+          {s.rayleigh_time > 0.0 ? 0.2 * s.rayleigh_time : std::numeric_limits<double>::infinity(),
+           "0.2 x Rayleigh time"},
+          {0.2 * s.oscillation_limit, "0.2 x 2/omega of the stiffest contact (explicit stability)"},
+          {0.5 * s.damping_limit, "0.5 x 2 m*/c damping limit of the explicit scheme"},
+      };
+      s.safe_dt = std::numeric_limits<double>::infinity();
+      for (const auto& [dt, name] : limits)
+        if (dt < s.safe_dt) { s.safe_dt = dt; s.limiting = name; }
+      std::ostringstream tag;
+      tag << " (types " << a << "-" << b << ")";
+      s.limiting += tag.str();
+      if (s.safe_dt < best.safe_dt) best = s;
+    }
+  return best;
+}
+
+void DemSystem::check_time_step() const {
+  const StabilityReport s = stability();
+  if (settings_.dt > s.safe_dt) {
+    std::ostringstream o;
+    o << "DEM time step dt = " << settings_.dt << " s is unstable or inaccurate: limited by " << s.limiting
+      << "; use dt <= " << s.safe_dt << " s (Hertz time " << s.hertz_time << " s, damping limit " << s.damping_limit
+      << " s, oscillation limit " << s.oscillation_limit << " s";
+    if (s.rayleigh_time > 0.0) o << ", Rayleigh time " << s.rayleigh_time << " s";
+    o << ")";
+    throw std::invalid_argument(o.str());
+  }
+}
+
+bool DemSystem::needs_rebuild() const {
+  if (nbr_offset_.empty()) return true;
+  const double lim = 0.25 * skin_ * skin_;  // moved more than half the skin
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
+    if (dx * dx + dy * dy + dz * dz > lim) return true;
+  }
+  return false;
+}
+
+void DemSystem::build_neighbours() {
+  const std::size_t n = p_.size();
+  ++builds_;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], c[a]); hi[a] = std::max(hi[a], c[a]); }
+    rmax = std::max(rmax, p_.radius[i]);
+  }
+  double h = 2.0 * rmax + skin_;
+  long dims[3];
+  auto count = [&] {
+    long total = 1;
+    for (int a = 0; a < 3; ++a) {
+      dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
+      total *= dims[a];
+    }
+    return total;
+  };
+  while (n > 0 && count() > static_cast<long>(4 * n + 64)) h *= 1.5;  // sparse systems: bounded memory
+  const long ncell = n > 0 ? count() : 1;
+  cell_head_.assign(static_cast<std::size_t>(ncell), -1);
+  cell_next_.assign(n, -1);
+  auto cell_of = [&](std::size_t i, long c[3]) {
+    const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / h));
+  };
+  // Insert in reverse so each cell's chain lists particles in increasing index.
+  for (std::size_t ii = n; ii-- > 0;) {
+    long c[3];
+    cell_of(ii, c);
+    const long id = (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+    cell_next_[ii] = static_cast<std::int32_t>(cell_head_[static_cast<std::size_t>(id)]);
+    cell_head_[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(ii);
+  }
+  std::vector<std::int64_t> new_offset(n + 1, 0);
+  std::vector<std::int32_t> new_nbr;
+  new_nbr.reserve(nbr_.size() + n);
+  std::vector<std::int32_t> row;
+  for (std::size_t i = 0; i < n; ++i) {
+    long c[3];
+    cell_of(i, c);
+    row.clear();
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
+          if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2]) continue;
+          for (std::int64_t j = cell_head_[static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx)]; j >= 0;
+               j = cell_next_[static_cast<std::size_t>(j)]) {
+            if (static_cast<std::size_t>(j) <= i) continue;
+            const auto ju = static_cast<std::size_t>(j);
+            const double ddx = p_.x[i] - p_.x[ju], ddy = p_.y[i] - p_.y[ju], ddz = p_.z[i] - p_.z[ju];
+            const double cut = p_.radius[i] + p_.radius[ju] + skin_;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) row.push_back(static_cast<std::int32_t>(j));
+          }
+        }
+    std::sort(row.begin(), row.end());
+    new_nbr.insert(new_nbr.end(), row.begin(), row.end());
+    new_offset[i + 1] = static_cast<std::int64_t>(new_nbr.size());
+  }
+  // Carry the contact history of pairs present in both lists (rows are sorted).
+  std::vector<double> new_shear(3 * new_nbr.size(), 0.0), new_roll(3 * new_nbr.size(), 0.0);
+  if (!nbr_offset_.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::int64_t a = nbr_offset_[i], b = new_offset[i];
+      const std::int64_t ae = nbr_offset_[i + 1], be = new_offset[i + 1];
+      while (a < ae && b < be) {
+        if (nbr_[static_cast<std::size_t>(a)] < new_nbr[static_cast<std::size_t>(b)]) ++a;
+        else if (nbr_[static_cast<std::size_t>(a)] > new_nbr[static_cast<std::size_t>(b)]) ++b;
+        else {
+          for (int k = 0; k < 3; ++k) {
+            new_shear[static_cast<std::size_t>(3 * b + k)] = shear_[static_cast<std::size_t>(3 * a + k)];
+            new_roll[static_cast<std::size_t>(3 * b + k)] = roll_[static_cast<std::size_t>(3 * a + k)];
+          }
+          ++a;
+          ++b;
+        }
+      }
+    }
+  }
+  nbr_offset_ = std::move(new_offset);
+  nbr_ = std::move(new_nbr);
+  shear_ = std::move(new_shear);
+  roll_ = std::move(new_roll);
+  x0_ = p_.x;
+  y0_ = p_.y;
+  z0_ = p_.z;
+}
+
+void DemSystem::compute_forces() {
+  const std::size_t n = p_.size();
+  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
+  std::fill(fx_.begin(), fx_.end(), 0.0);
+  std::fill(fy_.begin(), fy_.end(), 0.0);
+  std::fill(fz_.begin(), fz_.end(), 0.0);
+  std::fill(tx_.begin(), tx_.end(), 0.0);
+  std::fill(ty_.begin(), ty_.end(), 0.0);
+  std::fill(tz_.begin(), tz_.end(), 0.0);
+  std::fill(ncontact_.begin(), ncontact_.end(), 0);
+  contacts_ = 0;
+  max_overlap_ = 0.0;
+  const double dt = settings_.dt;
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  const double* z = p_.z.data();
+  const double* r = p_.radius.data();
+
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
+      const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
+      double* shear = &shear_[static_cast<std::size_t>(3 * s)];
+      double* roll = &roll_[static_cast<std::size_t>(3 * s)];
+      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+      const double rsum = r[i] + r[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 >= rsum * rsum) {
+        shear[0] = shear[1] = shear[2] = 0.0;
+        roll[0] = roll[1] = roll[2] = 0.0;
+        continue;
+      }
+      const double dist = std::sqrt(d2);
+      const double inv = 1.0 / dist;
+      ContactKinematics k;
+      k.en[0] = dx * inv;
+      k.en[1] = dy * inv;
+      k.en[2] = dz * inv;
+      k.overlap = rsum - dist;
+      k.r_eff = r[i] * r[j] / rsum;
+      k.m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
+      k.cr_i = r[i] - 0.5 * k.overlap;
+      k.cr_j = r[j] - 0.5 * k.overlap;
+      k.vrel[0] = p_.vx[i] - p_.vx[j];
+      k.vrel[1] = p_.vy[i] - p_.vy[j];
+      k.vrel[2] = p_.vz[i] - p_.vz[j];
+      k.wi[0] = p_.wx[i]; k.wi[1] = p_.wy[i]; k.wi[2] = p_.wz[i];
+      k.wj[0] = p_.wx[j]; k.wj[1] = p_.wy[j]; k.wj[2] = p_.wz[j];
+      const double dr = r[i] - r[j];
+      k.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) / (4.0 * d2);
+      const ContactResult res = evaluate(coeff(p_.type[i], p_.type[j]), k, {shear, roll}, dt);
+      fx_[i] += res.force[0]; fy_[i] += res.force[1]; fz_[i] += res.force[2];
+      fx_[j] -= res.force[0]; fy_[j] -= res.force[1]; fz_[j] -= res.force[2];
+      tx_[i] += res.torque_i[0]; ty_[i] += res.torque_i[1]; tz_[i] += res.torque_i[2];
+      tx_[j] += res.torque_j[0]; ty_[j] += res.torque_j[1]; tz_[j] += res.torque_j[2];
+      ++ncontact_[i];
+      ++ncontact_[j];
+      ++contacts_;
+      max_overlap_ = std::max(max_overlap_, k.overlap);
+    }
+  }
+
+  // Walls: planes first, then cylinders; history slot (i, w) is contiguous per particle.
+  const std::size_t nw = planes_.size() + cylinders_.size();
+  for (auto& l : plane_load_) l.fill(0.0);
+  for (auto& l : cylinder_load_) l.fill(0.0);
+  for (std::size_t w = 0; w < nw; ++w) {
+    const bool is_plane = w < planes_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double* shear = &wall_shear_[3 * (i * nw + w)];
+      double* roll = &wall_roll_[3 * (i * nw + w)];
+      ContactKinematics k;
+      double contact_point[3];
+      double wall_v[3] = {0, 0, 0};
+      std::int32_t wtype;
+      double dist;
+      if (is_plane) {
+        const PlaneWall& pw = planes_[w];
+        dist = (x[i] - pw.point[0]) * pw.normal[0] + (y[i] - pw.point[1]) * pw.normal[1] +
+               (z[i] - pw.point[2]) * pw.normal[2];
+        for (int a = 0; a < 3; ++a) { k.en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
+        wtype = pw.type;
+        k.wj[0] = k.wj[1] = k.wj[2] = 0.0;
+      } else {
+        const CylinderWall& cw = cylinders_[w - planes_.size()];
+        const double ux = x[i] - cw.centre[0], uy = y[i] - cw.centre[1];
+        const double rho = std::sqrt(ux * ux + uy * uy);
+        if (z[i] < cw.z_min || z[i] > cw.z_max || rho == 0.0) { dist = 1e300; }
+        else {
+          dist = cw.inside ? cw.radius - rho : rho - cw.radius;
+          const double s = cw.inside ? -1.0 : 1.0;
+          k.en[0] = s * ux / rho;
+          k.en[1] = s * uy / rho;
+          k.en[2] = 0.0;
+          // Surface velocity of the rotating cylinder at the contact point.
+          wall_v[0] = -cw.omega_z * cw.radius * uy / rho;
+          wall_v[1] = cw.omega_z * cw.radius * ux / rho;
+        }
+        wtype = cw.type;
+        k.wj[0] = k.wj[1] = 0.0;
+        k.wj[2] = cw.omega_z;
+      }
+      if (dist >= r[i]) {
+        shear[0] = shear[1] = shear[2] = 0.0;
+        roll[0] = roll[1] = roll[2] = 0.0;
+        continue;
+      }
+      k.overlap = r[i] - dist;
+      k.r_eff = r[i];
+      k.m_eff = mass_[i];
+      k.cr_i = dist;
+      k.cr_j = 0.0;
+      k.vrel[0] = p_.vx[i] - wall_v[0];
+      k.vrel[1] = p_.vy[i] - wall_v[1];
+      k.vrel[2] = p_.vz[i] - wall_v[2];
+      k.wi[0] = p_.wx[i]; k.wi[1] = p_.wy[i]; k.wi[2] = p_.wz[i];
+      k.contact_area = kPi * (2.0 * r[i] * k.overlap - k.overlap * k.overlap);
+      const ContactResult res = evaluate(coeff(p_.type[i], wtype), k, {shear, roll}, dt);
+      fx_[i] += res.force[0]; fy_[i] += res.force[1]; fz_[i] += res.force[2];
+      tx_[i] += res.torque_i[0]; ty_[i] += res.torque_i[1]; tz_[i] += res.torque_i[2];
+      ++ncontact_[i];
+      max_overlap_ = std::max(max_overlap_, k.overlap);
+      contact_point[0] = x[i] - dist * k.en[0];
+      contact_point[1] = y[i] - dist * k.en[1];
+      contact_point[2] = z[i] - dist * k.en[2];
+      const double fw[3] = {-res.force[0], -res.force[1], -res.force[2]};
+      double tw[3];
+      cross(contact_point, fw, tw);
+      auto& load = is_plane ? plane_load_[w] : cylinder_load_[w - planes_.size()];
+      for (int a = 0; a < 3; ++a) {
+        load[static_cast<std::size_t>(a)] += fw[a];
+        load[static_cast<std::size_t>(3 + a)] += tw[a] + res.torque_j[a];
+      }
+    }
+  }
+}
+
+void DemSystem::check_health() {
+  const double peak = std::max(peak_overlap_, max_overlap_);
+  peak_overlap_ = 0.0;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = p_.x[i] + p_.y[i] + p_.z[i] + p_.vx[i] + p_.vy[i] + p_.vz[i] + p_.wx[i] + p_.wy[i] + p_.wz[i];
+    if (!std::isfinite(s)) {
+      std::ostringstream o;
+      o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): particle " << i
+        << " has a non-finite position or velocity; reduce dt (safe dt " << stability().safe_dt << " s)";
+      throw DemBlowUp(o.str());
+    }
+  }
+  double rmin = 1e300;
+  for (double r : p_.radius) rmin = std::min(rmin, r);
+  if (n > 0 && peak > settings_.max_overlap_fraction * rmin) {
+    std::ostringstream o;
+    o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): overlap " << peak << " m exceeds "
+      << settings_.max_overlap_fraction << " of the smallest radius; contacts are too soft for the loading or dt is too "
+      << "large (safe dt " << stability().safe_dt << " s)";
+    throw DemBlowUp(o.str());
+  }
+  const double ke = translational_energy() + rotational_energy();
+  if (last_ke_ > 0.0 && ke > settings_.kinetic_jump_factor * last_ke_ && ke > 1e-9) {
+    std::ostringstream o;
+    o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): kinetic energy jumped from " << last_ke_
+      << " J to " << ke << " J";
+    throw DemBlowUp(o.str());
+  }
+  last_ke_ = ke;
+}
+
+void DemSystem::step() {
+  const std::size_t n = p_.size();
+  const double dt = settings_.dt, h = 0.5 * dt;
+  if (nbr_offset_.empty()) {
+    build_neighbours();
+    compute_forces();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
+    p_.vx[i] += h * (fx_[i] * im + g_[0]);
+    p_.vy[i] += h * (fy_[i] * im + g_[1]);
+    p_.vz[i] += h * (fz_[i] * im + g_[2]);
+    p_.wx[i] += h * tx_[i] * ii;
+    p_.wy[i] += h * ty_[i] * ii;
+    p_.wz[i] += h * tz_[i] * ii;
+    p_.x[i] += dt * p_.vx[i];
+    p_.y[i] += dt * p_.vy[i];
+    p_.z[i] += dt * p_.vz[i];
+  }
+  for (auto& w : planes_)
+    for (int a = 0; a < 3; ++a) w.point[a] += dt * w.velocity[a];
+  time_ += dt;
+  while (!gravity_schedule_.empty() && gravity_schedule_.front().time <= time_ + 1e-15) {
+    set_gravity(gravity_schedule_.front().g[0], gravity_schedule_.front().g[1], gravity_schedule_.front().g[2]);
+    gravity_schedule_.erase(gravity_schedule_.begin());
+  }
+  if (needs_rebuild()) build_neighbours();
+  compute_forces();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
+    p_.vx[i] += h * (fx_[i] * im + g_[0]);
+    p_.vy[i] += h * (fy_[i] * im + g_[1]);
+    p_.vz[i] += h * (fz_[i] * im + g_[2]);
+    p_.wx[i] += h * tx_[i] * ii;
+    p_.wy[i] += h * ty_[i] * ii;
+    p_.wz[i] += h * tz_[i] * ii;
+  }
+  ++steps_;
+  if (settings_.check_interval > 0 && steps_ % settings_.check_interval == 0) check_health();
+}
+
+void DemSystem::run(long steps) {
+  for (long s = 0; s < steps; ++s) step();
+}
+
+double DemSystem::translational_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * mass_[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+  return e;
+}
+
+double DemSystem::rotational_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * inertia_[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+  return e;
+}
+
+double DemSystem::potential_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) e -= mass_[i] * (g_[0] * p_.x[i] + g_[1] * p_.y[i] + g_[2] * p_.z[i]);
+  return e;
+}
+
+}  // namespace sinter::granular
+
+namespace sinter::granular {
+
+double DemSystem::elastic_energy() const {
+  double e = 0.0;
+  auto hertz = [&](const PairCoefficients& c, double reff, double d) {
+    const double K = c.normal == NormalModel::HertzPaper ? c.a_kn : c.a_kn * std::sqrt(reff);
+    return 0.4 * K * std::pow(d, 2.5);
+  };
+  const std::size_t n = p_.size();
+  if (nbr_offset_.empty()) return 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
+      const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
+      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], dz = p_.z[i] - p_.z[j];
+      const double d = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (d > 0.0) e += hertz(coeff(p_.type[i], p_.type[j]), p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]), d);
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto& w : planes_) {
+      const double dist = (p_.x[i] - w.point[0]) * w.normal[0] + (p_.y[i] - w.point[1]) * w.normal[1] +
+                          (p_.z[i] - w.point[2]) * w.normal[2];
+      if (dist < p_.radius[i]) e += hertz(coeff(p_.type[i], w.type), p_.radius[i], p_.radius[i] - dist);
+    }
+    for (const auto& w : cylinders_) {
+      const double ux = p_.x[i] - w.centre[0], uy = p_.y[i] - w.centre[1];
+      const double rho = std::sqrt(ux * ux + uy * uy);
+      const double dist = w.inside ? w.radius - rho : rho - w.radius;
+      if (dist < p_.radius[i] && p_.z[i] >= w.z_min && p_.z[i] <= w.z_max)
+        e += hertz(coeff(p_.type[i], w.type), p_.radius[i], p_.radius[i] - dist);
+    }
+  }
+  return e;
+}
+
+}  // namespace sinter::granular

@@ -1,0 +1,295 @@
+// DEM verification against contact theory: Hertz impacts (restitution and
+// duration), sliding-to-rolling (5/7), epsd2 rolling resistance, SJKR
+// equilibrium, energy conservation, stability analysis and blow-up detection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "sinter/granular/dem_system.hpp"
+
+using namespace sinter::granular;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kR = 1e-3, kRho = 1050.0, kY = 5e7, kNu = 0.3;
+
+PairParameters material(double e, bool exact, double mu = 0.3) {
+  PairParameters p;
+  p.normal = NormalModel::HertzMaterial;
+  p.restitution = e;
+  p.restitution_exact = exact;
+  p.friction = mu;
+  return p;
+}
+
+double mass() { return kRho * 4.0 / 3.0 * kPi * kR * kR * kR; }
+double y_eff() { return effective_youngs(kY, kNu, kY, kNu); }
+
+struct Impact {
+  double restitution, duration;
+};
+
+// Head-on impact of two equal spheres at relative speed v (or of one sphere on a plane).
+Impact impact(double v, const PairParameters& p, bool wall) {
+  ParticleStore s;
+  const double gap = 1e-7;
+  if (wall) {
+    s.push_back(0, 0, kR + gap, kR, 1);
+    s.vz[0] = -v;
+  } else {
+    s.push_back(-kR - gap, 0, 0, kR, 1);
+    s.push_back(kR + gap, 0, 0, kR, 1);
+    s.vx[0] = 0.5 * v;
+    s.vx[1] = -0.5 * v;
+  }
+  const double meff = wall ? mass() : 0.5 * mass(), reff = wall ? kR : 0.5 * kR;
+  const double tc = hertz_contact_time(meff, reff, y_eff(), v);
+  DemSettings set;
+  set.dt = tc / 2000.0;
+  set.check_interval = 0;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  dem.set_pair(1, 1, p);
+  if (wall) dem.add_plane(PlaneWall{});
+  long in_contact = 0;
+  bool touched = false;
+  for (long k = 0; k < 100000; ++k) {
+    dem.step();
+    const bool c = wall ? dem.contacts_per_particle()[0] > 0 : dem.contact_count() > 0;
+    if (c) { touched = true; ++in_contact; }
+    if (touched && !c) break;
+  }
+  const auto& q = dem.particles();
+  const double vout = wall ? q.vz[0] : q.vx[1] - q.vx[0];
+  return {vout / v, static_cast<double>(in_contact) * set.dt / tc};
+}
+}  // namespace
+
+TEST(DemImpact, RestitutionAndHertzDurationOverImpactSpeeds) {
+  for (bool wall : {false, true}) {
+    for (double v : {0.01, 0.1, 1.0}) {
+      // Elastic: contact duration equals Hertz theory (Johnson 1985), restitution 1.
+      const Impact el = impact(v, material(1.0, true), wall);
+      EXPECT_NEAR(el.duration, 1.0, 0.01) << "v " << v << (wall ? " wall" : " pair");
+      EXPECT_NEAR(el.restitution, 1.0, 0.01);
+      for (double e : {0.3, 0.6, 0.9}) {
+        const Impact d = impact(v, material(e, true), wall);
+        EXPECT_NEAR(d.restitution / e, 1.0, 0.01) << "e " << e << " v " << v << (wall ? " wall" : " pair");
+      }
+    }
+  }
+}
+
+TEST(DemImpact, LiggghtsMappingGivesTheRestitutionOfItsDashpot) {
+  // LIGGGHTS maps e to beta = ln e / sqrt(ln^2 e + pi^2) and scales the dashpot
+  // by 2 sqrt(5/6) sqrt(S_n m*); the dimensionless Hertz-dashpot equation shows
+  // this reproduces e exactly (velocity independent) when the force may turn
+  // attractive at the end of contact, as in LIGGGHTS without limitForce.
+  for (double e : {0.3, 0.6, 0.9}) {
+    const double predicted = hertz_restitution(liggghts_beta(e));
+    const Impact d = impact(0.1, material(e, false), false);
+    EXPECT_NEAR(d.restitution / predicted, 1.0, 0.01) << e;
+    EXPECT_NEAR(predicted, e, 1e-6);
+  }
+}
+
+TEST(DemRolling, SlidingSphereEndsRollingAtFiveSeventhsIndependentOfFriction) {
+  for (double mu : {0.2, 0.5}) {
+    ParticleStore s;
+    const double K = 4.0 / 3.0 * y_eff() * std::sqrt(kR);
+    const double d0 = std::pow(mass() * 9.81 / K, 2.0 / 3.0);  // static overlap under gravity
+    s.push_back(0, 0, kR - d0, kR, 1);
+    const double v0 = 0.5;
+    s.vx[0] = v0;
+    DemSettings set;
+    set.dt = 2e-7;
+    DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+    dem.set_pair(1, 1, material(0.5, false, mu));
+    dem.add_plane(PlaneWall{});
+    dem.set_gravity(0, 0, -9.81);
+    // Sliding phase: deceleration mu g until v = omega R at t = 2 v0 / (7 mu g).
+    const double t_slip = 2.0 * v0 / (7.0 * mu * 9.81);
+    const long n1 = static_cast<long>(0.5 * t_slip / set.dt);
+    dem.run(n1);
+    const double v_half = dem.particles().vx[0];
+    const double decel = (v0 - v_half) / dem.time();
+    EXPECT_NEAR(decel / (mu * 9.81), 1.0, 0.02) << mu;
+    dem.run(static_cast<long>(1.2 * t_slip / set.dt));
+    const auto& q = dem.particles();
+    EXPECT_NEAR(q.vx[0] / (5.0 / 7.0 * v0), 1.0, 0.01) << mu;
+    EXPECT_NEAR(q.wy[0] * kR / q.vx[0], 1.0, 0.01) << "rolling without slip";
+  }
+}
+
+TEST(DemRolling, Epsd2RollingResistanceDecelerationMatchesTheModel) {
+  // Resisting torque mu_r |Fn| R on a rolling sphere: (m + I/R^2) dv/dt = -mu_r m g  =>  a = 5/7 mu_r g.
+  const double mur = 0.05;
+  ParticleStore s;
+  const double K = 4.0 / 3.0 * y_eff() * std::sqrt(kR);
+  const double d0 = std::pow(mass() * 9.81 / K, 2.0 / 3.0);
+  s.push_back(0, 0, kR - d0, kR, 1);
+  const double v0 = 0.2;
+  s.vx[0] = v0;
+  s.wy[0] = v0 / (kR - d0);
+  DemSettings set;
+  set.dt = 2e-7;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  PairParameters p = material(0.5, false, 0.5);
+  p.rolling = RollingModel::EPSD2;
+  p.rolling_friction = mur;
+  dem.set_pair(1, 1, p);
+  dem.add_plane(PlaneWall{});
+  dem.set_gravity(0, 0, -9.81);
+  dem.run(20000);  // let the rolling spring reach its plastic limit
+  const double t1 = dem.time(), v1 = dem.particles().vx[0];
+  dem.run(200000);
+  const double decel = (v1 - dem.particles().vx[0]) / (dem.time() - t1);
+  EXPECT_NEAR(decel / (5.0 / 7.0 * mur * 9.81), 1.0, 0.02);
+}
+
+TEST(DemCohesion, TwoSpheresSettleAtTheSJKREquilibriumOverlap) {
+  const double kappa = 3e5;  // J/m^3
+  // Equilibrium: 4/3 Y* sqrt(R*) d^1.5 = kappa pi a^2, a^2 = R d - d^2/4 for equal spheres.
+  const double K = 4.0 / 3.0 * y_eff() * std::sqrt(0.5 * kR);
+  double lo = 1e-12, hi = 0.5 * kR;
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.5 * (lo + hi);
+    (K * std::pow(m, 1.5) > kappa * kPi * (kR * m - 0.25 * m * m) ? hi : lo) = m;
+  }
+  const double d_eq = 0.5 * (lo + hi);
+  ParticleStore s;
+  s.push_back(-kR + 0.25 * d_eq, 0, 0, kR, 1);
+  s.push_back(kR - 0.25 * d_eq, 0, 0, kR, 1);
+  DemSettings set;
+  set.dt = 5e-8;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  PairParameters p = material(0.3, false);
+  p.cohesion_energy_density = kappa;
+  dem.set_pair(1, 1, p);
+  dem.run(200000);
+  const auto& q = dem.particles();
+  const double overlap = 2 * kR - (q.x[1] - q.x[0]);
+  EXPECT_NEAR(overlap / d_eq, 1.0, 0.01);
+}
+
+TEST(DemEnergy, UndampedFrictionlessDenseGasConservesEnergy) {
+  ParticleStore s;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double L = 12e-3;  // box [0, L]^3, 6 x 6 x 6 lattice of 1 mm spheres, 2 mm apart
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) {
+        s.push_back(1e-3 + 2e-3 * i, 1e-3 + 2e-3 * j, 1e-3 + 2e-3 * k, 0.95e-3, 1);
+        s.vx.back() = u(rng);
+        s.vy.back() = u(rng);
+        s.vz.back() = u(rng);
+      }
+  DemSettings set;
+  set.dt = 2e-8;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  PairParameters p = material(1.0, true, 0.0);
+  p.tangential = false;
+  dem.set_pair(1, 1, p);
+  const double n6[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const auto& n : n6) {
+    PlaneWall w;
+    for (int a = 0; a < 3; ++a) { w.normal[a] = n[a]; w.point[a] = n[a] > 0 ? 0.0 : (n[a] < 0 ? L : 0.0); }
+    dem.add_plane(w);
+  }
+  dem.step();
+  const double e0 = dem.translational_energy() + dem.rotational_energy() + dem.elastic_energy();
+  dem.run(100000);
+  const double e1 = dem.translational_energy() + dem.rotational_energy() + dem.elastic_energy();
+  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-6);
+  EXPECT_GT(dem.neighbour_builds(), 10);  // the gas really moved and collided
+}
+
+TEST(DemStability, PaperStiffnessTableAtItsTimeStep) {
+  // paper-data.toml [dem.ps_ps]: kn 1.52e6, kt 2.04e5, gn 4.56e8, gt 4.10e8, dt = 5e-7 s, d = 2 mm PS.
+  ParticleStore s;
+  s.push_back(0, 0, 0, 1e-3, 1);
+  s.push_back(3e-3, 0, 0, 1e-3, 1);
+  DemSettings set;
+  set.dt = 5e-7;
+  PairParameters p;
+  p.kn = 1.52e6; p.kt = 2.04e5; p.gn = 4.56e8; p.gt = 4.10e8;
+  // Read in the paper's printed form, the damping is beyond any explicit step: refused, naming the damping limit.
+  p.normal = NormalModel::HertzPaper;
+  DemSystem paper(s, {MaterialType{1050.0, 5e6, 0.3}}, set);
+  paper.set_pair(1, 1, p);
+  try {
+    paper.check_time_step();
+    FAIL() << "the paper form at dt = 5e-7 must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("damping limit"), std::string::npos) << e.what();
+    EXPECT_LT(paper.stability().damping_limit, 1e-10);
+  }
+  // Read in LIGGGHTS' hertz/stiffness form the same numbers are soft and over-damped: dt = 5e-7 is safe.
+  p.normal = NormalModel::HertzStiffness;
+  DemSystem lig(s, {MaterialType{1050.0, 5e6, 0.3}}, set);
+  lig.set_pair(1, 1, p);
+  EXPECT_NO_THROW(lig.check_time_step());
+  EXPECT_GT(lig.stability().safe_dt, 5e-7);
+}
+
+TEST(DemStability, BlowUpIsDetectedWithADiagnosis) {
+  DemSettings set;
+  set.dt = 1e-4;  // far above the contact time of a 5 GPa sphere
+  set.check_interval = 1;
+  {
+    ParticleStore s;
+    s.push_back(0, 0, 0.7e-3, 1e-3, 1);  // 30 % of its radius inside the wall
+    DemSystem dem(s, {MaterialType{kRho, 5e9, kNu}}, set);
+    dem.set_pair(1, 1, material(0.9, false));
+    dem.add_plane(PlaneWall{});
+    EXPECT_THROW(dem.check_time_step(), std::invalid_argument);
+    try {
+      dem.run(10);
+      FAIL() << "expected a blow-up";
+    } catch (const DemBlowUp& e) {
+      EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
+    }
+  }
+  {
+    ParticleStore s;
+    s.push_back(0, 0, 5e-3, 1e-3, 1);
+    s.vx[0] = std::nan("");
+    DemSystem dem(s, {MaterialType{kRho, 5e9, kNu}}, set);
+    dem.set_pair(1, 1, material(0.9, false));
+    try {
+      dem.run(10);
+      FAIL() << "expected a blow-up";
+    } catch (const DemBlowUp& e) {
+      EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
+  auto make = [](double skin) {
+    ParticleStore s;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        for (int k = 0; k < 8; ++k) s.push_back(1.1e-3 + 2.05e-3 * i + 1e-5 * u(rng), 1.1e-3 + 2.05e-3 * j, 1.1e-3 + 2.05e-3 * k, 1e-3, 1);
+    DemSettings set;
+    set.dt = 2e-7;
+    set.skin = skin;
+    auto d = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+    d->set_pair(1, 1, material(0.5, false, 0.5));
+    d->add_plane(PlaneWall{});
+    d->set_gravity(0, 0, -9.81);
+    return d;
+  };
+  auto a = make(0.02e-3), b = make(0.02e-3), c = make(5e-3);
+  a->run(20000);
+  b->run(20000);
+  c->run(20000);
+  EXPECT_EQ(a->particles().z, b->particles().z);
+  EXPECT_GT(a->neighbour_builds(), c->neighbour_builds());
+  // Rebuilding often (carrying history) or never gives the same dynamics up to round-off.
+  for (std::size_t i = 0; i < a->particles().size(); ++i) EXPECT_NEAR(a->particles().z[i], c->particles().z[i], 1e-9);
+}
