@@ -2,7 +2,8 @@ add_library(sinter_granular STATIC
   src/particle_store.cpp
   src/particle_csv.cpp
   src/contact_law.cpp
-  src/dem_system.cpp)
+  src/dem_system.cpp
+  src/insertion.cpp)
 add_library(sinter::granular ALIAS sinter_granular)
 target_include_directories(sinter_granular PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sinter_granular PRIVATE sinter_warnings)

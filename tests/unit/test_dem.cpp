@@ -293,3 +293,31 @@ TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
   // Rebuilding often (carrying history) or never gives the same dynamics up to round-off.
   for (std::size_t i = 0; i < a->particles().size(); ++i) EXPECT_NEAR(a->particles().z[i], c->particles().z[i], 1e-9);
 }
+
+#include "sinter/granular/insertion.hpp"
+
+TEST(DemInsertion, SequentialGenerationIsOverlapFreeInsideAndReproducible) {
+  InsertionRequest r;
+  r.region = BoxRegion{{0, 0, 0}, {20e-3, 20e-3, 30e-3}};
+  r.radius = 1e-3;
+  r.radius_spread = 0.1;
+  r.packing_fraction = 0.25;
+  r.seed = 42;
+  const ParticleStore a = insert_random(r), b = insert_random(r);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_GE(a.solid_volume() / r.region.volume(), 0.25);
+  EXPECT_LT(a.solid_volume() / r.region.volume(), 0.25 + 4.0 / 3.0 * kPi * std::pow(1.1e-3, 3) / r.region.volume());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_GE(a.x[i] - a.radius[i], 0.0);
+    EXPECT_LE(a.z[i] + a.radius[i], 30e-3);
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      const double d = std::hypot(a.x[i] - a.x[j], a.y[i] - a.y[j], a.z[i] - a.z[j]);
+      ASSERT_GE(d, a.radius[i] + a.radius[j]) << i << " " << j;
+    }
+  }
+  r.seed = 43;
+  EXPECT_NE(insert_random(r).x, a.x);
+  r.packing_fraction = 0.6;  // beyond random sequential addition: refused with advice
+  r.max_attempts = 200000;
+  EXPECT_THROW(insert_random(r), std::runtime_error);
+}

@@ -1,0 +1,66 @@
+#include "sinter/granular/insertion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace sinter::granular {
+
+ParticleStore insert_random(const InsertionRequest& r) {
+  if (!(r.radius > 0.0)) throw std::invalid_argument("insertion: radius must be positive");
+  if (r.count <= 0 && !(r.packing_fraction > 0.0 && r.packing_fraction < 1.0))
+    throw std::invalid_argument("insertion: give a count or a packing fraction in (0, 1)");
+  const double rmax = r.radius * (1.0 + r.radius_spread);
+  for (int a = 0; a < 3; ++a)
+    if (r.region.hi[a] - r.region.lo[a] <= 2.0 * rmax)
+      throw std::invalid_argument("insertion: region is thinner than a particle");
+  const double target_volume = r.packing_fraction * r.region.volume();
+  std::mt19937_64 rng(r.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  // Hash grid of cell size 2 rmax: a new sphere can only overlap spheres in the 27 cells around it.
+  const double h = 2.0 * rmax;
+  auto key = [&](long i, long j, long k) { return (i * 73856093L) ^ (j * 19349663L) ^ (k * 83492791L); };
+  std::unordered_map<long, std::vector<std::int32_t>> grid;
+  ParticleStore p;
+  double volume = 0.0;
+  std::int64_t attempts = 0;
+  auto done = [&] {
+    return r.count > 0 ? static_cast<std::int64_t>(p.size()) >= r.count : volume >= target_volume;
+  };
+  while (!done()) {
+    if (++attempts > r.max_attempts)
+      throw std::runtime_error("insertion: placed " + std::to_string(p.size()) + " spheres (packing " +
+                               std::to_string(volume / r.region.volume()) + ") after " +
+                               std::to_string(r.max_attempts) + " attempts; the target is beyond random sequential "
+                               "addition (~0.38): insert fewer and let them settle");
+    const double rad = r.radius * (1.0 + r.radius_spread * (2.0 * u01(rng) - 1.0));
+    double c[3];
+    for (int a = 0; a < 3; ++a) c[a] = r.region.lo[a] + rad + (r.region.hi[a] - r.region.lo[a] - 2.0 * rad) * u01(rng);
+    const long ci = static_cast<long>(std::floor(c[0] / h)), cj = static_cast<long>(std::floor(c[1] / h)),
+               ck = static_cast<long>(std::floor(c[2] / h));
+    bool free = true;
+    for (long di = -1; di <= 1 && free; ++di)
+      for (long dj = -1; dj <= 1 && free; ++dj)
+        for (long dk = -1; dk <= 1 && free; ++dk) {
+          auto it = grid.find(key(ci + di, cj + dj, ck + dk));
+          if (it == grid.end()) continue;
+          for (std::int32_t q : it->second) {
+            const auto qu = static_cast<std::size_t>(q);
+            const double dx = c[0] - p.x[qu], dy = c[1] - p.y[qu], dz = c[2] - p.z[qu];
+            const double m = rad + p.radius[qu];
+            if (dx * dx + dy * dy + dz * dz < m * m) { free = false; break; }
+          }
+        }
+    if (!free) continue;
+    grid[key(ci, cj, ck)].push_back(static_cast<std::int32_t>(p.size()));
+    p.push_back(c[0], c[1], c[2], rad, r.type);
+    volume += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
+  }
+  return p;
+}
+
+}  // namespace sinter::granular
