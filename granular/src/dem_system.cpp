@@ -435,14 +435,20 @@ void DemSystem::step() {
     build_neighbours();
     compute_forces();
   }
+  // Velocity Verlet: half kick, drift, forces, half kick.
+  auto half_kick = [&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
+      p_.vx[i] += h * (fx_[i] * im + g_[0]);
+      p_.vy[i] += h * (fy_[i] * im + g_[1]);
+      p_.vz[i] += h * (fz_[i] * im + g_[2]);
+      p_.wx[i] += h * tx_[i] * ii;
+      p_.wy[i] += h * ty_[i] * ii;
+      p_.wz[i] += h * tz_[i] * ii;
+    }
+  };
+  half_kick();
   for (std::size_t i = 0; i < n; ++i) {
-    const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
-    p_.vx[i] += h * (fx_[i] * im + g_[0]);
-    p_.vy[i] += h * (fy_[i] * im + g_[1]);
-    p_.vz[i] += h * (fz_[i] * im + g_[2]);
-    p_.wx[i] += h * tx_[i] * ii;
-    p_.wy[i] += h * ty_[i] * ii;
-    p_.wz[i] += h * tz_[i] * ii;
     p_.x[i] += dt * p_.vx[i];
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
@@ -456,15 +462,7 @@ void DemSystem::step() {
   }
   if (needs_rebuild()) build_neighbours();
   compute_forces();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
-    p_.vx[i] += h * (fx_[i] * im + g_[0]);
-    p_.vy[i] += h * (fy_[i] * im + g_[1]);
-    p_.vz[i] += h * (fz_[i] * im + g_[2]);
-    p_.wx[i] += h * tx_[i] * ii;
-    p_.wy[i] += h * ty_[i] * ii;
-    p_.wz[i] += h * tz_[i] * ii;
-  }
+  half_kick();
   ++steps_;
   if (settings_.check_interval > 0 && steps_ % settings_.check_interval == 0) check_health();
 }
