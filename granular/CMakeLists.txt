@@ -6,4 +6,4 @@ add_library(sinter_granular STATIC
   src/insertion.cpp)
 add_library(sinter::granular ALIAS sinter_granular)
 target_include_directories(sinter_granular PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sinter_granular PRIVATE sinter_warnings)
+target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE sinter_warnings)

@@ -42,4 +42,5 @@ add_test(NAME docs.scenes_reference_is_current
 # DEM engine verification (granular/).
 add_executable(test_dem unit/test_dem.cpp)
 target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
-gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60)
+# Passive OpenMP waiting: ctest -j2 on 2 cores would otherwise spin against itself.
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

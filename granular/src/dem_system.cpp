@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <omp.h>
+
 namespace sinter::granular {
 
 namespace {
@@ -258,27 +260,26 @@ void DemSystem::build_neighbours() {
   x0_ = p_.x;
   y0_ = p_.y;
   z0_ = p_.z;
+  // Thread chunks of consecutive rows with about equal neighbour counts.
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  row_split_.assign(nt + 1, n);
+  row_split_[0] = 0;
+  const auto total = static_cast<double>(nbr_.size());
+  std::size_t t = 1;
+  for (std::size_t i = 0; i < n && t < nt; ++i)
+    while (t < nt && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nt))
+      row_split_[t++] = i + 1;
 }
 
-void DemSystem::compute_forces() {
-  const std::size_t n = p_.size();
-  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
-  std::fill(fx_.begin(), fx_.end(), 0.0);
-  std::fill(fy_.begin(), fy_.end(), 0.0);
-  std::fill(fz_.begin(), fz_.end(), 0.0);
-  std::fill(tx_.begin(), tx_.end(), 0.0);
-  std::fill(ty_.begin(), ty_.end(), 0.0);
-  std::fill(tz_.begin(), tz_.end(), 0.0);
-  std::fill(ncontact_.begin(), ncontact_.end(), 0);
-  contacts_ = 0;
-  max_overlap_ = 0.0;
+void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* fx, double* fy, double* fz,
+                            double* tx, double* ty, double* tz, std::int32_t* nc, long& contacts,
+                            double& max_overlap) {
   const double dt = settings_.dt;
   const double* x = p_.x.data();
   const double* y = p_.y.data();
   const double* z = p_.z.data();
   const double* r = p_.radius.data();
-
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = row_begin; i < row_end; ++i) {
     for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
       const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
       double* shear = &shear_[static_cast<std::size_t>(3 * s)];
@@ -310,14 +311,67 @@ void DemSystem::compute_forces() {
       const double dr = r[i] - r[j];
       k.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) / (4.0 * d2);
       const ContactResult res = evaluate(coeff(p_.type[i], p_.type[j]), k, {shear, roll}, dt);
-      fx_[i] += res.force[0]; fy_[i] += res.force[1]; fz_[i] += res.force[2];
-      fx_[j] -= res.force[0]; fy_[j] -= res.force[1]; fz_[j] -= res.force[2];
-      tx_[i] += res.torque_i[0]; ty_[i] += res.torque_i[1]; tz_[i] += res.torque_i[2];
-      tx_[j] += res.torque_j[0]; ty_[j] += res.torque_j[1]; tz_[j] += res.torque_j[2];
-      ++ncontact_[i];
-      ++ncontact_[j];
-      ++contacts_;
-      max_overlap_ = std::max(max_overlap_, k.overlap);
+      fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
+      fx[j] -= res.force[0]; fy_[j] -= res.force[1]; fz_[j] -= res.force[2];
+      tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
+      tx[j] += res.torque_j[0]; ty[j] += res.torque_j[1]; tz[j] += res.torque_j[2];
+      ++nc[i];
+      ++nc[j];
+      ++contacts;
+      max_overlap = std::max(max_overlap, k.overlap);
+    }
+  }
+}
+
+void DemSystem::compute_forces() {
+  const std::size_t n = p_.size();
+  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
+  std::fill(fx_.begin(), fx_.end(), 0.0);
+  std::fill(fy_.begin(), fy_.end(), 0.0);
+  std::fill(fz_.begin(), fz_.end(), 0.0);
+  std::fill(tx_.begin(), tx_.end(), 0.0);
+  std::fill(ty_.begin(), ty_.end(), 0.0);
+  std::fill(tz_.begin(), tz_.end(), 0.0);
+  std::fill(ncontact_.begin(), ncontact_.end(), 0);
+  contacts_ = 0;
+  max_overlap_ = 0.0;
+  const double dt = settings_.dt;
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  const double* z = p_.z.data();
+  const double* r = p_.radius.data();
+  const int nt = std::max(1, settings_.threads);
+  if (nt == 1) {
+    pair_forces(0, n, fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(),
+                contacts_, max_overlap_);
+  } else {
+    thread_forces_.resize(static_cast<std::size_t>(nt));
+    std::vector<long> contacts(static_cast<std::size_t>(nt), 0);
+    std::vector<double> overlap(static_cast<std::size_t>(nt), 0.0);
+#pragma omp parallel num_threads(nt)
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      ThreadForces& b = thread_forces_[t];
+      for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tx, &b.ty, &b.tz}) v->assign(n, 0.0);
+      b.nc.assign(n, 0);
+      pair_forces(row_split_[t], row_split_[t + 1], b.fx.data(), b.fy.data(), b.fz.data(), b.tx.data(), b.ty.data(),
+                  b.tz.data(), b.nc.data(), contacts[t], overlap[t]);
+#pragma omp barrier
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        double sx = 0, sy = 0, sz = 0, ux = 0, uy = 0, uz = 0;
+        std::int32_t c = 0;
+        for (const ThreadForces& q : thread_forces_) {  // fixed order: deterministic
+          sx += q.fx[i]; sy += q.fy[i]; sz += q.fz[i];
+          ux += q.tx[i]; uy += q.ty[i]; uz += q.tz[i];
+          c += q.nc[i];
+        }
+        fx_[i] = sx; fy_[i] = sy; fz_[i] = sz; tx_[i] = ux; ty_[i] = uy; tz_[i] = uz; ncontact_[i] = c;
+      }
+    }
+    for (int t = 0; t < nt; ++t) {
+      contacts_ += contacts[static_cast<std::size_t>(t)];
+      max_overlap_ = std::max(max_overlap_, overlap[static_cast<std::size_t>(t)]);
     }
   }
 

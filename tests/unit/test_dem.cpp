@@ -268,7 +268,7 @@ TEST(DemStability, BlowUpIsDetectedWithADiagnosis) {
 }
 
 TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
-  auto make = [](double skin) {
+  auto make = [](double skin, int threads = 1) {
     ParticleStore s;
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -278,6 +278,7 @@ TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
     DemSettings set;
     set.dt = 2e-7;
     set.skin = skin;
+    set.threads = threads;
     auto d = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
     d->set_pair(1, 1, material(0.5, false, 0.5));
     d->add_plane(PlaneWall{});
@@ -292,6 +293,13 @@ TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
   EXPECT_GT(a->neighbour_builds(), c->neighbour_builds());
   // Rebuilding often (carrying history) or never gives the same dynamics up to round-off.
   for (std::size_t i = 0; i < a->particles().size(); ++i) EXPECT_NEAR(a->particles().z[i], c->particles().z[i], 1e-9);
+  // Two threads: bitwise reproducible for that thread count, equal to one thread up to round-off.
+  auto t1 = make(0.02e-3, 2), t2 = make(0.02e-3, 2);
+  t1->run(20000);
+  t2->run(20000);
+  EXPECT_EQ(t1->particles().z, t2->particles().z);
+  EXPECT_EQ(t1->particles().wx, t2->particles().wx);
+  for (std::size_t i = 0; i < a->particles().size(); ++i) EXPECT_NEAR(a->particles().z[i], t1->particles().z[i], 1e-9);
 }
 
 #include "sinter/granular/insertion.hpp"

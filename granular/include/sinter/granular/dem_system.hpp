@@ -48,6 +48,7 @@ struct DemSettings {
   double kinetic_jump_factor = 1e6;    // blow-up if KE grows by this factor within one check
   int check_interval = 100;            // steps between blow-up checks
   double max_impact_speed = 1.0;       // m/s, for the stability analysis
+  int threads = 1;                     // OpenMP threads of the force loop; results depend only on this count
 };
 
 class DemSystem {
@@ -123,6 +124,17 @@ private:
   std::vector<double> x0_, y0_, z0_;     // positions at the last build
   std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
   std::vector<std::int32_t> cell_next_;
+
+  // Per-thread force buffers (threads > 1), reduced in thread order so the
+  // result is bitwise the same for the same thread count.
+  struct ThreadForces {
+    std::vector<double> fx, fy, fz, tx, ty, tz;
+    std::vector<std::int32_t> nc;
+  };
+  std::vector<ThreadForces> thread_forces_;
+  std::vector<std::size_t> row_split_;  // first row of each thread's chunk, balanced by neighbour count
+  void pair_forces(std::size_t row_begin, std::size_t row_end, double* fx, double* fy, double* fz, double* tx,
+                   double* ty, double* tz, std::int32_t* nc, long& contacts, double& max_overlap);
 
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
