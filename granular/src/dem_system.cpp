@@ -260,10 +260,16 @@ void DemSystem::build_neighbours() {
   x0_ = p_.x;
   y0_ = p_.y;
   z0_ = p_.z;
-  // Thread chunks of consecutive rows with about equal neighbour counts.
+  split_rows();
+}
+
+// Thread chunks of consecutive rows with about equal neighbour counts.
+void DemSystem::split_rows() {
+  const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   row_split_.assign(nt + 1, n);
   row_split_[0] = 0;
+  if (nbr_offset_.empty()) return;
   const auto total = static_cast<double>(nbr_.size());
   std::size_t t = 1;
   for (std::size_t i = 0; i < n && t < nt; ++i)
@@ -579,6 +585,88 @@ double DemSystem::elastic_energy() const {
     }
   }
   return e;
+}
+
+}  // namespace sinter::granular
+
+namespace sinter::granular {
+
+DemState DemSystem::state() const {
+  DemState s;
+  s.particles = p_;
+  s.time = time_;
+  s.steps = steps_;
+  s.builds = builds_;
+  for (int a = 0; a < 3; ++a) s.gravity[a] = g_[a];
+  for (const auto& c : gravity_schedule_) s.gravity_schedule.insert(s.gravity_schedule.end(), {c.time, c.g[0], c.g[1], c.g[2]});
+  const std::size_t n = p_.size();
+  s.forces.resize(6 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f[6] = {fx_[i], fy_[i], fz_[i], tx_[i], ty_[i], tz_[i]};
+    std::copy(f, f + 6, s.forces.begin() + static_cast<std::ptrdiff_t>(6 * i));
+  }
+  s.contacts_per_particle = ncontact_;
+  s.nbr_offset = nbr_offset_;
+  s.nbr = nbr_;
+  s.shear = shear_;
+  s.roll = roll_;
+  s.wall_shear = wall_shear_;
+  s.wall_roll = wall_roll_;
+  s.build_positions.resize(x0_.size() * 3);
+  for (std::size_t i = 0; i < x0_.size(); ++i) {
+    s.build_positions[3 * i] = x0_[i];
+    s.build_positions[3 * i + 1] = y0_[i];
+    s.build_positions[3 * i + 2] = z0_[i];
+  }
+  for (const auto& w : planes_) s.plane_points.insert(s.plane_points.end(), {w.point[0], w.point[1], w.point[2]});
+  s.last_ke = last_ke_;
+  s.peak_overlap = peak_overlap_;
+  s.max_overlap = max_overlap_;
+  s.contacts = contacts_;
+  return s;
+}
+
+void DemSystem::restore(const DemState& s) {
+  const std::size_t n = s.particles.size();
+  if (n != p_.size()) throw std::invalid_argument("DEM restore: the state has " + std::to_string(n) +
+                                                  " particles, the system " + std::to_string(p_.size()));
+  if (s.plane_points.size() != 3 * planes_.size() || s.wall_shear.size() != wall_shear_.size())
+    throw std::invalid_argument("DEM restore: the state's walls do not match the scene's");
+  if (s.forces.size() != 6 * n || s.nbr_offset.size() != (s.nbr_offset.empty() ? 0 : n + 1))
+    throw std::invalid_argument("DEM restore: inconsistent state arrays");
+  p_ = s.particles;
+  time_ = s.time;
+  steps_ = s.steps;
+  builds_ = s.builds;
+  for (int a = 0; a < 3; ++a) g_[a] = s.gravity[a];
+  gravity_schedule_.clear();
+  for (std::size_t k = 0; k + 3 < s.gravity_schedule.size(); k += 4)
+    gravity_schedule_.push_back({s.gravity_schedule[k], {s.gravity_schedule[k + 1], s.gravity_schedule[k + 2], s.gravity_schedule[k + 3]}});
+  for (std::size_t i = 0; i < n; ++i) {
+    fx_[i] = s.forces[6 * i]; fy_[i] = s.forces[6 * i + 1]; fz_[i] = s.forces[6 * i + 2];
+    tx_[i] = s.forces[6 * i + 3]; ty_[i] = s.forces[6 * i + 4]; tz_[i] = s.forces[6 * i + 5];
+  }
+  ncontact_ = s.contacts_per_particle;
+  nbr_offset_ = s.nbr_offset;
+  nbr_ = s.nbr;
+  shear_ = s.shear;
+  roll_ = s.roll;
+  wall_shear_ = s.wall_shear;
+  wall_roll_ = s.wall_roll;
+  const std::size_t nb = s.build_positions.size() / 3;
+  x0_.resize(nb); y0_.resize(nb); z0_.resize(nb);
+  for (std::size_t i = 0; i < nb; ++i) {
+    x0_[i] = s.build_positions[3 * i];
+    y0_[i] = s.build_positions[3 * i + 1];
+    z0_[i] = s.build_positions[3 * i + 2];
+  }
+  for (std::size_t w = 0; w < planes_.size(); ++w)
+    for (int a = 0; a < 3; ++a) planes_[w].point[a] = s.plane_points[3 * w + static_cast<std::size_t>(a)];
+  last_ke_ = s.last_ke;
+  peak_overlap_ = s.peak_overlap;
+  max_overlap_ = s.max_overlap;
+  contacts_ = s.contacts;
+  split_rows();
 }
 
 }  // namespace sinter::granular

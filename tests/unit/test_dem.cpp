@@ -329,3 +329,46 @@ TEST(DemInsertion, SequentialGenerationIsOverlapFreeInsideAndReproducible) {
   r.max_attempts = 200000;
   EXPECT_THROW(insert_random(r), std::runtime_error);
 }
+
+TEST(DemCheckpoint, RestoredStateContinuesBitwise) {
+  auto make = [] {
+    InsertionRequest r;
+    r.region = BoxRegion{{0, 0, 0}, {10e-3, 10e-3, 20e-3}};
+    r.radius = 0.8e-3;
+    r.count = 120;
+    r.seed = 5;
+    DemSettings set;
+    set.dt = 2e-6;
+    auto d = std::make_unique<DemSystem>(insert_random(r), std::vector<MaterialType>{MaterialType{kRho, 5e6, kNu}}, set);
+    PairParameters p = material(0.5, false, 0.3);
+    p.rolling = RollingModel::EPSD2;
+    p.rolling_friction = 0.1;
+    p.cohesion_energy_density = 1e3;
+    d->set_pair(1, 1, p);
+    for (int a = 0; a < 3; ++a) {
+      PlaneWall lo, hi;
+      lo.normal[0] = lo.normal[1] = lo.normal[2] = 0;
+      hi.normal[0] = hi.normal[1] = hi.normal[2] = 0;
+      lo.normal[a] = 1;
+      hi.normal[a] = -1;
+      hi.point[a] = a == 2 ? 20e-3 : 10e-3;
+      d->add_plane(lo);
+      d->add_plane(hi);
+    }
+    d->set_gravity(0, 0, -9.81);
+    d->schedule_gravity({0.03, {0, 0, 9.81}});
+    return d;
+  };
+  auto full = make();
+  full->run(30000);
+  auto first = make();
+  first->run(12000);
+  const DemState saved = first->state();
+  auto second = make();
+  second->restore(saved);
+  second->run(18000);
+  EXPECT_EQ(full->particles().x, second->particles().x);
+  EXPECT_EQ(full->particles().wz, second->particles().wz);
+  EXPECT_EQ(full->time(), second->time());
+  EXPECT_GT(full->contact_count(), 0);
+}

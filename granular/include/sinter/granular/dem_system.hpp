@@ -41,6 +41,25 @@ struct StabilityReport {
   std::string limiting;          // name of the term that sets safe_dt
 };
 
+// Everything that evolves in a DemSystem: a checkpoint. Restoring it into a
+// system built from the same scene continues the run bit for bit.
+struct DemState {
+  ParticleStore particles;
+  double time = 0.0;
+  long steps = 0, builds = 0;
+  double gravity[3] = {0, 0, 0};
+  std::vector<double> gravity_schedule;  // time, gx, gy, gz per pending change
+  std::vector<double> forces;            // fx, fy, fz, tx, ty, tz per particle (interleaved)
+  std::vector<std::int32_t> contacts_per_particle;
+  std::vector<std::int64_t> nbr_offset;
+  std::vector<std::int32_t> nbr;
+  std::vector<double> shear, roll, wall_shear, wall_roll;
+  std::vector<double> build_positions;   // x0, y0, z0 interleaved
+  std::vector<double> plane_points;      // 3 per plane (planes move)
+  double last_ke = -1.0, peak_overlap = 0.0, max_overlap = 0.0;
+  long contacts = 0;
+};
+
 struct DemSettings {
   double dt = 1e-6;
   double skin = 0.0;                   // m; 0 = 0.1 * largest diameter
@@ -69,6 +88,9 @@ public:
 
   void step();
   void run(long steps);
+  DemState state() const;
+  // Throws std::invalid_argument if the state does not fit this system (particle or wall counts).
+  void restore(const DemState& s);
 
   const ParticleStore& particles() const { return p_; }
   ParticleStore& particles() { return p_; }
@@ -133,6 +155,7 @@ private:
   };
   std::vector<ThreadForces> thread_forces_;
   std::vector<std::size_t> row_split_;  // first row of each thread's chunk, balanced by neighbour count
+  void split_rows();
   void pair_forces(std::size_t row_begin, std::size_t row_end, double* fx, double* fy, double* fz, double* tx,
                    double* ty, double* tz, std::int32_t* nc, long& contacts, double& max_overlap);
 
