@@ -6,6 +6,7 @@ add_library(sinter_coupling STATIC
   src/viscosity_models.cpp
   src/builtin_models.cpp
   src/build.cpp
+  src/dem_scene.cpp
   src/models/uniform_deposition.cpp
   src/models/platform_compression.cpp
   src/models/column1d_thermal.cpp

@@ -26,5 +26,6 @@ struct SweepOptions {
 int run_command(const RunOptions& o);
 int check_command(const std::filesystem::path& scene, const std::vector<std::string>& overrides);
 int sweep_command(const SweepOptions& o);
+int dem_command(const RunOptions& o);
 
 }  // namespace sinter::app

@@ -3,6 +3,7 @@
 //   sinter run --resume DIR
 //   sinter check SCENE [--set key=value ...]
 //   sinter sweep SCENE --vary key=start:stop:count [...] --out DIR [--jobs N]
+//   sinter dem SCENE --out DIR [--set ...] | sinter dem --resume DIR
 //   sinter schema            (prints the scene reference, docs/scenes.md)
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -44,6 +45,15 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "parallel points (default: hardware threads)");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "no progress output");
 
+  RunOptions dem;
+  std::string dem_resume;
+  auto* dem_cmd = app.add_subcommand("dem", "run a DEM scene (granular only) and write its outputs");
+  dem_cmd->add_option("scene", dem.scene, "DEM scene file (TOML)");
+  dem_cmd->add_option("--out,-o", dem.out, "output directory");
+  dem_cmd->add_option("--set", dem.overrides, "override a scene key: a.b.c=value (repeatable)");
+  dem_cmd->add_option("--resume", dem_resume, "continue the killed DEM run in this output directory");
+  dem_cmd->add_flag("--quiet,-q", dem.quiet, "no progress output");
+
   app.add_subcommand("schema", "print the scene and material file reference (Markdown)");
 
   try {
@@ -65,6 +75,16 @@ int main(int argc, char** argv) {
       return run_command(run);
     }
     if (*check_cmd) return check_command(check_scene, check_overrides);
+    if (*dem_cmd) {
+      if (!dem_resume.empty()) {
+        dem.resume = true;
+        dem.out = dem_resume;
+      } else if (dem.scene.empty() || dem.out.empty()) {
+        fmt::print(stderr, "sinter dem: give SCENE and --out DIR, or --resume DIR\n");
+        return 2;
+      }
+      return dem_command(dem);
+    }
     if (*sweep_cmd) return sweep_command(sweep);
     if (app.got_subcommand("schema")) {
       std::cout << sinter::coupling::schema_markdown();

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "sinter/coupling/dem_scene.hpp"
 #include "sinter/coupling/registry.hpp"
 #include "sinter/coupling/schema.hpp"
 
@@ -365,6 +366,25 @@ std::set<std::string> group_names(const ParameterValues& v, const std::string& g
   return names;
 }
 }  // namespace
+
+LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  LoadedDemScene out;
+  out.path = path;
+  toml::table doc = parse_file(path);
+  std::map<std::string, std::string> set_keys;
+  for (const auto& o : overrides) apply_override(doc, o, set_keys);
+  Validator check(coupling::dem_schema(), doc, path.string(), set_keys);
+  out.values = check.run();
+  // The resolved copy is read from the output directory on resume: make the particle file absolute.
+  const auto& file = std::get<std::string>(*out.values.find("granular.particles_file"));
+  if (!file.empty() && std::filesystem::path(file).is_relative())
+    out.values.set("granular.particles_file", std::filesystem::absolute(path.parent_path() / file).lexically_normal().string());
+  std::ostringstream s;
+  s << "# Resolved DEM scene: every key with its value, as run. Written by sinter.\n" << to_toml(out.values) << "\n";
+  out.resolved_toml = s.str();
+  out.hash = fnv1a64(s.str());
+  return out;
+}
 
 LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   LoadedScene out;

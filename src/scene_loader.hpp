@@ -31,4 +31,13 @@ struct LoadedScene {
 // overrides: "a.b.c=value", value parsed as TOML (bare words become strings).
 LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
+// A DEM scene (no material file): validated against coupling::dem_schema().
+struct LoadedDemScene {
+  std::filesystem::path path;
+  coupling::ParameterValues values;
+  std::string resolved_toml;
+  std::string hash;
+};
+LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
 }  // namespace sinter::app

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "sinter/coupling/context.hpp"
+#include "sinter/coupling/dem_scene.hpp"
 #include "sinter/coupling/registry.hpp"
 #include "sinter/coupling/stages.hpp"
 
@@ -19,6 +20,7 @@ std::vector<ModelDescription> registry_models(const std::string& registry) {
   if (registry == "sintering") return sintering_registry().describe();
   if (registry == "rise") return rise_registry().describe();
   if (registry == "viscosity") return viscosity_registry().describe();
+  if (registry == "contact" || registry == "wall") return dem_registry_models(registry);
   throw std::invalid_argument("unknown registry '" + registry + "'");
 }
 
@@ -165,6 +167,8 @@ std::string schema_markdown() {
   file_markdown(o, scene_schema());
   o << "## Material files (`cases/materials.toml`)\n\nA `*` stands for any name, e.g. `[solids.PS]`.\n\n";
   file_markdown(o, materials_schema());
+  o << "## DEM scenes (`sinter dem SCENE`)\n\nA `*` stands for any name, e.g. `[granular.types.PS]`.\n\n";
+  file_markdown(o, dem_schema());
   return o.str();
 }
 

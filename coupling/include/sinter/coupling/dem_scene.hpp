@@ -1,0 +1,38 @@
+#pragma once
+// A DEM scene (`sinter dem SCENE`): particles, material types, pair contact
+// models, walls, gravity and its schedule, built into a granular::DemSystem.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sinter/coupling/parameters.hpp"
+#include "sinter/coupling/schema.hpp"
+#include "sinter/granular/dem_system.hpp"
+
+namespace sinter::coupling {
+
+struct DemWallInfo {
+  std::string name;
+  bool plane = true;
+  std::size_t index = 0;  // among planes or among cylinders
+};
+
+struct DemScene {
+  std::unique_ptr<granular::DemSystem> system;
+  double end_time = 0.0;           // s
+  double output_interval = 0.0;    // s, timeseries
+  double snapshot_interval = 0.0;  // s, HDF5 snapshots (0: final only)
+  double checkpoint_interval = 0.0;// s (0: none)
+  std::vector<DemWallInfo> walls;
+  std::vector<std::string> type_names;  // index = type id - 1
+};
+
+const FileSchema& dem_schema();
+std::vector<ModelDescription> dem_registry_models(const std::string& registry);
+
+// Throws std::invalid_argument naming the key for inconsistent input (a pair
+// naming an unknown type, a missing pair, an unstable time step...).
+DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::path& scene_dir);
+
+}  // namespace sinter::coupling

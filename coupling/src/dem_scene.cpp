@@ -1,0 +1,272 @@
+#include "sinter/coupling/dem_scene.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "sinter/granular/insertion.hpp"
+#include "sinter/granular/particle_csv.hpp"
+
+namespace sinter::coupling {
+
+namespace {
+std::vector<ParameterSpec> pair_common() {
+  return {text("a", std::nullopt, "first material type ([granular.types.*] name)"),
+          text("b", std::nullopt, "second material type; the pair applies to both orders"),
+          number("friction", 0.5, "", "sliding friction coefficient mu").at_least(0.0),
+          text("rolling", "none", "rolling friction model").one_of({"none", "cdt", "epsd2"}),
+          number("rolling_friction", 0.0, "", "rolling friction coefficient mu_r").at_least(0.0),
+          number("cohesion_energy_density", 0.0, "J/m^3", "SJKR cohesion kappa: F = -kappa A n").range(0.0, 1e9),
+          boolean("tangential", true, "tangential (Mindlin) force with history; false: frictionless")};
+}
+std::vector<ParameterSpec> stiffness_form(const char* kn_unit, const char* gn_unit) {
+  auto v = pair_common();
+  v.push_back(number("kn", std::nullopt, kn_unit, "normal stiffness constant").above(0.0));
+  v.push_back(number("kt", std::nullopt, kn_unit, "tangential stiffness constant").at_least(0.0));
+  v.push_back(number("gn", std::nullopt, gn_unit, "normal damping constant").at_least(0.0));
+  v.push_back(number("gt", std::nullopt, gn_unit, "tangential damping constant").at_least(0.0));
+  return v;
+}
+}  // namespace
+
+std::vector<ModelDescription> dem_registry_models(const std::string& registry) {
+  if (registry == "contact") {
+    auto hertz = pair_common();
+    hertz.push_back(number("restitution", 0.5, "", "coefficient of restitution e").range(0.0, 1.0).above(0.0));
+    return {{"hertz", "Hertz-Mindlin from material properties (Y, nu of the types, e), as LIGGGHTS' hertz.", hertz},
+            {"hertz/stiffness", "LIGGGHTS' hertz/stiffness: k = kn sqrt(R* d), g = gn m* sqrt(R* d).",
+             stiffness_form("N/m^2", "1/(m s)")},
+            {"hertz/paper", "The paper's printed form: F = kn d^1.5 - gn v d^0.25 (and t).",
+             stiffness_form("N/m^1.5", "kg/(m^0.25 s)")}};
+  }
+  if (registry == "wall") {
+    const std::vector<ParameterSpec> common = {text("type", std::nullopt, "material type of the wall")};
+    auto plane = common;
+    for (const char* k : {"point_x", "point_y", "point_z"}) plane.push_back(number(k, 0.0, "m", "a point of the plane"));
+    plane.push_back(number("normal_x", 0.0, "", "normal (into the granular domain), x"));
+    plane.push_back(number("normal_y", 0.0, "", "normal, y"));
+    plane.push_back(number("normal_z", 1.0, "", "normal, z"));
+    for (const char* k : {"velocity_x", "velocity_y", "velocity_z"}) plane.push_back(number(k, 0.0, "m/s", "translation velocity"));
+    auto cyl = common;
+    cyl.push_back(number("centre_x", 0.0, "m", "axis position x (axis along z)"));
+    cyl.push_back(number("centre_y", 0.0, "m", "axis position y"));
+    cyl.push_back(number("radius", std::nullopt, "m", "cylinder radius").above(0.0));
+    cyl.push_back(boolean("inside", true, "particles inside the cylinder"));
+    cyl.push_back(number("omega_z", 0.0, "rad/s", "rotation about +z"));
+    cyl.push_back(number("z_min", -1e30, "m", "lower end"));
+    cyl.push_back(number("z_max", 1e30, "m", "upper end"));
+    return {{"plane", "An infinite plane, static or translating.", plane},
+            {"cylinder", "A z-aligned cylinder, static or rotating about its axis.", cyl}};
+  }
+  throw std::invalid_argument("unknown registry '" + registry + "'");
+}
+
+const FileSchema& dem_schema() {
+  static const FileSchema s = [] {
+    FileSchema f;
+    f.name = "dem";
+    f.tables = {
+        {"scene", "What the scene is.", {text("name", "", "free-form name"), text("description", "", "free-form")}},
+        {"granular", "A DEM run.",
+         {number("dt", std::nullopt, "s", "time step").above(0.0),
+          number("time", std::nullopt, "s", "simulated time").above(0.0),
+          number("skin", 0.0, "m", "Verlet skin; 0 = 0.2 x largest radius").at_least(0.0),
+          integer("threads", 1, "OpenMP threads of the force loop (same count, same result)").range(1, 1024),
+          number("max_impact_speed", 1.0, "m/s", "largest expected impact speed, for the stability check").above(0.0),
+          boolean("check_time_step", true, "refuse a dt above the safe step"),
+          number("max_overlap_fraction", 0.2, "", "stop with a diagnosis above this overlap / radius").above(0.0),
+          number("output_interval", 1e-3, "s", "timeseries interval").above(0.0),
+          number("snapshot_interval", 0.0, "s", "HDF5 particle snapshot interval, 0 = final only").at_least(0.0),
+          number("checkpoint_interval", 0.0, "s", "checkpoint interval, 0 = none").at_least(0.0),
+          text("particles_file", "", "CSV x,y,z,vx,vy,vz,wx,wy,wz,radius,type (relative to the scene)")}},
+        {"granular.gravity", "Gravity; its z component may change at given times (+1 g, 0 g, -1 g).",
+         {number("x", 0.0, "m/s^2", "x component"), number("y", 0.0, "m/s^2", "y component"),
+          number("z", -9.81, "m/s^2", "z component at the start"),
+          curve("z_changes", Table2{}, "s, m/s^2", "[[time, g_z], ...]: from each time on, g_z takes the value")}},
+        {"granular.insert", "Sequential random insertion into a box (the paper's sequential generation).",
+         {number("x_min", std::nullopt, "m", "box"), number("x_max", std::nullopt, "m", "box"),
+          number("y_min", std::nullopt, "m", "box"), number("y_max", std::nullopt, "m", "box"),
+          number("z_min", std::nullopt, "m", "box"), number("z_max", std::nullopt, "m", "box"),
+          number("radius", std::nullopt, "m", "mean radius").above(0.0),
+          number("radius_spread", 0.0, "", "relative half-width of a uniform radius distribution").range(0.0, 0.9),
+          integer("count", 0, "number of spheres (0: use packing_fraction)").at_least(0),
+          number("packing_fraction", 0.0, "", "target solid fraction of the box").range(0.0, 0.5),
+          integer("seed", 1, "random seed").at_least(0),
+          text("type", std::nullopt, "material type of the inserted spheres"),
+          number("velocity_z", 0.0, "m/s", "initial vertical velocity")},
+         "", "", true},
+        {"granular.types.*", "A particle material type.",
+         {integer("id", std::nullopt, "type id used in particle files (1, 2, ...)").range(1, 64),
+          number("density", std::nullopt, "kg/m^3", "solid density").above(0.0),
+          number("youngs_modulus", 5e6, "Pa", "Young's modulus (hertz model)").above(0.0),
+          number("poisson", 0.3, "", "Poisson ratio").range(-1.0, 0.5)},
+         "", "", true},
+        {"granular.pairs.*", "Contact model and parameters of a pair of types.", {}, "contact", "hertz", true},
+        {"granular.walls.*", "A wall.", {}, "wall", "", true},
+    };
+    return f;
+  }();
+  return s;
+}
+
+namespace {
+std::vector<std::string> names_of(const ParameterValues& v, const std::string& group) {
+  std::vector<std::string> out;
+  const std::string prefix = group + ".";
+  for (const auto& [key, value] : v.all()) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const std::string rest = key.substr(prefix.size());
+    const std::string name = rest.substr(0, rest.find('.'));
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+  }
+  return out;
+}
+}  // namespace
+
+DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
+  const ParameterView g(values, "granular");
+  DemScene scene;
+  // Types, ordered by id.
+  std::map<std::string, std::int32_t> ids;
+  std::vector<granular::MaterialType> types;
+  auto type_names = names_of(values, "granular.types");
+  std::map<std::int64_t, std::string> by_id;
+  for (const auto& name : type_names) {
+    const auto id = ParameterView(values, "granular.types." + name).integer("id");
+    if (by_id.count(id)) throw std::invalid_argument("granular.types." + name + ".id: id " + std::to_string(id) + " is also used by " + by_id[id]);
+    by_id[id] = name;
+  }
+  std::int64_t expect = 1;
+  for (const auto& [id, name] : by_id) {
+    if (id != expect) throw std::invalid_argument("granular.types: ids must be 1, 2, ... without gaps (missing " + std::to_string(expect) + ")");
+    ++expect;
+    const ParameterView t(values, "granular.types." + name);
+    types.push_back({t.number("density"), t.number("youngs_modulus"), t.number("poisson")});
+    ids[name] = static_cast<std::int32_t>(id);
+    scene.type_names.push_back(name);
+  }
+  if (types.empty()) throw std::invalid_argument("granular.types: define at least one material type");
+  auto type_id = [&](const std::string& key, const std::string& name) {
+    auto it = ids.find(name);
+    if (it == ids.end()) throw std::invalid_argument(key + ": '" + name + "' is not a [granular.types.*] entry");
+    return it->second;
+  };
+
+  // Particles: file, then insertion (both may be given).
+  granular::ParticleStore particles;
+  const std::string file = g.text("particles_file");
+  if (!file.empty()) {
+    const auto path = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : scene_dir / file;
+    particles = granular::read_particles_csv(path.string());
+  }
+  if (g.has("insert.radius")) {
+    const ParameterView in = g.sub("insert");
+    granular::InsertionRequest r;
+    r.region = {{in.number("x_min"), in.number("y_min"), in.number("z_min")},
+                {in.number("x_max"), in.number("y_max"), in.number("z_max")}};
+    r.radius = in.number("radius");
+    r.radius_spread = in.number("radius_spread");
+    r.count = in.integer("count");
+    r.packing_fraction = in.number("packing_fraction");
+    r.seed = static_cast<std::uint64_t>(in.integer("seed"));
+    r.type = type_id("granular.insert.type", in.text("type"));
+    if (r.count == 0 && r.packing_fraction == 0.0)
+      throw std::invalid_argument("granular.insert: give count or packing_fraction");
+    granular::ParticleStore inserted = granular::insert_random(r);
+    for (std::size_t i = 0; i < inserted.size(); ++i) {
+      particles.push_back(inserted.x[i], inserted.y[i], inserted.z[i], inserted.radius[i], inserted.type[i]);
+      particles.vz.back() = in.number("velocity_z");
+    }
+  }
+  if (particles.size() == 0) throw std::invalid_argument("granular: no particles (give particles_file or [granular.insert])");
+
+  granular::DemSettings set;
+  set.dt = g.number("dt");
+  set.skin = g.number("skin");
+  set.threads = static_cast<int>(g.integer("threads"));
+  set.max_impact_speed = g.number("max_impact_speed");
+  set.max_overlap_fraction = g.number("max_overlap_fraction");
+  scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);
+  auto& dem = *scene.system;
+
+  std::set<std::pair<int, int>> covered;
+  for (const auto& name : names_of(values, "granular.pairs")) {
+    const ParameterView p(values, "granular.pairs." + name);
+    granular::PairParameters q;
+    const std::string model = p.text("model");
+    q.normal = model == "hertz" ? granular::NormalModel::HertzMaterial
+               : model == "hertz/stiffness" ? granular::NormalModel::HertzStiffness
+                                            : granular::NormalModel::HertzPaper;
+    if (model == "hertz") q.restitution = p.number("restitution");
+    else { q.kn = p.number("kn"); q.kt = p.number("kt"); q.gn = p.number("gn"); q.gt = p.number("gt"); }
+    q.friction = p.number("friction");
+    const std::string rolling = p.text("rolling");
+    q.rolling = rolling == "cdt" ? granular::RollingModel::CDT
+                : rolling == "epsd2" ? granular::RollingModel::EPSD2 : granular::RollingModel::None;
+    q.rolling_friction = p.number("rolling_friction");
+    q.cohesion_energy_density = p.number("cohesion_energy_density");
+    q.tangential = p.boolean("tangential");
+    const int a = type_id(p.prefix() + ".a", p.text("a")), b = type_id(p.prefix() + ".b", p.text("b"));
+    dem.set_pair(a, b, q);
+    covered.insert({std::min(a, b), std::max(a, b)});
+  }
+
+  std::set<int> wall_types;
+  for (const auto& name : names_of(values, "granular.walls")) {
+    const ParameterView w(values, "granular.walls." + name);
+    const int t = type_id(w.prefix() + ".type", w.text("type"));
+    wall_types.insert(t);
+    if (w.text("model") == "plane") {
+      granular::PlaneWall pw;
+      pw.point[0] = w.number("point_x"); pw.point[1] = w.number("point_y"); pw.point[2] = w.number("point_z");
+      pw.normal[0] = w.number("normal_x"); pw.normal[1] = w.number("normal_y"); pw.normal[2] = w.number("normal_z");
+      pw.velocity[0] = w.number("velocity_x"); pw.velocity[1] = w.number("velocity_y"); pw.velocity[2] = w.number("velocity_z");
+      pw.type = t;
+      try {
+        dem.add_plane(pw);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(w.prefix() + ": " + e.what());
+      }
+    } else {
+      granular::CylinderWall cw;
+      cw.centre[0] = w.number("centre_x"); cw.centre[1] = w.number("centre_y");
+      cw.radius = w.number("radius"); cw.inside = w.boolean("inside"); cw.omega_z = w.number("omega_z");
+      cw.z_min = w.number("z_min"); cw.z_max = w.number("z_max"); cw.type = t;
+      dem.add_cylinder(cw);
+    }
+  }
+  // Planes come first in the engine's wall order, then cylinders.
+  std::size_t np = 0, nc = 0;
+  for (const auto& name : names_of(values, "granular.walls"))
+    if (ParameterView(values, "granular.walls." + name).text("model") == "plane") scene.walls.push_back({name, true, np++});
+  for (const auto& name : names_of(values, "granular.walls"))
+    if (ParameterView(values, "granular.walls." + name).text("model") != "plane") scene.walls.push_back({name, false, nc++});
+
+  // Every pair of types that can touch needs a contact model.
+  std::set<int> ptypes;
+  for (auto t : dem.particles().type) ptypes.insert(t);
+  for (int a : ptypes) {
+    for (int b : ptypes)
+      if (a <= b && !covered.count({a, b}))
+        throw std::invalid_argument("granular.pairs: no contact model for types " + scene.type_names[static_cast<std::size_t>(a - 1)] +
+                                    " and " + scene.type_names[static_cast<std::size_t>(b - 1)]);
+    for (int b : wall_types)
+      if (!covered.count({std::min(a, b), std::max(a, b)}))
+        throw std::invalid_argument("granular.pairs: no contact model for types " + scene.type_names[static_cast<std::size_t>(a - 1)] +
+                                    " and wall type " + scene.type_names[static_cast<std::size_t>(b - 1)]);
+  }
+
+  const ParameterView grav = g.sub("gravity");
+  dem.set_gravity(grav.number("x"), grav.number("y"), grav.number("z"));
+  for (const auto& [t, gz] : grav.curve("z_changes")) dem.schedule_gravity({t, {grav.number("x"), grav.number("y"), gz}});
+
+  if (g.boolean("check_time_step")) dem.check_time_step();
+  scene.end_time = g.number("time");
+  scene.output_interval = g.number("output_interval");
+  scene.snapshot_interval = g.number("snapshot_interval");
+  scene.checkpoint_interval = g.number("checkpoint_interval");
+  return scene;
+}
+
+}  // namespace sinter::coupling

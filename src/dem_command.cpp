@@ -1,0 +1,289 @@
+// sinter dem: a DEM run with its outputs (particles_final.csv, HDF5 snapshots
+// with an XDMF time series, timeseries.csv with energies, contacts and wall
+// loads, summary.json) and checkpoints that resume bit for bit.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "atomic_file.hpp"
+#include "commands.hpp"
+#include "hdf5_file.hpp"
+#include "scene_loader.hpp"
+#include "sinter/coupling/dem_scene.hpp"
+#include "sinter/granular/particle_csv.hpp"
+#include "version.hpp"
+
+namespace sinter::app {
+namespace fs = std::filesystem;
+using granular::DemState;
+using granular::ParticleStore;
+
+namespace {
+const char* const kParticleFields[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "radius"};
+
+std::vector<double>& field(ParticleStore& p, int k) {
+  std::vector<double>* f[] = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.radius};
+  return *f[k];
+}
+
+std::vector<std::string> timeseries_header(const coupling::DemScene& s) {
+  std::vector<std::string> h = {"time[s]", "step[-]", "kinetic_translational[J]", "kinetic_rotational[J]",
+                                "contacts[-]", "max_overlap[m]"};
+  for (const auto& w : s.walls)
+    for (const char* c : {"fx[N]", "fy[N]", "fz[N]", "tx[N m]", "ty[N m]", "tz[N m]"}) h.push_back(w.name + "_" + c);
+  return h;
+}
+
+std::vector<double> timeseries_row(const coupling::DemScene& s) {
+  const auto& d = *s.system;
+  std::vector<double> r = {d.time(), static_cast<double>(d.steps_done()), d.translational_energy(),
+                           d.rotational_energy(), static_cast<double>(d.contact_count()), d.max_overlap()};
+  for (const auto& w : s.walls) {
+    const auto l = w.plane ? d.plane_load(w.index) : d.cylinder_load(w.index);
+    r.insert(r.end(), l.begin(), l.end());
+  }
+  return r;
+}
+
+void write_snapshot(const fs::path& path, const granular::DemSystem& d) {
+  write_atomic(path, [&](const fs::path& tmp) {
+    auto f = H5File::create(tmp);
+    ParticleStore p = d.particles();
+    f.attribute("/", "time", d.time());
+    f.attribute("/", "time_units", std::string("s"));
+    const char* units[] = {"m", "m", "m", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "m"};
+    for (int k = 0; k < 10; ++k) f.write(std::string("/") + kParticleFields[k], field(p, k), units[k]);
+    f.write("/type", p.type, "1");
+    f.write("/fx", d.force_x(), "N");
+    f.write("/fy", d.force_y(), "N");
+    f.write("/fz", d.force_z(), "N");
+    f.write("/contacts", d.contacts_per_particle(), "1");
+  });
+}
+
+std::string xdmf_series(const std::vector<std::pair<double, std::string>>& snaps, std::size_t n) {
+  std::string s = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                  "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& [t, file] : snaps) {
+    s += fmt::format("   <Grid Name=\"t{0}\" GridType=\"Uniform\">\n    <Time Value=\"{0:.9g}\"/>\n"
+                     "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{1}\"/>\n"
+                     "    <Geometry GeometryType=\"X_Y_Z\">\n",
+                     t, n);
+    for (const char* c : {"x", "y", "z"})
+      s += fmt::format("     <DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/{}</DataItem>\n",
+                       n, file, c);
+    s += "    </Geometry>\n";
+    for (const char* a : {"radius", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"})
+      s += fmt::format("    <Attribute Name=\"{0}\" Center=\"Node\"><DataItem Dimensions=\"{1}\" NumberType=\"Float\" "
+                       "Precision=\"8\" Format=\"HDF\">{2}:/{0}</DataItem></Attribute>\n",
+                       a, n, file);
+    for (const char* a : {"type", "contacts"})
+      s += fmt::format("    <Attribute Name=\"{0}\" Center=\"Node\"><DataItem Dimensions=\"{1}\" NumberType=\"Int\" "
+                       "Precision=\"4\" Format=\"HDF\">{2}:/{0}</DataItem></Attribute>\n",
+                       a, n, file);
+    s += "   </Grid>\n";
+  }
+  s += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  return s;
+}
+
+void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::string& hash,
+                          const std::vector<std::vector<double>>& rows,
+                          const std::vector<std::pair<double, std::string>>& snaps, double wall) {
+  write_atomic(path, [&](const fs::path& tmp) {
+    auto f = H5File::create(tmp);
+    f.attribute("/", "format", std::string("sinter-dem-checkpoint-1"));
+    f.attribute("/", "scene_hash", hash);
+    f.attribute("/", "time", s.time);
+    f.attribute("/", "steps", static_cast<std::int64_t>(s.steps));
+    f.attribute("/", "builds", static_cast<std::int64_t>(s.builds));
+    f.attribute("/", "last_ke", s.last_ke);
+    f.attribute("/", "peak_overlap", s.peak_overlap);
+    f.attribute("/", "max_overlap", s.max_overlap);
+    f.attribute("/", "contacts", static_cast<std::int64_t>(s.contacts));
+    f.attribute("/", "wall_seconds", wall);
+    ParticleStore p = s.particles;
+    f.create_group("/particles");
+    for (int k = 0; k < 10; ++k) f.write(std::string("/particles/") + kParticleFields[k], field(p, k), "SI");
+    f.write("/particles/type", p.type, "1");
+    f.write("/gravity", std::vector<double>(s.gravity, s.gravity + 3), "m/s^2");
+    f.write("/gravity_schedule", s.gravity_schedule, "s, m/s^2 x3");
+    f.write("/forces", s.forces, "N, N m");
+    f.write("/contacts_per_particle", s.contacts_per_particle, "1");
+    f.write("/nbr_offset", s.nbr_offset, "1");
+    f.write("/nbr", s.nbr, "1");
+    f.write("/shear", s.shear, "m");
+    f.write("/roll", s.roll, "N m");
+    f.write("/wall_shear", s.wall_shear, "m");
+    f.write("/wall_roll", s.wall_roll, "N m");
+    f.write("/build_positions", s.build_positions, "m");
+    f.write("/plane_points", s.plane_points, "m");
+    std::vector<double> flat;
+    for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
+    f.write("/timeseries", flat, "see timeseries.csv header");
+    f.attribute("/timeseries", "columns", static_cast<std::int64_t>(rows.empty() ? 0 : rows.front().size()));
+    std::vector<double> st;
+    for (const auto& [t, name] : snaps) st.push_back(t);
+    f.write("/snapshot_times", st, "s");
+  });
+}
+
+DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std::vector<std::vector<double>>& rows,
+                             std::vector<double>& snapshot_times, double& wall) {
+  auto f = H5File::open_read(path);
+  if (f.attribute_string("/", "format") != "sinter-dem-checkpoint-1")
+    throw std::runtime_error(path.string() + ": not a sinter DEM checkpoint");
+  if (f.attribute_string("/", "scene_hash") != hash)
+    throw std::runtime_error(path.string() + ": checkpoint belongs to another scene");
+  DemState s;
+  s.time = f.attribute_double("/", "time");
+  s.steps = static_cast<long>(f.attribute_int("/", "steps"));
+  s.builds = static_cast<long>(f.attribute_int("/", "builds"));
+  s.last_ke = f.attribute_double("/", "last_ke");
+  s.peak_overlap = f.attribute_double("/", "peak_overlap");
+  s.max_overlap = f.attribute_double("/", "max_overlap");
+  s.contacts = static_cast<long>(f.attribute_int("/", "contacts"));
+  wall = f.attribute_double("/", "wall_seconds");
+  for (int k = 0; k < 10; ++k) field(s.particles, k) = f.read_doubles(std::string("/particles/") + kParticleFields[k]);
+  s.particles.type = f.read_int32("/particles/type");
+  const auto g = f.read_doubles("/gravity");
+  for (int a = 0; a < 3; ++a) s.gravity[a] = g.at(static_cast<std::size_t>(a));
+  s.gravity_schedule = f.read_doubles("/gravity_schedule");
+  s.forces = f.read_doubles("/forces");
+  s.contacts_per_particle = f.read_int32("/contacts_per_particle");
+  s.nbr_offset = f.read_int64("/nbr_offset");
+  s.nbr = f.read_int32("/nbr");
+  s.shear = f.read_doubles("/shear");
+  s.roll = f.read_doubles("/roll");
+  s.wall_shear = f.read_doubles("/wall_shear");
+  s.wall_roll = f.read_doubles("/wall_roll");
+  s.build_positions = f.read_doubles("/build_positions");
+  s.plane_points = f.read_doubles("/plane_points");
+  const auto flat = f.read_doubles("/timeseries");
+  const auto cols = static_cast<std::size_t>(f.attribute_int("/timeseries", "columns"));
+  rows.clear();
+  for (std::size_t k = 0; cols > 0 && k + cols <= flat.size(); k += cols)
+    rows.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(k), flat.begin() + static_cast<std::ptrdiff_t>(k + cols));
+  snapshot_times = f.read_doubles("/snapshot_times");
+  return s;
+}
+
+std::string snapshot_name(std::size_t k) { return fmt::format("snapshots/particles_{:06d}.h5", k); }
+}  // namespace
+
+int dem_command(const RunOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadedDemScene loaded = o.resume ? load_dem_scene(o.out / "scene.resolved.toml") : load_dem_scene(o.scene, o.overrides);
+  if (o.resume && !o.overrides.empty()) throw InputError("--resume continues a run as it was: --set is not allowed");
+  coupling::DemScene scene;
+  try {
+    scene = coupling::make_dem_scene(loaded.values, loaded.path.parent_path());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(loaded.path.string() + ": " + e.what());
+  } catch (const std::runtime_error& e) {  // unreadable particle file, insertion that cannot succeed
+    throw InputError(loaded.path.string() + ": " + e.what());
+  }
+  auto& dem = *scene.system;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::pair<double, std::string>> snaps;
+  double wall_before = 0.0;
+  if (o.resume) {
+    std::vector<double> times;
+    if (fs::exists(o.out / "checkpoint.h5")) {
+      dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before));
+      for (std::size_t k = 0; k < times.size(); ++k) snaps.emplace_back(times[k], snapshot_name(k));
+    }
+  } else {
+    fs::create_directories(o.out);
+    for (const char* f : {"summary.json", "timeseries.csv", "particles_final.csv", "particles.xdmf", "checkpoint.h5",
+                          "particles_last_good.csv"})
+      fs::remove(o.out / f);
+    fs::remove_all(o.out / "snapshots");
+    write_text_atomic(o.out / "scene.resolved.toml", loaded.resolved_toml);
+  }
+  fs::create_directories(o.out / "snapshots");
+
+  const double dt = dem.dt();
+  auto steps_until = [&](double t) { return static_cast<long>(std::llround(t / dt)); };
+  const long end_step = steps_until(scene.end_time);
+  const long out_every = std::max(1L, steps_until(scene.output_interval));
+  const long snap_every = scene.snapshot_interval > 0 ? std::max(1L, steps_until(scene.snapshot_interval)) : 0;
+  const long cp_every = scene.checkpoint_interval > 0 ? std::max(1L, steps_until(scene.checkpoint_interval)) : 0;
+  const long first_step = dem.steps_done();
+  if (rows.empty()) rows.push_back(timeseries_row(scene));
+  ParticleStore last_good = dem.particles();
+  const auto loop_start = std::chrono::steady_clock::now();
+  auto wall = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  try {
+    while (dem.steps_done() < end_step) {
+      dem.step();
+      const long s = dem.steps_done();
+      if (s % out_every == 0 || s == end_step) {
+        rows.push_back(timeseries_row(scene));
+        last_good = dem.particles();
+        if (!o.quiet && s % (out_every * 10) == 0)
+          fmt::print(stderr, "t = {:.6g} s of {:.6g} s  step {}  contacts {}\n", dem.time(), scene.end_time, s,
+                     dem.contact_count());
+      }
+      if (snap_every && s % snap_every == 0 && s != end_step) {
+        snaps.emplace_back(dem.time(), snapshot_name(snaps.size()));
+        write_snapshot(o.out / snaps.back().second, dem);
+        write_text_atomic(o.out / "particles.xdmf", xdmf_series(snaps, dem.particles().size()));
+      }
+      if (cp_every && s % cp_every == 0) write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall());
+    }
+  } catch (const granular::DemBlowUp& e) {
+    granular::write_particles_csv((o.out / "particles_last_good.csv").string(), last_good);
+    throw std::runtime_error(std::string(e.what()) + "; the last good state (t = " + fmt::format("{:.6g}", rows.back()[0]) +
+                             " s) is in " + (o.out / "particles_last_good.csv").string());
+  }
+  const double loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+
+  snaps.emplace_back(dem.time(), snapshot_name(snaps.size()));
+  write_snapshot(o.out / snaps.back().second, dem);
+  write_text_atomic(o.out / "particles.xdmf", xdmf_series(snaps, dem.particles().size()));
+  write_atomic(o.out / "particles_final.csv",
+               [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
+  std::string csv;
+  const auto header = timeseries_header(scene);
+  for (std::size_t k = 0; k < header.size(); ++k) csv += (k ? "," : "") + header[k];
+  csv += "\n";
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) csv += fmt::format("{}{:.10g}", k ? "," : "", r[k]);
+    csv += "\n";
+  }
+  write_text_atomic(o.out / "timeseries.csv", csv);
+
+  const auto st = dem.stability();
+  const long steps_here = dem.steps_done() - first_step;
+  nlohmann::ordered_json j;
+  j["program"] = "sinter dem";
+  j["version"] = kVersion;
+  j["scene_hash"] = loaded.hash;
+  j["resumed"] = o.resume;
+  j["particles"] = dem.particles().size();
+  j["steps"] = dem.steps_done();
+  j["dt"] = dt;
+  j["time"] = dem.time();
+  j["wall_seconds"] = wall();
+  j["particle_steps_per_second"] =
+      loop_seconds > 0 ? static_cast<double>(steps_here) * static_cast<double>(dem.particles().size()) / loop_seconds : 0.0;
+  j["threads"] = std::get<std::int64_t>(*loaded.values.find("granular.threads"));
+  j["neighbour_builds"] = dem.neighbour_builds();
+  j["contacts"] = dem.contact_count();
+  j["max_overlap"] = dem.max_overlap();
+  j["kinetic_translational"] = dem.translational_energy();
+  j["kinetic_rotational"] = dem.rotational_energy();
+  j["stability"] = {{"safe_dt", st.safe_dt}, {"limiting", st.limiting}, {"hertz_time", st.hertz_time},
+                    {"rayleigh_time", st.rayleigh_time}, {"damping_limit", st.damping_limit},
+                    {"oscillation_limit", st.oscillation_limit}};
+  j["units"] = {{"time", "s"}, {"dt", "s"}, {"energy", "J"}, {"length", "m"}, {"force", "N"}};
+  write_text_atomic(o.out / "summary.json", j.dump(2) + "\n");
+  fmt::print("{} particles, {} steps in {:.2f} s ({:.3g} particle-steps/s); outputs in {}\n", dem.particles().size(),
+             dem.steps_done(), loop_seconds, j["particle_steps_per_second"].get<double>(), o.out.string());
+  return 0;
+}
+
+}  // namespace sinter::app
