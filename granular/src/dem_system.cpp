@@ -178,21 +178,27 @@ void DemSystem::build_neighbours() {
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double c[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    if (!std::isfinite(c[0] + c[1] + c[2])) {
+      std::ostringstream o;
+      o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): particle " << i
+        << " has a non-finite position; reduce dt (safe dt " << stability().safe_dt << " s)";
+      throw DemBlowUp(o.str());
+    }
     for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], c[a]); hi[a] = std::max(hi[a], c[a]); }
     rmax = std::max(rmax, p_.radius[i]);
   }
   double h = 2.0 * rmax + skin_;
-  long dims[3];
-  auto count = [&] {
-    long total = 1;
-    for (int a = 0; a < 3; ++a) {
-      dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
-      total *= dims[a];
-    }
+  // Sparse or exploding systems: grow the cells until their count is bounded
+  // (computed in floating point so a far-flung particle cannot overflow it).
+  auto cells_for = [&](double size) {
+    double total = 1.0;
+    for (int a = 0; a < 3; ++a) total *= std::floor((hi[a] - lo[a]) / size) + 1.0;
     return total;
   };
-  while (n > 0 && count() > static_cast<long>(4 * n + 64)) h *= 1.5;  // sparse systems: bounded memory
-  const long ncell = n > 0 ? count() : 1;
+  while (n > 0 && cells_for(h) > static_cast<double>(4 * n + 64)) h *= 1.5;
+  long dims[3];
+  for (int a = 0; a < 3; ++a) dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
+  const long ncell = n > 0 ? dims[0] * dims[1] * dims[2] : 1;
   cell_head_.assign(static_cast<std::size_t>(ncell), -1);
   cell_next_.assign(n, -1);
   auto cell_of = [&](std::size_t i, long c[3]) {
