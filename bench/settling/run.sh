@@ -5,6 +5,7 @@
 # each run. Needs `scripts/install-deps.sh --peer` (the liggghts package).
 #   bench/settling/run.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
+py=${PYTHON:-/usr/bin/python3}   # Debian's, with python3-numpy
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
@@ -15,7 +16,7 @@ steps=200000   # 0.6 s at dt = 3e-6 s, as in the scene
 
 # The same initial particles for both: our seeded insertion, one step old (v ~ g dt).
 "$build/sinter" dem "$scene" --out "$out/init" --set granular.time=3e-6 -q
-python3 "$here/make_liggghts_data.py" "$out/init/particles_final.csv" 1050 0 0.03 0 0.03 0 0.1 "$here/data.settling"
+"$py" "$here/make_liggghts_data.py" "$out/init/particles_final.csv" 1050 0 0.03 0 0.03 0 0.1 "$here/data.settling"
 
 t0=$(date +%s.%N)
 "$build/sinter" dem "$scene" --out "$out/sinter" -q
@@ -23,8 +24,8 @@ t1=$(date +%s.%N)
 (cd "$here" && liggghts -in in.settling -var steps $steps -var out "$out/liggghts" -log "$out/liggghts/log.liggghts" > /dev/null)
 t2=$(date +%s.%N)
 
-python3 "$here/packing.py" "$out/sinter/particles_final.csv" "$out/liggghts/final.dump" | tee "$out/packing.txt"
-python3 - "$out" "$t0" "$t1" "$t2" <<'PY'
+"$py" "$here/packing.py" "$out/sinter/particles_final.csv" "$out/liggghts/final.dump" | tee "$out/packing.txt"
+"$py" - "$out" "$t0" "$t1" "$t2" <<'PY'
 import json, re, sys
 out, t0, t1, t2 = sys.argv[1], *map(float, sys.argv[2:])
 phi = [float(re.search(r"packing fraction ([0-9.]+)", l).group(1)) for l in open(f"{out}/packing.txt")]

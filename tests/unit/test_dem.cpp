@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -371,4 +372,75 @@ TEST(DemCheckpoint, RestoredStateContinuesBitwise) {
   EXPECT_EQ(full->particles().wz, second->particles().wz);
   EXPECT_EQ(full->time(), second->time());
   EXPECT_GT(full->contact_count(), 0);
+}
+
+namespace {
+// Solid fraction of the spheres inside a box, sampled on a point grid.
+double sampled_packing(const ParticleStore& p, const double lo[3], const double hi[3], double h) {
+  long inside = 0, total = 0;
+  for (double x = lo[0] + 0.5 * h; x < hi[0]; x += h)
+    for (double y = lo[1] + 0.5 * h; y < hi[1]; y += h)
+      for (double z = lo[2] + 0.5 * h; z < hi[2]; z += h) {
+        ++total;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          const double dx = x - p.x[i], dy = y - p.y[i], dz = z - p.z[i];
+          if (dx * dx + dy * dy + dz * dz <= p.radius[i] * p.radius[i]) { ++inside; break; }
+        }
+      }
+  return static_cast<double>(inside) / static_cast<double>(total);
+}
+
+double settled_packing(double kappa, bool cohesion_reduces_friction = true) {
+  InsertionRequest r;
+  r.region = BoxRegion{{0, 0, 0}, {12e-3, 12e-3, 40e-3}};
+  r.radius = 1e-3;
+  r.count = 400;
+  r.seed = 11;
+  DemSettings set;
+  set.dt = 3e-6;
+  set.max_impact_speed = 1.5;
+  DemSystem dem(insert_random(r), {MaterialType{kRho, 5e6, kNu}}, set);
+  PairParameters p = material(0.5, false, 0.3);
+  p.cohesion_energy_density = kappa;
+  p.cohesion_reduces_friction = cohesion_reduces_friction;
+  dem.set_pair(1, 1, p);
+  for (int a = 0; a < 3; ++a) {
+    PlaneWall lo, hi;
+    lo.normal[0] = lo.normal[1] = lo.normal[2] = 0.0;
+    hi.normal[0] = hi.normal[1] = hi.normal[2] = 0.0;
+    lo.normal[a] = 1.0;
+    hi.normal[a] = -1.0;
+    hi.point[a] = a == 2 ? 40e-3 : 12e-3;
+    dem.add_plane(lo);
+    dem.add_plane(hi);
+  }
+  dem.set_gravity(0, 0, -9.81);
+  dem.check_time_step();
+  dem.run(70000);  // 0.21 s: poured and at rest
+  EXPECT_LT(dem.translational_energy(), 1e-7);
+  // Bulk region: 2 diameters from the walls, below the surface layer.
+  double top = 0.0;
+  for (double z : dem.particles().z) top = std::max(top, z);
+  const double lo[3] = {4e-3, 4e-3, 4e-3}, hi[3] = {8e-3, 8e-3, top - 4e-3};
+  return sampled_packing(dem.particles(), lo, hi, 1e-4);
+}
+}  // namespace
+
+TEST(DemCohesion, CohesionMakesASettledPackingLooser) {
+  const double free_flowing = settled_packing(0.0);
+  // Cohesion ~100x the weight per contact, friction loaded by the contact force.
+  const double cohesive = settled_packing(1e5, false);
+  // With LIGGGHTS' friction cap (mu |F_n| including the pull) the same cohesion
+  // unloads friction at the cohesive equilibrium (F_n ~ 0) and the bed packs
+  // denser: the trend of the paper's kappa = 1e5 runs (0.56 vs 0.52 after move 7).
+  const double unloaded = settled_packing(1e5, true);
+  EXPECT_GT(unloaded, free_flowing - 0.01) << "unloaded " << unloaded;
+  // A poured frictional (mu = 0.3) packing lies between random loose and random close packing.
+  EXPECT_GT(free_flowing, 0.55);
+  EXPECT_LT(free_flowing, 0.64);
+  // Strong cohesion locks particles where they first touch: clearly looser (by more than the
+  // ~0.01 sampling and seed scatter of this small bed).
+  EXPECT_LT(cohesive, free_flowing - 0.03) << "free " << free_flowing << " cohesive " << cohesive;
+  std::printf("settled packing: free %.4f, cohesive (contact-loaded friction) %.4f, cohesive (LIGGGHTS cap) %.4f\n",
+              free_flowing, cohesive, unloaded);
 }

@@ -43,6 +43,11 @@ struct PairParameters {
   RollingModel rolling = RollingModel::None;
   double rolling_friction = 0.0;
   double cohesion_energy_density = 0.0;  // J/m^3 (SJKR kappa)
+  // LIGGGHTS caps friction (and rolling) at mu |F_n| with the cohesive pull
+  // included, so strong cohesion unloads friction. false: the cap uses the
+  // contact (elastic + viscous) force only, as in adhesive-contact theory
+  // where adhesion does not lubricate the contact.
+  bool cohesion_reduces_friction = true;
   bool tangential = true;                // false: frictionless (normal force only)
 };
 
@@ -53,6 +58,7 @@ struct PairCoefficients {
   double a_gn = 0, a_gt = 0;   // damping prefactors, see contact_law.cpp
   double friction = 0, rolling_friction = 0, cohesion = 0;
   RollingModel rolling = RollingModel::None;
+  bool cohesion_reduces_friction = true;
   bool tangential = true;
 };
 
@@ -133,8 +139,9 @@ inline ContactResult evaluate(const PairCoefficients& c, const ContactKinematics
   }
   const double* en = k.en;
   const double vn = k.vrel[0] * en[0] + k.vrel[1] * en[1] + k.vrel[2] * en[2];
-  double fn = kn * d - gn * vn;           // elastic + viscous, along en
-  fn -= c.cohesion * k.contact_area;      // SJKR: -kappa A
+  const double fn_contact = kn * d - gn * vn;  // elastic + viscous, along en
+  const double fn = fn_contact - c.cohesion * k.contact_area;  // SJKR: -kappa A
+  const double load = std::abs(c.cohesion_reduces_friction ? fn : fn_contact);  // for the friction caps
   r.normal_force = fn;
   double f[3] = {fn * en[0], fn * en[1], fn * en[2]};
 
@@ -153,7 +160,7 @@ inline ContactResult evaluate(const PairCoefficients& c, const ContactKinematics
     for (int a = 0; a < 3; ++a) s[a] -= sn * en[a];
     double ft[3] = {-kt * s[0], -kt * s[1], -kt * s[2]};
     const double fshear = kt * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-    const double fmax = c.friction * std::abs(fn);
+    const double fmax = c.friction * load;
     if (fshear > fmax) {  // sliding: cap at mu |Fn|, spring rescaled to the cap
       const double ratio = fshear > 0.0 ? fmax / fshear : 0.0;
       for (int a = 0; a < 3; ++a) { ft[a] *= ratio; s[a] = kt > 0.0 ? -ft[a] / kt : 0.0; }
@@ -172,7 +179,7 @@ inline ContactResult evaluate(const PairCoefficients& c, const ContactKinematics
       double wr[3] = {k.wi[0] - k.wj[0], k.wi[1] - k.wj[1], k.wi[2] - k.wj[2]};
       const double wn = wr[0] * en[0] + wr[1] * en[1] + wr[2] * en[2];
       for (int a = 0; a < 3; ++a) wr[a] -= wn * en[a];
-      const double mmax = std::abs(fn) * k.r_eff * c.rolling_friction;
+      const double mmax = load * k.r_eff * c.rolling_friction;
       double m[3];
       if (c.rolling == RollingModel::EPSD2) {
         // Elastic-plastic spring: k_r = k_t R*^2, capped at mu_r |Fn| R*.
