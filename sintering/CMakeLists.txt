@@ -3,6 +3,8 @@ add_library(sinter_sintering STATIC
   src/surface_tension.cpp
   src/sintering_clock.cpp
   src/frenkel_neck_growth.cpp
+  src/pokluda_neck_growth.cpp
+  src/densification.cpp
   src/neck_growth_registry.cpp)
 add_library(sinter::sintering ALIAS sinter_sintering)
 target_include_directories(sinter_sintering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -51,6 +51,10 @@ const Registry<SinteringModel>& sintering_registry() {
       return std::unique_ptr<SinteringModel>(
           std::make_unique<ViscousSintering>(sintering::make_neck_growth_model("frenkel"), ctx));
     });
+    reg.add(pokluda_sintering_description(), [](const ParameterView& p, const BuildContext& ctx) {
+      return std::unique_ptr<SinteringModel>(std::make_unique<ViscousSintering>(
+          sintering::make_neck_growth_model("pokluda"), densification_parameters(p), p.number("pressure"), ctx));
+    });
     return reg;
   }();
   return r;

@@ -23,4 +23,15 @@ NeckState FrenkelNeckGrowth::state(double tau, double initial_density) const {
   return s;
 }
 
+// rho = rho0 (1 - 3/4 tau)^-3, so d rho / d tau = 9/4 rho0 (1 - 3/4 tau)^-4 = 9/4 rho0 (rho/rho0)^(4/3).
+double FrenkelNeckGrowth::density_rate_at(double density, double initial_density) const {
+  const double r = std::max(density, initial_density) / initial_density;
+  return 2.25 * initial_density * r * std::cbrt(r);
+}
+
+double FrenkelNeckGrowth::clock_at_density(double density, double initial_density) const {
+  const double rho = std::min(std::max(density, initial_density), 1.0);
+  return std::max(0.0, 1.0 - std::cbrt(initial_density / rho)) / 0.75;
+}
+
 }  // namespace sinter::sintering

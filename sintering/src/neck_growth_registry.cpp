@@ -12,6 +12,7 @@ struct Entry {
 // Adding a neck-growth model: write its class, add one row here.
 const Entry kModels[] = {
     {"frenkel", [] { return std::make_unique<FrenkelNeckGrowth>(); }},
+    {"pokluda", [] { return std::make_unique<PokludaNeckGrowth>(); }},
 };
 }  // namespace
 

@@ -1,9 +1,12 @@
 #pragma once
 #include <memory>
+#include <vector>
 
 #include "sinter/coupling/context.hpp"
+#include "sinter/coupling/parameters.hpp"
 #include "sinter/coupling/schema.hpp"
 #include "sinter/coupling/stages.hpp"
+#include "sinter/sintering/densification.hpp"
 #include "sinter/sintering/neck_growth.hpp"
 #include "sinter/sintering/sintering_clock.hpp"
 
@@ -11,18 +14,30 @@ namespace sinter::coupling {
 
 // Viscous sintering of every printed cell over its temperature history: the
 // cell's clock tau accumulates gamma/(eta a) dt (all layers, as long as they
-// are hot), the neck-growth model maps tau to density, and the cell's
-// thickness shrinks so that its solid volume per unit area is conserved.
+// are hot) and the cell's thickness shrinks so that its solid volume per unit
+// area is conserved. Two ways to density:
+// - neck growth alone (`frenkel`): the neck-growth model maps tau to density;
+// - neck growth, then closed pores, under an external pressure (`pokluda`):
+//   sintering::DensificationModel advances each cell's density over its
+//   temperature history (linear between samples), the pressure held constant.
 class ViscousSintering final : public SinteringModel {
 public:
   ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> neck, const BuildContext& ctx);
+  ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> neck, const sintering::DensificationParameters& dp,
+                   double pressure, const BuildContext& ctx);
   void sinter(BuildState& state, const TemperatureHistory& history) override;
 
 private:
-  std::unique_ptr<sintering::NeckGrowthModel> neck_;
-  std::unique_ptr<sintering::SinteringClock> clock_;  // null: powder does not sinter
+  std::shared_ptr<const sintering::NeckGrowthModel> neck_;
+  std::unique_ptr<sintering::SinteringClock> clock_;                // null: powder does not sinter
+  std::unique_ptr<sintering::DensificationModel> densification_;  // null: neck growth alone
+  double pressure_ = 0.0;                                            // Pa
+  std::vector<double> cell_T_, cell_P_;                              // one cell's history, reused
 };
 
 ModelDescription frenkel_sintering_description();
+ModelDescription pokluda_sintering_description();
+// The closed-pore switch of a `pokluda` table.
+sintering::DensificationParameters densification_parameters(const ParameterView& p);
 
 }  // namespace sinter::coupling
