@@ -50,6 +50,7 @@ std::vector<ModelDescription> dem_registry_models(const std::string& registry) {
     plane.push_back(number("normal_y", 0.0, "", "normal, y"));
     plane.push_back(number("normal_z", 1.0, "", "normal, z"));
     for (const char* k : {"velocity_x", "velocity_y", "velocity_z"}) plane.push_back(number(k, 0.0, "m/s", "translation velocity"));
+    plane.push_back(number("extent", 0.0, "m", "radius of a finite disc about the point; 0 = infinite plane").at_least(0.0));
     auto cyl = common;
     cyl.push_back(number("centre_x", 0.0, "m", "axis position x (axis along z)"));
     cyl.push_back(number("centre_y", 0.0, "m", "axis position y"));
@@ -226,6 +227,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       pw.normal[0] = w.number("normal_x"); pw.normal[1] = w.number("normal_y"); pw.normal[2] = w.number("normal_z");
       pw.velocity[0] = w.number("velocity_x"); pw.velocity[1] = w.number("velocity_y"); pw.velocity[2] = w.number("velocity_z");
       pw.type = t;
+      pw.extent = w.number("extent");
       try {
         dem.add_plane(pw);
       } catch (const std::invalid_argument& e) {

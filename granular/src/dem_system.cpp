@@ -406,6 +406,11 @@ void DemSystem::compute_forces() {
         dist = (x[i] - pw.point[0]) * pw.normal[0] + (y[i] - pw.point[1]) * pw.normal[1] +
                (z[i] - pw.point[2]) * pw.normal[2];
         for (int a = 0; a < 3; ++a) { k.en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
+        if (pw.extent > 0.0) {  // finite disc: the contact point must lie on it
+          const double px = x[i] - dist * pw.normal[0] - pw.point[0], py = y[i] - dist * pw.normal[1] - pw.point[1],
+                       pz = z[i] - dist * pw.normal[2] - pw.point[2];
+          if (px * px + py * py + pz * pz > pw.extent * pw.extent) dist = 1e300;
+        }
         wtype = pw.type;
         k.wj[0] = k.wj[1] = k.wj[2] = 0.0;
       } else {

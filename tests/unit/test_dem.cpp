@@ -444,3 +444,47 @@ TEST(DemCohesion, CohesionMakesASettledPackingLooser) {
   std::printf("settled packing: free %.4f, cohesive (contact-loaded friction) %.4f, cohesive (LIGGGHTS cap) %.4f\n",
               free_flowing, cohesive, unloaded);
 }
+
+TEST(DemWalls, FiniteDiscPlaneHoldsOnlyWhatIsAboveIt) {
+  // A sphere beside a finite disc (outside its radius) falls past it; one above it rests on it.
+  ParticleStore s;
+  s.push_back(0.0, 0.0, 1.2e-3, kR, 1);
+  s.push_back(8e-3, 0.0, 1.2e-3, kR, 1);
+  DemSettings set;
+  set.dt = 2e-7;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  dem.set_pair(1, 1, material(0.3, false, 0.5));
+  PlaneWall disc;
+  disc.extent = 5e-3;
+  dem.add_plane(disc);
+  dem.set_gravity(0, 0, -9.81);
+  dem.run(100000);  // 20 ms
+  EXPECT_NEAR(dem.particles().z[0], kR, 0.01 * kR);                       // resting on the disc
+  EXPECT_NEAR(dem.particles().z[1], 1.2e-3 - 0.5 * 9.81 * 0.02 * 0.02, 1e-6);  // free fall past it
+  // The load on the disc is the resting sphere's weight.
+  EXPECT_NEAR(dem.plane_load(0)[2], -mass() * 9.81, 1e-3 * mass() * 9.81);
+}
+
+TEST(DemWalls, RotatingCylinderDragsAParticleLikeABelt) {
+  // A sphere pressed (by g along +x) against the wall of a cylinder turning at omega: the wall's
+  // surface velocity V enters the contact; a sphere starting at rest ends rolling without slip at
+  // 2/7 V (angular momentum about the contact point is conserved), the belt result for a short arc.
+  const double Rc = 0.05, omega = 2.0, V = omega * Rc;
+  ParticleStore s;
+  const double K = 4.0 / 3.0 * y_eff() * std::sqrt(kR);
+  const double d0 = std::pow(mass() * 9.81 / K, 2.0 / 3.0);
+  s.push_back(Rc - kR + d0, 0.0, 0.0, kR, 1);
+  DemSettings set;
+  set.dt = 2e-7;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  dem.set_pair(1, 1, material(0.5, false, 0.5));
+  CylinderWall c;
+  c.radius = Rc;
+  c.omega_z = omega;
+  dem.add_cylinder(c);
+  dem.set_gravity(9.81, 0, 0);
+  dem.run(50000);  // 10 ms: the slip phase lasts 2 V / (7 mu g) = 5.8 ms
+  const auto& q = dem.particles();
+  const double vt = (-q.vx[0] * q.y[0] + q.vy[0] * q.x[0]) / std::hypot(q.x[0], q.y[0]);
+  EXPECT_NEAR(vt / (2.0 / 7.0 * V), 1.0, 0.02);
+}

@@ -13,6 +13,7 @@ struct PlaneWall {
   double point[3] = {0, 0, 0};
   double normal[3] = {0, 0, 1};   // unit, pointing into the granular domain
   double velocity[3] = {0, 0, 0};
+  double extent = 0.0;            // > 0: a finite disc of this radius about `point`; 0: infinite
   std::int32_t type = 1;          // material type of the wall
 };
 
