@@ -120,6 +120,7 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     f.write("/wall_roll", s.wall_roll, "N m");
     f.write("/build_positions", s.build_positions, "m");
     f.write("/plane_points", s.plane_points, "m");
+    f.write("/plane_points_build", s.plane_points_build, "m");
     std::vector<double> flat;
     for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
     f.write("/timeseries", flat, "see timeseries.csv header");
@@ -161,6 +162,7 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
   s.wall_roll = f.read_doubles("/wall_roll");
   s.build_positions = f.read_doubles("/build_positions");
   s.plane_points = f.read_doubles("/plane_points");
+  s.plane_points_build = f.read_doubles("/plane_points_build");
   const auto flat = f.read_doubles("/timeseries");
   const auto cols = static_cast<std::size_t>(f.attribute_int("/timeseries", "columns"));
   rows.clear();

@@ -12,7 +12,16 @@ namespace sinter::granular {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
+
+// A contact that ended forgets its history. Most slots are already zero, and
+// reading them is far cheaper than rewriting them every step.
+inline void clear_history(double* shear, double* roll) {
+  if (shear[0] != 0.0 || shear[1] != 0.0 || shear[2] != 0.0 || roll[0] != 0.0 || roll[1] != 0.0 || roll[2] != 0.0) {
+    shear[0] = shear[1] = shear[2] = 0.0;
+    roll[0] = roll[1] = roll[2] = 0.0;
+  }
 }
+}  // namespace
 
 DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings)
     : p_(std::move(particles)), types_(std::move(types)), ntypes_(static_cast<int>(types_.size())),
@@ -162,15 +171,6 @@ void DemSystem::check_time_step() const {
   }
 }
 
-bool DemSystem::needs_rebuild() const {
-  if (nbr_offset_.empty()) return true;
-  const double lim = 0.25 * skin_ * skin_;  // moved more than half the skin
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
-    if (dx * dx + dy * dy + dz * dz > lim) return true;
-  }
-  return false;
-}
 
 void DemSystem::build_neighbours() {
   const std::size_t n = p_.size();
@@ -266,7 +266,40 @@ void DemSystem::build_neighbours() {
   x0_ = p_.x;
   y0_ = p_.y;
   z0_ = p_.z;
+  plane_points0_.clear();
+  for (const auto& w : planes_) plane_points0_.insert(plane_points0_.end(), {w.point[0], w.point[1], w.point[2]});
+  build_wall_lists();
   split_rows();
+}
+
+void DemSystem::build_wall_lists() {
+  const std::size_t n = p_.size(), nw = planes_.size() + cylinders_.size();
+  wall_near_.assign(nw, {});
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (wall_distance(w, x0_[i], y0_[i], z0_[i], plane_points0_) < p_.radius[i] + skin_)
+        wall_near_[w].push_back(static_cast<std::int32_t>(i));
+      else
+        clear_history(&wall_shear_[3 * (i * nw + w)], &wall_roll_[3 * (i * nw + w)]);
+    }
+}
+
+double DemSystem::wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& pp) const {
+  if (w < planes_.size()) {
+    const PlaneWall& pw = planes_[w];
+    const double* q = &pp[3 * w];
+    const double d = (x - q[0]) * pw.normal[0] + (y - q[1]) * pw.normal[1] + (z - q[2]) * pw.normal[2];
+    if (pw.extent > 0.0) {
+      const double px = x - d * pw.normal[0] - q[0], py = y - d * pw.normal[1] - q[1], pz = z - d * pw.normal[2] - q[2];
+      if (px * px + py * py + pz * pz > pw.extent * pw.extent) return 1e300;
+    }
+    return d;
+  }
+  const CylinderWall& cw = cylinders_[w - planes_.size()];
+  const double ux = x - cw.centre[0], uy = y - cw.centre[1];
+  const double rho = std::sqrt(ux * ux + uy * uy);
+  if (z < cw.z_min || z > cw.z_max || rho == 0.0) return 1e300;
+  return cw.inside ? cw.radius - rho : rho - cw.radius;
 }
 
 // Thread chunks of consecutive rows with about equal neighbour counts.
@@ -300,8 +333,7 @@ void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* 
       const double rsum = r[i] + r[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rsum * rsum) {
-        shear[0] = shear[1] = shear[2] = 0.0;
-        roll[0] = roll[1] = roll[2] = 0.0;
+        clear_history(shear, roll);
         continue;
       }
       const double dist = std::sqrt(d2);
@@ -393,10 +425,11 @@ void DemSystem::compute_forces() {
   for (auto& l : cylinder_load_) l.fill(0.0);
   for (std::size_t w = 0; w < nw; ++w) {
     const bool is_plane = w < planes_.size();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::int32_t ii : wall_near_[w]) {
+      const auto i = static_cast<std::size_t>(ii);
       double* shear = &wall_shear_[3 * (i * nw + w)];
       double* roll = &wall_roll_[3 * (i * nw + w)];
-      ContactKinematics k;
+      ContactKinematics k{};
       double contact_point[3];
       double wall_v[3] = {0, 0, 0};
       std::int32_t wtype;
@@ -433,8 +466,7 @@ void DemSystem::compute_forces() {
         k.wj[2] = cw.omega_z;
       }
       if (dist >= r[i]) {
-        shear[0] = shear[1] = shear[2] = 0.0;
-        roll[0] = roll[1] = roll[2] = 0.0;
+        clear_history(shear, roll);
         continue;
       }
       k.overlap = r[i] - dist;
@@ -519,10 +551,15 @@ void DemSystem::step() {
     }
   };
   half_kick();
+  // Drift, and find whether any particle has moved half the skin since the last build.
+  const double lim = 0.25 * skin_ * skin_;
+  bool rebuild = false;
   for (std::size_t i = 0; i < n; ++i) {
     p_.x[i] += dt * p_.vx[i];
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
+    const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
+    rebuild |= dx * dx + dy * dy + dz * dz > lim;
   }
   for (auto& w : planes_)
     for (int a = 0; a < 3; ++a) w.point[a] += dt * w.velocity[a];
@@ -531,7 +568,12 @@ void DemSystem::step() {
     set_gravity(gravity_schedule_.front().g[0], gravity_schedule_.front().g[1], gravity_schedule_.front().g[2]);
     gravity_schedule_.erase(gravity_schedule_.begin());
   }
-  if (needs_rebuild()) build_neighbours();
+  for (std::size_t w = 0; w < planes_.size() && !rebuild && 3 * w + 2 < plane_points0_.size(); ++w) {
+    const double dx = planes_[w].point[0] - plane_points0_[3 * w], dy = planes_[w].point[1] - plane_points0_[3 * w + 1],
+                 dz = planes_[w].point[2] - plane_points0_[3 * w + 2];
+    rebuild = dx * dx + dy * dy + dz * dz > lim;  // a moving wall may not outrun its list either
+  }
+  if (rebuild) build_neighbours();
   compute_forces();
   half_kick();
   ++steps_;
@@ -630,6 +672,7 @@ DemState DemSystem::state() const {
     s.build_positions[3 * i + 2] = z0_[i];
   }
   for (const auto& w : planes_) s.plane_points.insert(s.plane_points.end(), {w.point[0], w.point[1], w.point[2]});
+  s.plane_points_build = plane_points0_;
   s.last_ke = last_ke_;
   s.peak_overlap = peak_overlap_;
   s.max_overlap = max_overlap_;
@@ -673,6 +716,8 @@ void DemSystem::restore(const DemState& s) {
   }
   for (std::size_t w = 0; w < planes_.size(); ++w)
     for (int a = 0; a < 3; ++a) planes_[w].point[a] = s.plane_points[3 * w + static_cast<std::size_t>(a)];
+  plane_points0_ = s.plane_points_build;
+  if (!nbr_offset_.empty()) build_wall_lists();
   last_ke_ = s.last_ke;
   peak_overlap_ = s.peak_overlap;
   max_overlap_ = s.max_overlap;

@@ -112,7 +112,7 @@ inline void cross(const double a[3], const double b[3], double c[3]) {
 }
 
 // The contact force model. Readable physics in one function; inlined into the loop.
-inline ContactResult evaluate(const PairCoefficients& c, const ContactKinematics& k, ContactHistoryRef h, double dt) {
+[[gnu::always_inline]] inline ContactResult evaluate(const PairCoefficients& c, const ContactKinematics& k, ContactHistoryRef h, double dt) {
   ContactResult r{};
   const double d = k.overlap;
   const double sd = std::sqrt(d);

@@ -56,6 +56,7 @@ struct DemState {
   std::vector<double> shear, roll, wall_shear, wall_roll;
   std::vector<double> build_positions;   // x0, y0, z0 interleaved
   std::vector<double> plane_points;      // 3 per plane (planes move)
+  std::vector<double> plane_points_build;// 3 per plane, at the last neighbour build
   double last_ke = -1.0, peak_overlap = 0.0, max_overlap = 0.0;
   long contacts = 0;
 };
@@ -120,7 +121,6 @@ public:
 private:
   void compute_forces();
   void build_neighbours();
-  bool needs_rebuild() const;
   void check_health();
   const PairCoefficients& coeff(std::int32_t ti, std::int32_t tj) const {
     return coeffs_[static_cast<std::size_t>((ti - 1) * ntypes_ + (tj - 1))];
@@ -162,6 +162,13 @@ private:
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
   std::vector<double> wall_shear_, wall_roll_;  // 3 per (particle, wall)
+  // Per wall, the particles within radius + skin of it at the last build: only
+  // they can touch it before the next build (the Verlet argument, as for pairs).
+  std::vector<std::vector<std::int32_t>> wall_near_;
+  std::vector<double> plane_points0_;           // plane points at the last build (moving planes)
+  // Distance of a centre (x, y, z) from wall w, with plane w's point taken from plane_points.
+  double wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& plane_points) const;
+  void build_wall_lists();  // from x0_ and plane_points0_
   std::vector<std::array<double, 6>> plane_load_, cylinder_load_;
 
   double skin_ = 0.0;
