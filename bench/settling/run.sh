@@ -11,6 +11,7 @@ root=$(cd "$here/../.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
 out=${2:-$root/runs/bench_settling}
 mkdir -p "$out/liggghts"
+out=$(cd "$out" && pwd)
 scene="$root/cases/dem_settling_box.toml"
 steps=200000   # 0.6 s at dt = 3e-6 s, as in the scene
 
