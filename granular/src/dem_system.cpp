@@ -356,7 +356,7 @@ void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* 
       k.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) / (4.0 * d2);
       const ContactResult res = evaluate(coeff(p_.type[i], p_.type[j]), k, {shear, roll}, dt);
       fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
-      fx[j] -= res.force[0]; fy_[j] -= res.force[1]; fz_[j] -= res.force[2];
+      fx[j] -= res.force[0]; fy[j] -= res.force[1]; fz[j] -= res.force[2];
       tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
       tx[j] += res.torque_j[0]; ty[j] += res.torque_j[1]; tz[j] += res.torque_j[2];
       ++nc[i];

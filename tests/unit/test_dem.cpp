@@ -275,7 +275,8 @@ TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (int i = 0; i < 5; ++i)
       for (int j = 0; j < 5; ++j)
-        for (int k = 0; k < 8; ++k) s.push_back(1.1e-3 + 2.05e-3 * i + 1e-5 * u(rng), 1.1e-3 + 2.05e-3 * j, 1.1e-3 + 2.05e-3 * k, 1e-3, 1);
+        // 0.1 % overlap: every sphere starts in contact with its lattice neighbours.
+        for (int k = 0; k < 8; ++k) s.push_back(1e-3 + 1.998e-3 * i + 1e-7 * u(rng), 1e-3 + 1.998e-3 * j, 1e-3 + 1.998e-3 * k, 1e-3, 1);
     DemSettings set;
     set.dt = 2e-7;
     set.skin = skin;
@@ -287,7 +288,9 @@ TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
     return d;
   };
   auto a = make(0.02e-3), b = make(0.02e-3), c = make(5e-3);
-  a->run(20000);
+  a->step();
+  EXPECT_EQ(a->contact_count(), 4 * 5 * 8 + 5 * 4 * 8 + 5 * 5 * 7);  // every lattice bond: pairs are exercised
+  a->run(19999);
   b->run(20000);
   c->run(20000);
   EXPECT_EQ(a->particles().z, b->particles().z);
