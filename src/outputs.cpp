@@ -30,7 +30,15 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
   j["max_temperature"] = state.max_temperature;
   j["part_height"] = part.thickness;
   j["build_time"] = state.time;
-  double absorbed = 0.0, losses = 0.0, stored = 0.0, worst = 0.0;
+  double absorbed = 0.0, losses = 0.0, stored = 0.0, worst = 0.0, overheated = 0.0;
+  int overheated_layers = 0;
+  for (const auto& l : state.layers) {
+    overheated += l.overheated_thickness;
+    overheated_layers += l.overheated_thickness > 0.0 ? 1 : 0;
+  }
+  j["overheating"] = {{"degradation_temperature", info.degradation_temperature},
+                      {"overheated_thickness", overheated},
+                      {"overheated_layers", overheated_layers}};
   auto layers = nlohmann::ordered_json::array();
   for (const auto& l : state.layers) {
     absorbed += l.absorbed_powder + l.absorbed_window;
@@ -46,6 +54,7 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                       {"max_temperature", l.max_temperature},
                       {"max_window_temperature", l.max_window_temperature},
                       {"sintered_depth", l.sintered_depth},
+                      {"overheated_thickness", l.overheated_thickness},
                       {"part_height", l.part_height},
                       {"absorbed_powder", l.absorbed_powder},
                       {"absorbed_window", l.absorbed_window},
@@ -101,13 +110,14 @@ std::string xdmf(const std::string& h5name, std::size_t n, double width) {
       "    <DataItem Dimensions=\"{0}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}:/grid/z_faces</DataItem>\n"
       "   </Geometry>\n",
       n + 1, width, h5name);
-  for (const char* f : {"density", "temperature", "peak_temperature", "neck_ratio", "initial_packing"})
+  for (const char* f : {"density", "porosity", "shrinkage", "temperature", "peak_temperature", "neck_ratio",
+                        "initial_packing"})
     s += fmt::format(
         "   <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
         "    <DataItem Dimensions=\"{1} 1 1\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{2}:/fields/{0}</DataItem>\n"
         "   </Attribute>\n",
         f, n, h5name);
-  for (const char* f : {"layer", "body"})
+  for (const char* f : {"layer", "body", "overheated"})
     s += fmt::format(
         "   <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
         "    <DataItem Dimensions=\"{1} 1 1\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">{2}:/fields/{0}</DataItem>\n"
@@ -118,8 +128,17 @@ std::string xdmf(const std::string& h5name, std::size_t n, double width) {
 }
 }  // namespace
 
-void write_fields(const std::filesystem::path& dir, const BuildState& state) {
+void write_fields(const std::filesystem::path& dir, const BuildState& state, double degradation_temperature) {
   const auto& c = state.cells;
+  std::vector<double> porosity(c.size()), shrinkage(c.size());
+  std::vector<std::int32_t> overheated(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    porosity[i] = 1.0 - c.packing[i];
+    // Uniaxial: the cell's solid volume per area is conserved, so h/h0 = phi0/phi.
+    shrinkage[i] = c.packing[i] > 0.0 ? 1.0 - c.initial_packing[i] / c.packing[i] : 0.0;
+    overheated[i] = degradation_temperature > 0.0 && c.body[i] == static_cast<std::int32_t>(CellBody::Layer) &&
+                    c.peak_temperature[i] > degradation_temperature;
+  }
   write_atomic(dir / "fields.h5", [&](const std::filesystem::path& tmp) {
     auto f = H5File::create(tmp);
     f.attribute("/", "description",
@@ -135,6 +154,9 @@ void write_fields(const std::filesystem::path& dir, const BuildState& state) {
     f.write("/fields/peak_temperature", c.peak_temperature, "K");
     f.write("/fields/neck_ratio", c.neck_ratio, "1");
     f.write("/fields/sintering_clock", c.tau, "1");
+    f.write("/fields/porosity", porosity, "1");
+    f.write("/fields/shrinkage", shrinkage, "1 (vertical, 1 - h/h0)");
+    f.write("/fields/overheated", overheated, "1 if the peak temperature exceeded the degradation limit");
     f.write("/fields/layer", c.layer, "1");
     f.write("/fields/body", c.body, "0 window, 1 substrate, 2 printed layer");
   });
@@ -192,6 +214,7 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/layers/max_temperature", col(&L::max_temperature), "K");
     f.write("/layers/max_window_temperature", col(&L::max_window_temperature), "K");
     f.write("/layers/sintered_depth", col(&L::sintered_depth), "m");
+    f.write("/layers/overheated_thickness", col(&L::overheated_thickness), "m");
     f.write("/layers/absorbed_powder", col(&L::absorbed_powder), "J/m^2");
     f.write("/layers/absorbed_window", col(&L::absorbed_window), "J/m^2");
     f.write("/layers/boundary_losses", col(&L::boundary_losses), "J/m^2");
@@ -268,6 +291,7 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   lcol("max_temperature", &L::max_temperature);
   lcol("max_window_temperature", &L::max_window_temperature);
   lcol("sintered_depth", &L::sintered_depth);
+  lcol("overheated_thickness", &L::overheated_thickness);
   lcol("absorbed_powder", &L::absorbed_powder);
   lcol("absorbed_window", &L::absorbed_window);
   lcol("boundary_losses", &L::boundary_losses);

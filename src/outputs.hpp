@@ -16,11 +16,13 @@ struct RunInfo {
   double wall_seconds = 0.0;
   double printing_area = 0.0;  // m^2
   bool resumed = false;
+  double degradation_temperature = 0.0;  // K, over-heating threshold of the powder (0: none)
 };
 
 std::string summary_json(const coupling::BuildState& state, const RunInfo& info);
 std::string timeseries_csv(const coupling::BuildState& state);
-void write_fields(const std::filesystem::path& dir, const coupling::BuildState& state);
+void write_fields(const std::filesystem::path& dir, const coupling::BuildState& state,
+                  double degradation_temperature);
 void write_checkpoint(const std::filesystem::path& path, const coupling::BuildState& state, const std::string& hash,
                       double wall_seconds);
 // Throws std::runtime_error if the checkpoint belongs to another scene.

@@ -99,7 +99,9 @@ int run_command(const RunOptions& o) {
   info.printing_area = build->printing_area();
   info.resumed = o.resume;
   write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
-  write_fields(o.out, state);
+  const auto* ps = build->context().powder_sintering;
+  info.degradation_temperature = ps ? ps->degradation_temperature : 0.0;
+  write_fields(o.out, state, info.degradation_temperature);
   info.wall_seconds = observer.wall();
   write_text_atomic(o.out / "summary.json", summary_json(state, info));  // last: its presence means complete
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -194,12 +195,19 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   rise_->rise(state, layer);
   res.part_height = density_stats(c, 1, k).thickness;
   state.layers.push_back(res);
-  // Earlier layers keep sintering while they are hot: refresh their densities.
+  // Earlier layers keep sintering while they are hot: refresh their densities
+  // and over-heating flags.
+  const double t_bad = ctx_.powder_sintering ? ctx_.powder_sintering->degradation_temperature
+                                             : std::numeric_limits<double>::infinity();
   for (auto& l : state.layers) {
     const DensityStats ls = density_stats(c, l.index, l.index);
     l.density_mean = ls.mean;
     l.density_std = ls.std;
+    l.overheated_thickness = 0.0;
   }
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c.body[i] == kLayer && c.peak_temperature[i] > t_bad)
+      state.layers[static_cast<std::size_t>(c.layer[i] - 1)].overheated_thickness += c.thickness[i];
   state.layers_done = k;
   record(state, "rise", 0.0, k);
   observer.on_layer_done(state);

@@ -52,6 +52,7 @@ MaterialLibrary make_material_library(const ParameterValues& values) {
       ps.viscosity = entry.make(q.sub("viscosity"), BuildContext{});
       ps.surface_tension = {q.number("surface_tension"), q.number("surface_tension_T_ref"),
                             q.number("surface_tension_slope")};
+      ps.degradation_temperature = q.number("degradation_temperature");
       lib.sintering[name] = std::move(ps);
     }
   }

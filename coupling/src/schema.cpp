@@ -80,6 +80,8 @@ const FileSchema& materials_schema() {
          {number("surface_tension", std::nullopt, "N/m", "melt surface tension at surface_tension_T_ref").above(0.0),
           number("surface_tension_T_ref", std::nullopt, "K", "reference temperature of the surface tension").above(0.0),
           number("surface_tension_slope", 0.0, "N/(m K)", "d gamma / d T"),
+          number("degradation_temperature", 573.15, "K",
+                 "cells whose peak temperature exceeds it are flagged as over-heated").above(0.0),
           text("source", "", "where the numbers come from")},
          "", "", true},
         {"solids.*.sintering.viscosity", "Zero-shear melt viscosity eta(T).", {text("source", "", "where the numbers come from")},

@@ -128,3 +128,22 @@ TEST(Pipeline, SameSceneSameResultBitwise) {
   EXPECT_EQ(a.cells.packing, b.cells.packing);
   EXPECT_EQ(a.cells.temperature, b.cells.temperature);
 }
+
+TEST(Pipeline, LampPowerFarTooHighStaysStableAndFlagsOverHeating) {
+  // 100x the paper's lamp power: the solver must either finish with finite
+  // temperatures or stop with a diagnosis; here it finishes, and the cells
+  // whose peak exceeded the degradation limit (573.15 K) are reported.
+  const auto s = run(fast({"thermal.lamp.power=50000"}));
+  double flagged = 0.0;
+  for (std::size_t i = 0; i < s.cells.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(s.cells.temperature[i]));
+    if (s.cells.body[i] == 2 && s.cells.peak_temperature[i] > 573.15) flagged += s.cells.thickness[i];
+  }
+  EXPECT_GT(flagged, 0.0);
+  EXPECT_DOUBLE_EQ(s.layers[0].overheated_thickness, flagged);
+  // Far above Tg densification is fast but bounded at 1.
+  EXPECT_GT(s.layers[0].density_mean, 0.9);
+  for (double p : s.cells.packing) EXPECT_LE(p, 1.0);
+  // At the paper's setting nothing is over-heated.
+  EXPECT_EQ(run(fast()).layers[0].overheated_thickness, 0.0);
+}

@@ -38,6 +38,7 @@ struct LayerResult {
   double max_temperature = 0.0;         // K, powder, during this layer's exposure
   double max_window_temperature = 0.0;  // K
   double sintered_depth = 0.0;          // m, from the window, where density rose by > 0.01
+  double overheated_thickness = 0.0;    // m of this layer whose peak temperature exceeds the degradation limit
   double absorbed_powder = 0.0;         // J/m^2
   double absorbed_window = 0.0;         // J/m^2
   double boundary_losses = 0.0;         // J/m^2

@@ -15,6 +15,9 @@ namespace sinter::coupling {
 struct PolymerSintering {
   std::shared_ptr<const sintering::ViscosityModel> viscosity;
   sintering::SurfaceTension surface_tension;
+  // Above this peak temperature a cell is flagged as over-heated (degradation,
+  // melt flow with trapped pores: the paper's "known bad" part).
+  double degradation_temperature = 573.15;  // K
 };
 
 struct PowderKind {
