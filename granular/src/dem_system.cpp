@@ -316,14 +316,18 @@ void DemSystem::split_rows() {
       row_split_[t++] = i + 1;
 }
 
-void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* fx, double* fy, double* fz,
-                            double* tx, double* ty, double* tz, std::int32_t* nc, long& contacts,
-                            double& max_overlap) {
+void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* __restrict fx,
+                            double* __restrict fy, double* __restrict fz, double* __restrict tx,
+                            double* __restrict ty, double* __restrict tz, std::int32_t* __restrict nc,
+                            long& contacts, double& max_overlap) {
   const double dt = settings_.dt;
   const double* x = p_.x.data();
   const double* y = p_.y.data();
   const double* z = p_.z.data();
   const double* r = p_.radius.data();
+  // Local tallies: the caller's slots of different threads share a cache line.
+  long n_contacts = 0;
+  double overlap_max = 0.0;
   for (std::size_t i = row_begin; i < row_end; ++i) {
     for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
       const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
@@ -361,10 +365,12 @@ void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* 
       tx[j] += res.torque_j[0]; ty[j] += res.torque_j[1]; tz[j] += res.torque_j[2];
       ++nc[i];
       ++nc[j];
-      ++contacts;
-      max_overlap = std::max(max_overlap, k.overlap);
+      ++n_contacts;
+      overlap_max = std::max(overlap_max, k.overlap);
     }
   }
+  contacts += n_contacts;
+  max_overlap = std::max(max_overlap, overlap_max);
 }
 
 void DemSystem::compute_forces() {
