@@ -3,6 +3,12 @@
 find_package(PkgConfig REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
+# The 3D heat solver integrates on SUNDIALS' PETSc N_Vector: require it now, not when it is first used.
+foreach(t SUNDIALS::cvode_shared SUNDIALS::nvecpetsc_shared SUNDIALS::sunlinsolband_shared)
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "SUNDIALS was found but lacks ${t}; install libsundials-dev (Debian 12)")
+  endif()
+endforeach()
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
 set(HDF5_PREFER_PARALLEL FALSE)
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -21,7 +21,7 @@ results="$out/times.txt"
 for rep in $(seq "$repeats"); do
   for threads in 1 2; do
     t0=$(date +%s.%N)
-    OMP_WAIT_POLICY=passive "$build/sinter" dem "$here/scene.toml" --out "$out/sinter_$threads" --set granular.threads=$threads -q > /dev/null
+    "$build/sinter" dem "$here/scene.toml" --out "$out/sinter_$threads" --set granular.threads=$threads -q > /dev/null
     t1=$(date +%s.%N)
     echo "sinter $threads $(echo "$t1 - $t0" | bc)" >> "$results"
     t0=$(date +%s.%N)

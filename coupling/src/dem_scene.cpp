@@ -113,27 +113,13 @@ const FileSchema& dem_schema() {
   return s;
 }
 
-namespace {
-std::vector<std::string> names_of(const ParameterValues& v, const std::string& group) {
-  std::vector<std::string> out;
-  const std::string prefix = group + ".";
-  for (const auto& [key, value] : v.all()) {
-    if (key.rfind(prefix, 0) != 0) continue;
-    const std::string rest = key.substr(prefix.size());
-    const std::string name = rest.substr(0, rest.find('.'));
-    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
-  }
-  return out;
-}
-}  // namespace
-
 DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
   const ParameterView g(values, "granular");
   DemScene scene;
   // Types, ordered by id.
   std::map<std::string, std::int32_t> ids;
   std::vector<granular::MaterialType> types;
-  auto type_names = names_of(values, "granular.types");
+  auto type_names = values.children("granular.types");
   std::map<std::int64_t, std::string> by_id;
   for (const auto& name : type_names) {
     const auto id = ParameterView(values, "granular.types." + name).integer("id");
@@ -194,7 +180,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   auto& dem = *scene.system;
 
   std::set<std::pair<int, int>> covered;
-  for (const auto& name : names_of(values, "granular.pairs")) {
+  for (const auto& name : values.children("granular.pairs")) {
     const ParameterView p(values, "granular.pairs." + name);
     granular::PairParameters q;
     const std::string model = p.text("model");
@@ -217,7 +203,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   }
 
   std::set<int> wall_types;
-  for (const auto& name : names_of(values, "granular.walls")) {
+  for (const auto& name : values.children("granular.walls")) {
     const ParameterView w(values, "granular.walls." + name);
     const int t = type_id(w.prefix() + ".type", w.text("type"));
     wall_types.insert(t);
@@ -243,9 +229,9 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   }
   // Planes come first in the engine's wall order, then cylinders.
   std::size_t np = 0, nc = 0;
-  for (const auto& name : names_of(values, "granular.walls"))
+  for (const auto& name : values.children("granular.walls"))
     if (ParameterView(values, "granular.walls." + name).text("model") == "plane") scene.walls.push_back({name, true, np++});
-  for (const auto& name : names_of(values, "granular.walls"))
+  for (const auto& name : values.children("granular.walls"))
     if (ParameterView(values, "granular.walls." + name).text("model") != "plane") scene.walls.push_back({name, false, nc++});
 
   // Every pair of types that can touch needs a contact model.

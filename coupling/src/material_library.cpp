@@ -20,23 +20,11 @@ thermal::PiecewiseLinear to_curve(const Table2& t, const std::string& key) {
   }
 }
 
-// Names of the entries of a group ("solids") present in the values.
-std::vector<std::string> names_in(const ParameterValues& v, const std::string& group) {
-  std::vector<std::string> names;
-  const std::string prefix = group + ".";
-  for (const auto& [key, value] : v.all()) {
-    if (key.rfind(prefix, 0) != 0) continue;
-    const std::string rest = key.substr(prefix.size());
-    const std::string name = rest.substr(0, rest.find('.'));
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-  }
-  return names;
-}
 }  // namespace
 
 MaterialLibrary make_material_library(const ParameterValues& values) {
   MaterialLibrary lib;
-  for (const auto& name : names_in(values, "solids")) {
+  for (const auto& name : values.children("solids")) {
     const ParameterView p(values, "solids." + name);
     thermal::SolidProperties s;
     s.name = name;
@@ -56,7 +44,7 @@ MaterialLibrary make_material_library(const ParameterValues& values) {
       lib.sintering[name] = std::move(ps);
     }
   }
-  for (const auto& name : names_in(values, "gases")) {
+  for (const auto& name : values.children("gases")) {
     const ParameterView p(values, "gases." + name);
     thermal::GasProperties g;
     g.name = name;
@@ -65,7 +53,7 @@ MaterialLibrary make_material_library(const ParameterValues& values) {
     g.specific_heat = p.number("specific_heat");
     lib.gases[name] = g;
   }
-  for (const auto& name : names_in(values, "powders")) {
+  for (const auto& name : values.children("powders")) {
     const ParameterView p(values, "powders." + name);
     PowderKind k;
     k.name = name;

@@ -1,5 +1,6 @@
 #include "sinter/coupling/parameters.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace sinter::coupling {
@@ -63,6 +64,18 @@ ParameterSpec curve(std::string key, std::optional<Table2> def, std::string unit
   s.unit = std::move(unit);
   s.doc = std::move(doc);
   return s;
+}
+
+std::vector<std::string> ParameterValues::children(const std::string& group) const {
+  std::vector<std::string> out;
+  const std::string prefix = group + ".";
+  for (const auto& [key, value] : values_) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const std::string rest = key.substr(prefix.size());
+    const std::string name = rest.substr(0, rest.find('.'));
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+  }
+  return out;
 }
 
 const Value* ParameterValues::find(const std::string& full_key) const {

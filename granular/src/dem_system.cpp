@@ -545,7 +545,10 @@ void DemSystem::step() {
     compute_forces();
   }
   // Velocity Verlet: half kick, drift, forces, half kick.
+  // Per-particle loops are independent: threaded, and exact whatever the thread count.
+  const int nt = std::max(1, settings_.threads);
   auto half_kick = [&] {
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (std::size_t i = 0; i < n; ++i) {
       const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
       p_.vx[i] += h * (fx_[i] * im + g_[0]);
@@ -560,12 +563,13 @@ void DemSystem::step() {
   // Drift, and find whether any particle has moved half the skin since the last build.
   const double lim = 0.25 * skin_ * skin_;
   bool rebuild = false;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(|| : rebuild) if (nt > 1)
   for (std::size_t i = 0; i < n; ++i) {
     p_.x[i] += dt * p_.vx[i];
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
     const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
-    rebuild |= dx * dx + dy * dy + dz * dz > lim;
+    rebuild = rebuild || dx * dx + dy * dy + dz * dz > lim;
   }
   for (auto& w : planes_)
     for (int a = 0; a < 3; ++a) w.point[a] += dt * w.velocity[a];

@@ -308,6 +308,23 @@ TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
 
 #include "sinter/granular/insertion.hpp"
 
+namespace {
+// Six planes closing the box [0, Lx] x [0, Ly] x [0, Lz].
+void add_box(DemSystem& dem, double lx, double ly, double lz) {
+  const double L[3] = {lx, ly, lz};
+  for (int a = 0; a < 3; ++a) {
+    PlaneWall lo, hi;
+    lo.normal[0] = lo.normal[1] = lo.normal[2] = 0.0;
+    hi.normal[0] = hi.normal[1] = hi.normal[2] = 0.0;
+    lo.normal[a] = 1.0;
+    hi.normal[a] = -1.0;
+    hi.point[a] = L[a];
+    dem.add_plane(lo);
+    dem.add_plane(hi);
+  }
+}
+}  // namespace
+
 TEST(DemInsertion, SequentialGenerationIsOverlapFreeInsideAndReproducible) {
   InsertionRequest r;
   r.region = BoxRegion{{0, 0, 0}, {20e-3, 20e-3, 30e-3}};
@@ -349,16 +366,7 @@ TEST(DemCheckpoint, RestoredStateContinuesBitwise) {
     p.rolling_friction = 0.1;
     p.cohesion_energy_density = 1e3;
     d->set_pair(1, 1, p);
-    for (int a = 0; a < 3; ++a) {
-      PlaneWall lo, hi;
-      lo.normal[0] = lo.normal[1] = lo.normal[2] = 0;
-      hi.normal[0] = hi.normal[1] = hi.normal[2] = 0;
-      lo.normal[a] = 1;
-      hi.normal[a] = -1;
-      hi.point[a] = a == 2 ? 20e-3 : 10e-3;
-      d->add_plane(lo);
-      d->add_plane(hi);
-    }
+    add_box(*d, 10e-3, 10e-3, 20e-3);
     d->set_gravity(0, 0, -9.81);
     d->schedule_gravity({0.03, {0, 0, 9.81}});
     return d;
@@ -407,16 +415,7 @@ double settled_packing(double kappa, bool cohesion_reduces_friction = true) {
   p.cohesion_energy_density = kappa;
   p.cohesion_reduces_friction = cohesion_reduces_friction;
   dem.set_pair(1, 1, p);
-  for (int a = 0; a < 3; ++a) {
-    PlaneWall lo, hi;
-    lo.normal[0] = lo.normal[1] = lo.normal[2] = 0.0;
-    hi.normal[0] = hi.normal[1] = hi.normal[2] = 0.0;
-    lo.normal[a] = 1.0;
-    hi.normal[a] = -1.0;
-    hi.point[a] = a == 2 ? 40e-3 : 12e-3;
-    dem.add_plane(lo);
-    dem.add_plane(hi);
-  }
+  add_box(dem, 12e-3, 12e-3, 40e-3);
   dem.set_gravity(0, 0, -9.81);
   dem.check_time_step();
   dem.run(70000);  // 0.21 s: poured and at rest

@@ -54,6 +54,9 @@ public:
   void set(const std::string& full_key, Value v) { values_[full_key] = std::move(v); }
   const Value* find(const std::string& full_key) const;
   const std::map<std::string, Value>& all() const { return values_; }
+  // Names of the entries of a dynamic group: children("solids") -> {"PS", "fused_silica", ...},
+  // in first-appearance (sorted key) order.
+  std::vector<std::string> children(const std::string& group) const;
 
 private:
   std::map<std::string, Value> values_;
