@@ -26,11 +26,11 @@ def load(path):
     return np.column_stack([c["x"], c["y"], c["z"]]), c["radius"]
 
 
-def packing(pos, rad, L=0.03, h=1e-4):
-    d = 2 * rad.max()
+def packing(pos, rad, L=0.03, h=1e-4, margin=None):
+    m = 3 * 2 * rad.max() if margin is None else margin
     top = np.quantile(pos[:, 2], 0.99)
-    lo = np.array([3 * d, 3 * d, 3 * d])
-    hi = np.array([L - 3 * d, L - 3 * d, top - 3 * d])
+    lo = np.array([m, m, m])
+    hi = np.array([L - m, L - m, top - m])
     n = np.maximum(((hi - lo) / h).astype(int), 1)
     axes = [lo[a] + (np.arange(n[a]) + 0.5) * h for a in range(3)]
     inside = np.zeros(n, dtype=bool)
