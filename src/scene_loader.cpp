@@ -208,6 +208,24 @@ private:
       case ParameterType::String:
         if (auto s = n.value_exact<std::string>()) return *s;
         fail_at(&n, key, "expected a string");
+      case ParameterType::RowList: {
+        const auto* arr = n.as_array();
+        if (!arr) fail_at(&n, key, fmt::format("expected a list of rows of {} numbers", spec.columns));
+        coupling::Rows out;
+        for (const auto& e : *arr) {
+          const auto* row = e.as_array();
+          if (!row || row->size() != spec.columns)
+            fail_at(&e, key, fmt::format("expected each row as a list of {} numbers ({})", spec.columns, spec.doc));
+          std::vector<double> r;
+          for (const auto& x : *row) {
+            if (!x.is_number()) fail_at(&x, key, "expected a number");
+            r.push_back(*x.value<double>());
+            if (!std::isfinite(r.back())) fail_at(&x, key, "expected a finite number");
+          }
+          out.push_back(std::move(r));
+        }
+        return out;
+      }
       case ParameterType::Curve: {
         if (n.is_number()) return coupling::Table2{{0.0, *n.value<double>()}};
         const auto* arr = n.as_array();
@@ -343,6 +361,14 @@ toml::table to_toml(const ParameterValues& values) {
           if constexpr (std::is_same_v<T, coupling::Table2>) {
             toml::array arr;
             for (const auto& [a, b] : x) arr.push_back(toml::array{a, b});
+            t->insert_or_assign(parts.back(), std::move(arr));
+          } else if constexpr (std::is_same_v<T, coupling::Rows>) {
+            toml::array arr;
+            for (const auto& row : x) {
+              toml::array r;
+              for (double v : row) r.push_back(v);
+              arr.push_back(std::move(r));
+            }
             t->insert_or_assign(parts.back(), std::move(arr));
           } else {
             t->insert_or_assign(parts.back(), x);

@@ -82,7 +82,8 @@ const FileSchema& dem_schema() {
           number("output_interval", 1e-3, "s", "timeseries interval").above(0.0),
           number("snapshot_interval", 0.0, "s", "HDF5 particle snapshot interval, 0 = final only").at_least(0.0),
           number("checkpoint_interval", 0.0, "s", "checkpoint interval, 0 = none").at_least(0.0),
-          text("particles_file", "", "CSV x,y,z,vx,vy,vz,wx,wy,wz,radius,type (relative to the scene)")}},
+          text("particles_file", "", "CSV x,y,z,vx,vy,vz,wx,wy,wz,radius,type (relative to the scene)"),
+          rows("particles", 11, "SI", "particles listed in the scene: [x, y, z, vx, vy, vz, wx, wy, wz, radius, type]")}},
         {"granular.gravity", "Gravity; its z component may change at given times (+1 g, 0 g, -1 g).",
          {number("x", 0.0, "m/s^2", "x component"), number("y", 0.0, "m/s^2", "y component"),
           number("z", -9.81, "m/s^2", "z component at the start"),
@@ -149,6 +150,14 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     const auto path = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : scene_dir / file;
     particles = granular::read_particles_csv(path.string());
   }
+  for (const auto& row : g.rows("particles")) {
+    const auto t = static_cast<std::int32_t>(row[10]);
+    if (t < 1 || static_cast<double>(t) != row[10] || !(row[9] > 0.0))
+      throw std::invalid_argument("granular.particles: each row needs a radius > 0 and an integer type >= 1");
+    particles.push_back(row[0], row[1], row[2], row[9], t);
+    particles.vx.back() = row[3]; particles.vy.back() = row[4]; particles.vz.back() = row[5];
+    particles.wx.back() = row[6]; particles.wy.back() = row[7]; particles.wz.back() = row[8];
+  }
   if (g.has("insert.radius")) {
     const ParameterView in = g.sub("insert");
     granular::InsertionRequest r;
@@ -168,7 +177,8 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       particles.vz.back() = in.number("velocity_z");
     }
   }
-  if (particles.size() == 0) throw std::invalid_argument("granular: no particles (give particles_file or [granular.insert])");
+  if (particles.size() == 0)
+    throw std::invalid_argument("granular: no particles (give particles, particles_file or [granular.insert])");
 
   granular::DemSettings set;
   set.dt = g.number("dt");

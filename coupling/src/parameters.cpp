@@ -12,6 +12,7 @@ const char* type_name(ParameterType t) {
     case ParameterType::Number: return "number";
     case ParameterType::String: return "string";
     case ParameterType::Curve: return "curve";
+    case ParameterType::RowList: return "rows";
   }
   return "?";
 }
@@ -78,6 +79,17 @@ std::vector<std::string> ParameterValues::children(const std::string& group) con
   return out;
 }
 
+ParameterSpec rows(std::string key, std::size_t columns, std::string unit, std::string doc) {
+  ParameterSpec s;
+  s.key = std::move(key);
+  s.type = ParameterType::RowList;
+  s.default_value = Rows{};
+  s.columns = columns;
+  s.unit = std::move(unit);
+  s.doc = std::move(doc);
+  return s;
+}
+
 const Value* ParameterValues::find(const std::string& full_key) const {
   auto it = values_.find(full_key);
   return it == values_.end() ? nullptr : &it->second;
@@ -124,6 +136,12 @@ bool ParameterView::boolean(const std::string& key) const {
   const Value& v = get(key);
   if (auto* b = std::get_if<bool>(&v)) return *b;
   throw std::logic_error("parameter '" + prefix_ + "." + key + "' is not a boolean");
+}
+
+const Rows& ParameterView::rows(const std::string& key) const {
+  const Value& v = get(key);
+  if (auto* t = std::get_if<Rows>(&v)) return *t;
+  throw std::logic_error("parameter '" + prefix_ + "." + key + "' is not a list of rows");
 }
 
 const Table2& ParameterView::curve(const std::string& key) const {

@@ -113,6 +113,7 @@ std::string format_value(const Value& v) {
         if constexpr (std::is_same_v<T, bool>) o << (x ? "true" : "false");
         else if constexpr (std::is_same_v<T, std::string>) o << '"' << x << '"';
         else if constexpr (std::is_same_v<T, Table2>) o << "(curve, " << x.size() << " points)";
+        else if constexpr (std::is_same_v<T, Rows>) o << (x.empty() ? "none" : "(" + std::to_string(x.size()) + " rows)");
         else o << x;
       },
       v);

@@ -66,4 +66,44 @@ expect(r.returncode == 1 and "blow-up" in r.stderr, f"rc {r.returncode}: {r.stde
 checks += 1
 expect(os.path.exists(os.path.join(bad, "particles_last_good.csv")) and not os.path.exists(os.path.join(bad, "summary.json")),
        "blow-up must leave the last good state and no summary")
+# Particles listed in the scene: two spheres meeting head-on (e = 1 by exact restitution -> they swap speeds).
+d = scene_dir()
+listed = os.path.join(d, "listed.toml")
+with open(listed, "w") as f:
+    f.write("""[granular]
+dt = 1e-7
+time = 0.002
+particles = [
+  [-0.0011, 0, 0, 0.5, 0, 0, 0, 0, 0, 0.001, 1],
+  [0.0011, 0, 0, -0.5, 0, 0, 0, 0, 0, 0.001, 1],
+]
+
+[granular.gravity]
+z = 0.0
+
+[granular.types.PS]
+id = 1
+density = 1050.0
+
+[granular.pairs.PS_PS]
+a = "PS"
+b = "PS"
+restitution = 1.0
+friction = 0.0
+""")
+lo = tmpdir("dem_listed")
+run("dem", listed, "--out", lo, "-q", check=0)
+with open(os.path.join(lo, "particles_final.csv")) as f:
+    rows = list(csv.DictReader(f))
+checks += 1
+expect(len(rows) == 2 and abs(float(rows[0]["vx"]) + 0.5) < 5e-3 and abs(float(rows[1]["vx"]) - 0.5) < 5e-3,
+       f"listed particles: elastic head-on impact should reverse both velocities: {rows}")
+with open(listed) as f:
+    text = f.read().replace("0.001, 1],\n]", "0.001],\n]")
+bad = os.path.join(d, "listed_bad.toml")
+with open(bad, "w") as f:
+    f.write(text)
+r = run("dem", bad, "--out", tmpdir("dem_listed_bad"))
+checks += 1
+expect(r.returncode == 2 and ":6:" in r.stderr and "11 numbers" in r.stderr, f"bad particle row: {r.stderr}")
 finish("dem", checks)

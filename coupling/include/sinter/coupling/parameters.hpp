@@ -15,9 +15,10 @@
 namespace sinter::coupling {
 
 using Table2 = std::vector<std::pair<double, double>>;  // e.g. k(T) as [[T, k], ...]
-using Value = std::variant<bool, std::int64_t, double, std::string, Table2>;
+using Rows = std::vector<std::vector<double>>;           // e.g. particles as [[x, y, z, ...], ...]
+using Value = std::variant<bool, std::int64_t, double, std::string, Table2, Rows>;
 
-enum class ParameterType { Boolean, Integer, Number, String, Curve };
+enum class ParameterType { Boolean, Integer, Number, String, Curve, RowList };
 const char* type_name(ParameterType t);
 
 struct ParameterSpec {
@@ -32,6 +33,7 @@ struct ParameterSpec {
   bool max_exclusive = false;
   std::vector<std::string> choices;       // for strings; empty = any
   std::string reference;                  // for strings: must name an entry of this materials-file group
+  std::size_t columns = 0;                // for rows: numbers per row
 
   // Fluent helpers keep schema tables readable.
   ParameterSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }
@@ -47,6 +49,7 @@ ParameterSpec integer(std::string key, std::optional<std::int64_t> def, std::str
 ParameterSpec text(std::string key, std::optional<std::string> def, std::string doc);
 ParameterSpec boolean(std::string key, std::optional<bool> def, std::string doc);
 ParameterSpec curve(std::string key, std::optional<Table2> def, std::string unit, std::string doc);
+ParameterSpec rows(std::string key, std::size_t columns, std::string unit, std::string doc);  // default: none
 
 // A validated, fully resolved set of values keyed by their full dotted path.
 class ParameterValues {
@@ -73,6 +76,7 @@ public:
   const std::string& text(const std::string& key) const;
   bool boolean(const std::string& key) const;
   const Table2& curve(const std::string& key) const;
+  const Rows& rows(const std::string& key) const;
   bool has(const std::string& key) const;
   ParameterView sub(const std::string& key) const;
   const std::string& prefix() const { return prefix_; }
