@@ -3,6 +3,7 @@
 // loads, summary.json) and checkpoints that resume bit for bit.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -220,6 +221,7 @@ int dem_command(const RunOptions& o) {
   auto wall = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   try {
     while (dem.steps_done() < end_step) {
+      if (dem.steps_done() + 1 == end_step) dem.record_contact_forces(true);  // the final state's contact forces
       dem.step();
       const long s = dem.steps_done();
       if (s % out_every == 0 || s == end_step) {
@@ -278,6 +280,30 @@ int dem_command(const RunOptions& o) {
   j["max_overlap"] = dem.max_overlap();
   j["kinetic_translational"] = dem.translational_energy();
   j["kinetic_rotational"] = dem.rotational_energy();
+  {
+    // Distribution of particle-particle normal forces at the end, normalised by their mean.
+    const auto fn = dem.contact_normal_forces();
+    double mean = 0.0, var = 0.0, fmax = 0.0;
+    for (double f : fn) { mean += f; fmax = std::max(fmax, f); }
+    if (!fn.empty()) mean /= static_cast<double>(fn.size());
+    long above2 = 0;
+    std::vector<long> hist(20, 0);  // bins of f / <f> of width 0.25 from 0 to 5 (last bin: beyond)
+    for (double f : fn) {
+      var += (f - mean) * (f - mean);
+      if (mean > 0.0) {
+        above2 += f > 2.0 * mean;
+        const double x = f / mean;
+        hist[static_cast<std::size_t>(std::clamp(x / 0.25, 0.0, 19.0))] += 1;
+      }
+    }
+    j["contact_forces"] = {{"count", fn.size()},
+                           {"mean", mean},
+                           {"std", fn.empty() ? 0.0 : std::sqrt(var / static_cast<double>(fn.size()))},
+                           {"max_over_mean", mean > 0.0 ? fmax / mean : 0.0},
+                           {"fraction_above_twice_mean", fn.empty() ? 0.0 : static_cast<double>(above2) / static_cast<double>(fn.size())},
+                           {"histogram_f_over_mean_bin_width", 0.25},
+                           {"histogram_f_over_mean", hist}};
+  }
   j["stability"] = {{"safe_dt", st.safe_dt}, {"limiting", st.limiting}, {"hertz_time", st.hertz_time},
                     {"rayleigh_time", st.rayleigh_time}, {"damping_limit", st.damping_limit},
                     {"oscillation_limit", st.oscillation_limit}};

@@ -23,10 +23,14 @@ for name in order:
     rows = list(csv.DictReader(open(os.path.join(d, "timeseries.csv"))))
     weight = 1050 * 4 / 3 * np.pi * np.sum(rad ** 3) * 9.81
     load_ratio = -float(rows[-1]["bottom_fz[N]"]) / weight
-    res[name] = (phi, load_ratio, s["max_overlap"] / rad.min(), s["steps"], float(times[name]))
+    cf = s.get("contact_forces", {})
+    res[name] = (phi, load_ratio, s["max_overlap"] / rad.min(), s["steps"], float(times[name]),
+                 cf.get("std", 0) / cf["mean"] if cf.get("mean") else float("nan"),
+                 cf.get("fraction_above_twice_mean", float("nan")))
 ref = res["Y_5e9_ref"][0]
-print("| run | packing | minus the Y = 5 GPa run | bottom load / weight | max overlap / R | steps | wall s |")
-print("|---|---|---|---|---|---|---|")
+print("| run | packing | minus the Y = 5 GPa run | bottom load / weight | max overlap / R | force std / mean | "
+      "forces > 2 x mean | steps | wall s |")
+print("|---|---|---|---|---|---|---|---|---|")
 for name in order:
-    phi, lr, ov, st, w = res[name]
-    print(f"| {name} | {phi:.4f} | {phi - ref:+.4f} | {lr:.3f} | {ov:.4f} | {st} | {w:.1f} |")
+    phi, lr, ov, st, w, cv, f2 = res[name]
+    print(f"| {name} | {phi:.4f} | {phi - ref:+.4f} | {lr:.3f} | {ov:.4f} | {cv:.3f} | {f2:.3f} | {st} | {w:.1f} |")

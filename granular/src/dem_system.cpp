@@ -338,6 +338,7 @@ void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* 
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rsum * rsum) {
         clear_history(shear, roll);
+        if (record_fn_) slot_fn_[static_cast<std::size_t>(s)] = 0.0;
         continue;
       }
       const double dist = std::sqrt(d2);
@@ -359,6 +360,7 @@ void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* 
       const double dr = r[i] - r[j];
       k.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) / (4.0 * d2);
       const ContactResult res = evaluate(coeff(p_.type[i], p_.type[j]), k, {shear, roll}, dt);
+      if (record_fn_) slot_fn_[static_cast<std::size_t>(s)] = res.normal_force;
       fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
       fx[j] -= res.force[0]; fy[j] -= res.force[1]; fz[j] -= res.force[2];
       tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
@@ -375,6 +377,7 @@ void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* 
 
 void DemSystem::compute_forces() {
   const std::size_t n = p_.size();
+  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   std::fill(fx_.begin(), fx_.end(), 0.0);
   std::fill(fy_.begin(), fy_.end(), 0.0);
@@ -733,6 +736,18 @@ void DemSystem::restore(const DemState& s) {
   max_overlap_ = s.max_overlap;
   contacts_ = s.contacts;
   split_rows();
+}
+
+}  // namespace sinter::granular
+
+namespace sinter::granular {
+
+std::vector<double> DemSystem::contact_normal_forces() const {
+  std::vector<double> out;
+  if (slot_fn_.size() != nbr_.size()) return out;
+  for (std::size_t s = 0; s < slot_fn_.size(); ++s)
+    if (slot_fn_[s] != 0.0) out.push_back(slot_fn_[s]);
+  return out;
 }
 
 }  // namespace sinter::granular

@@ -490,3 +490,23 @@ TEST(DemWalls, RotatingCylinderDragsAParticleLikeABelt) {
   const double vt = (-q.vx[0] * q.y[0] + q.vy[0] * q.x[0]) / std::hypot(q.x[0], q.y[0]);
   EXPECT_NEAR(vt / (2.0 / 7.0 * V), 1.0, 0.02);
 }
+
+TEST(DemContactForces, RecordedNormalForceOfAStackIsTheUpperWeight) {
+  // Two spheres stacked on a plane under gravity, at rest: the pair carries the upper sphere's weight.
+  ParticleStore s;
+  s.push_back(0, 0, kR, kR, 1);
+  s.push_back(0, 0, 3 * kR, kR, 1);
+  DemSettings set;
+  set.dt = 2e-7;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  dem.set_pair(1, 1, material(0.3, false));
+  dem.add_plane(PlaneWall{});
+  dem.set_gravity(0, 0, -9.81);
+  dem.run(100000);  // settle
+  dem.record_contact_forces(true);
+  dem.step();
+  const auto fn = dem.contact_normal_forces();
+  ASSERT_EQ(fn.size(), 1u);
+  EXPECT_NEAR(fn[0] / (mass() * 9.81), 1.0, 1e-3);
+  EXPECT_NEAR(-dem.plane_load(0)[2] / (2 * mass() * 9.81), 1.0, 1e-3);
+}

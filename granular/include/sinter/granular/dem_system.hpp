@@ -90,6 +90,11 @@ public:
   void step();
   void run(long steps);
   DemState state() const;
+  // Record the normal force of every particle-particle contact during the
+  // next steps (off by default: it costs a store per neighbour slot).
+  void record_contact_forces(bool on) { record_fn_ = on; }
+  // Normal forces (N, cohesion included) of the touching pairs at the last recorded step.
+  std::vector<double> contact_normal_forces() const;
   // Throws std::invalid_argument if the state does not fit this system (particle or wall counts).
   void restore(const DemState& s);
 
@@ -177,6 +182,8 @@ private:
   double max_overlap_ = 0.0;
   double peak_overlap_ = 0.0;  // largest overlap since the last health check
   double last_ke_ = -1.0;
+  bool record_fn_ = false;
+  std::vector<double> slot_fn_;  // per neighbour slot, when recording
 };
 
 }  // namespace sinter::granular
