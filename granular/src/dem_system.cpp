@@ -399,8 +399,10 @@ void DemSystem::compute_forces() {
                 contacts_, max_overlap_);
   } else {
     thread_forces_.resize(static_cast<std::size_t>(nt));
-    std::vector<long> contacts(static_cast<std::size_t>(nt), 0);
-    std::vector<double> overlap(static_cast<std::size_t>(nt), 0.0);
+    thread_contacts_.assign(static_cast<std::size_t>(nt), 0);
+    thread_overlap_.assign(static_cast<std::size_t>(nt), 0.0);
+    auto& contacts = thread_contacts_;
+    auto& overlap = thread_overlap_;
 #pragma omp parallel num_threads(nt)
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());

@@ -159,6 +159,8 @@ private:
     std::vector<std::int32_t> nc;
   };
   std::vector<ThreadForces> thread_forces_;
+  std::vector<long> thread_contacts_;     // per-thread tallies, kept to avoid a per-step allocation
+  std::vector<double> thread_overlap_;
   std::vector<std::size_t> row_split_;  // first row of each thread's chunk, balanced by neighbour count
   void split_rows();
   void pair_forces(std::size_t row_begin, std::size_t row_end, double* fx, double* fy, double* fz, double* tx,
