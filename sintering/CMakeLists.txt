@@ -4,6 +4,7 @@ add_library(sinter_sintering STATIC
   src/sintering_clock.cpp
   src/frenkel_neck_growth.cpp
   src/pokluda_neck_growth.cpp
+  src/hopper_neck_growth.cpp
   src/densification.cpp
   src/neck_growth_registry.cpp)
 add_library(sinter::sintering ALIAS sinter_sintering)

@@ -22,7 +22,7 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
   j["resumed"] = info.resumed;
   j["wall_seconds"] = info.wall_seconds;
   j["units"] = {{"density", "1 (solid volume fraction)"}, {"temperature", "K"}, {"length", "m"},
-                {"energy_per_area", "J/m^2"}, {"energy", "J"}, {"time", "s"}};
+                {"energy_per_area", "J/m^2"}, {"energy", "J"}, {"time", "s"}, {"pressure", "Pa"}};
   const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
   j["layers_done"] = state.layers_done;
   j["density_mean"] = part.mean;
@@ -55,6 +55,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                       {"max_window_temperature", l.max_window_temperature},
                       {"sintered_depth", l.sintered_depth},
                       {"overheated_thickness", l.overheated_thickness},
+                      {"sintering_shrinkage", l.sintering_shrinkage},
+                      {"applied_pressure", l.applied_pressure},
                       {"part_height", l.part_height},
                       {"absorbed_powder", l.absorbed_powder},
                       {"absorbed_window", l.absorbed_window},
@@ -215,6 +217,8 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/layers/max_window_temperature", col(&L::max_window_temperature), "K");
     f.write("/layers/sintered_depth", col(&L::sintered_depth), "m");
     f.write("/layers/overheated_thickness", col(&L::overheated_thickness), "m");
+    f.write("/layers/sintering_shrinkage", col(&L::sintering_shrinkage), "m");
+    f.write("/layers/applied_pressure", col(&L::applied_pressure), "Pa");
     f.write("/layers/absorbed_powder", col(&L::absorbed_powder), "J/m^2");
     f.write("/layers/absorbed_window", col(&L::absorbed_window), "J/m^2");
     f.write("/layers/boundary_losses", col(&L::boundary_losses), "J/m^2");
@@ -292,6 +296,8 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   lcol("max_window_temperature", &L::max_window_temperature);
   lcol("sintered_depth", &L::sintered_depth);
   lcol("overheated_thickness", &L::overheated_thickness);
+  lcol("sintering_shrinkage", &L::sintering_shrinkage);
+  lcol("applied_pressure", &L::applied_pressure);
   lcol("absorbed_powder", &L::absorbed_powder);
   lcol("absorbed_window", &L::absorbed_window);
   lcol("boundary_losses", &L::boundary_losses);

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
-p = [float(r["sintering.pressure"]) for r in rows]
+p = [float(r["sintering.pressure.value"]) for r in rows]
 rho = [float(r["density_mean[-]"]) for r in rows]
 sd = [float(r["density_std[-]"]) for r in rows]
 print("| pressure [kPa] | part density mean | std |\n|---|---|---|")

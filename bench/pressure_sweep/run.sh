@@ -10,5 +10,5 @@ build=$(cd "${1:-$root/build}" && pwd)
 out=${2:-$root/runs/pressure_sweep}
 py=${PYTHON:-/usr/bin/python3}
 "$build/sinter" sweep "$root/cases/paper_ss_ground.toml" --set sintering.model=pokluda \
-  --vary sintering.pressure=0,1000,2000,5000,8870,10000,20000,30000,40000,50000 --out "$out" -q
+  --set sintering.pressure.mode=load --vary sintering.pressure.value=0,1000,2000,5000,8870,10000,20000,30000,40000,50000 --out "$out" -q
 "$py" "$here/plot.py" "$out/sweep.csv" "$root/docs/figures/density_vs_pressure.png"

@@ -182,7 +182,12 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   state.max_temperature = std::max(state.max_temperature, res.max_temperature);
 
   observer.on_stage(state, k, "sintering");
-  sintering_->sinter(state, history_);
+  double stack_before = 0.0, stack_after = 0.0;
+  for (std::size_t i = nw; i < c.size(); ++i) stack_before += c.thickness[i];
+  const SinteringResult sr = sintering_->sinter(state, history_);
+  for (std::size_t i = nw; i < c.size(); ++i) stack_after += c.thickness[i];
+  res.sintering_shrinkage = stack_before - stack_after;
+  res.applied_pressure = sr.max_pressure;
   // Sintered depth: contiguous powder from the window whose density rose by > 0.01 in this exposure.
   for (std::size_t i = nw; i < c.size() && c.body[i] == kLayer; ++i) {
     if (c.packing[i] - packing_before[i] <= 0.01) break;

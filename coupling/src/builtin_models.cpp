@@ -53,7 +53,11 @@ const Registry<SinteringModel>& sintering_registry() {
     });
     reg.add(pokluda_sintering_description(), [](const ParameterView& p, const BuildContext& ctx) {
       return std::unique_ptr<SinteringModel>(std::make_unique<ViscousSintering>(
-          sintering::make_neck_growth_model("pokluda"), densification_parameters(p), p.number("pressure"), ctx));
+          sintering::make_neck_growth_model("pokluda"), densification_parameters(p), pressure_program(p), ctx));
+    });
+    reg.add(hopper_sintering_description(), [](const ParameterView&, const BuildContext& ctx) {
+      return std::unique_ptr<SinteringModel>(
+          std::make_unique<ViscousSintering>(sintering::make_neck_growth_model("hopper"), ctx));
     });
     return reg;
   }();

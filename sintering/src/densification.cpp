@@ -33,7 +33,30 @@ DensificationModel::DensificationModel(std::shared_ptr<const NeckGrowthModel> ne
   if (!(p_.switch_width >= 0.0)) throw std::invalid_argument("DensificationModel: switch width must be >= 0");
   if (!(p_.pores_per_particle > 0.0))
     throw std::invalid_argument("DensificationModel: pores per particle must be positive");
+  if (!(p_.network_strain_limit >= 0.0))
+    throw std::invalid_argument("DensificationModel: network strain limit must be >= 0");
   cbrt_n_ = std::cbrt(p_.pores_per_particle);
+}
+
+double DensificationModel::network_factor(double density, double initial_density) const {
+  if (p_.network_strain_limit <= 0.0) return 1.0;
+  const double e = 1.0 - std::cbrt(initial_density / std::max(density, initial_density));
+  return std::max(0.0, 1.0 - e / p_.network_strain_limit);
+}
+
+double DensificationModel::network_density_limit(double initial_density) const {
+  if (p_.network_strain_limit <= 0.0) return 1.0;
+  const double f = 1.0 - p_.network_strain_limit;
+  return std::min(1.0, initial_density / (f * f * f));
+}
+
+double DensificationModel::loading_factor(double density) const {
+  switch (p_.loading) {
+    case Loading::Die: return density;
+    case Loading::FreeSides: return 1.0 / 3.0;
+    case Loading::Hydrostatic: break;
+  }
+  return 1.0;
 }
 
 double DensificationModel::closed_pore_weight(double density) const {
@@ -45,6 +68,7 @@ double DensificationModel::closed_pore_weight(double density) const {
 double DensificationModel::reduced_rate(double density, double initial_density, double p_hat) const {
   if (density >= 1.0) return 0.0;
   const double rho = std::max(density, initial_density);
+  p_hat *= loading_factor(rho);
   const double w = closed_pore_weight(rho);
   double r = 0.0;
   if (w < 1.0) r += (1.0 - w) * neck_->density_rate_at(rho, initial_density) * (1.0 + p_hat / (3.0 * rho * rho));
@@ -52,7 +76,7 @@ double DensificationModel::reduced_rate(double density, double initial_density, 
     const double phi = 1.0 - rho;  // porosity
     r += w * (1.5 * cbrt_n_ * std::cbrt(phi * phi * rho) + 0.75 * p_hat * phi);
   }
-  return r;
+  return r * network_factor(rho, initial_density);
 }
 
 double DensificationModel::rate(double density, double initial_density, double T, double P) const {
@@ -68,15 +92,15 @@ double DensificationModel::rate(double density, double initial_density, double T
 double DensificationModel::du_dt(double u, double initial_density, double T, double P) const {
   const double eta = viscosity_->viscosity(T);
   if (!std::isfinite(eta)) return 0.0;
-  const double kg = gamma_(T) / (eta * a0_), kp = P / eta;
   // Trial stages of a rejected step may leave [rho0, 1]; the rates are evaluated inside it.
   const double rho = std::clamp(1.0 - u * u * u, initial_density, 1.0);
+  const double kg = gamma_(T) / (eta * a0_), kp = P * loading_factor(rho) / eta;
   const double w = closed_pore_weight(rho);
   double r = 0.0;
   if (w < 1.0)  // here rho < switch density < 1, so u > 0
     r += (1.0 - w) * neck_->density_rate_at(rho, initial_density) * (kg + kp / (3.0 * rho * rho)) / (3.0 * u * u);
   if (w > 0.0) r += w * (kg * 0.5 * cbrt_n_ * std::cbrt(rho) + kp * 0.25 * u);
-  return -r;
+  return -r * network_factor(rho, initial_density);
 }
 
 template <class Env>
@@ -143,6 +167,7 @@ int DensificationModel::advance(DensificationState& s, double T0, double T1, dou
   int steps = 0;
   const bool dense = integrate(u, rho0, dt, env, steps);
   s.density = dense ? 1.0 : std::max(s.density, std::min(1.0, 1.0 - u * u * u));
+  s.density = std::min(s.density, network_density_limit(rho0));  // an integrator step may overshoot it by ~rtol
   return steps;
 }
 
@@ -173,6 +198,7 @@ int DensificationModel::advance(DensificationState& s, std::span<const double> t
   int steps = 0;
   const bool dense = integrate(u, rho0, duration, env, steps);
   s.density = dense ? 1.0 : std::max(s.density, std::min(1.0, 1.0 - u * u * u));
+  s.density = std::min(s.density, network_density_limit(rho0));  // an integrator step may overshoot it by ~rtol
   return steps;
 }
 

@@ -13,6 +13,7 @@ struct Entry {
 const Entry kModels[] = {
     {"frenkel", [] { return std::make_unique<FrenkelNeckGrowth>(); }},
     {"pokluda", [] { return std::make_unique<PokludaNeckGrowth>(); }},
+    {"hopper", [] { return std::make_unique<HopperNeckGrowth>(); }},
 };
 }  // namespace
 

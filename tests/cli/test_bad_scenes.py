@@ -16,6 +16,10 @@ cases = {
     "syntax": ("[build\nlayers = 2\n", [], [":1:", "TOML syntax error"]),
     "bad_set": (good, ["--set", "thermal.lamp.power=-1"], ["--set thermal.lamp.power=-1", "out of range"]),
     "descent_too_large": (good + "[compression]\ndescent = 2e-3\n", [], ["compression.descent"]),
+    "pressure_at_fixed_height": (good + '[sintering]\nmodel = "pokluda"\n[sintering.pressure]\nvalue = 5e3\n', [],
+                                 ["sintering.pressure.value", "fixed_height", 'mode = "load"']),
+    "negative_pressure": (good + '[sintering]\nmodel = "pokluda"\n[sintering.pressure]\nmode = "load"\n'
+                          'value = [[0, 1e3], [5, -1]]\n', [], ["sintering.pressure.value", ">= 0"]),
 }
 checks = 0
 for name, (text, extra, needles) in cases.items():
@@ -29,7 +33,8 @@ for name, (text, extra, needles) in cases.items():
         expect(p.returncode == 2, f"{name}: sinter {cmd[0]} exit {p.returncode}, expected 2; stderr: {p.stderr}")
         for n in needles:
             expect(n in p.stderr, f"{name}: message lacks '{n}': {p.stderr.strip()}")
-        if name != "missing_required" and name != "bad_set" and name != "descent_too_large":
+        if name not in ("missing_required", "bad_set", "descent_too_large", "pressure_at_fixed_height",
+                        "negative_pressure"):
             expect(path in p.stderr, f"{name}: message does not name the file: {p.stderr.strip()}")
         expect(not os.path.exists(out), f"{name}: output directory was created for a bad scene")
 

@@ -422,9 +422,10 @@ void expect_conserved_and_bounded(const sinter::coupling::BuildState& s) {
 
 TEST(PokludaPipeline, RegisteredBesideFrenkelWhichStaysTheDefault) {
   const auto models = sinter::coupling::registry_models("sintering");
-  ASSERT_GE(models.size(), 2u);
+  ASSERT_GE(models.size(), 3u);
   EXPECT_EQ(models[0].name, "frenkel");
   EXPECT_EQ(models[1].name, "pokluda");
+  EXPECT_EQ(models[2].name, "hopper");
   for (const auto& t : sinter::coupling::scene_schema().tables)
     if (t.path == "sintering") {
       EXPECT_EQ(t.default_model, "frenkel");
@@ -434,7 +435,8 @@ TEST(PokludaPipeline, RegisteredBesideFrenkelWhichStaysTheDefault) {
 TEST(PokludaPipeline, ConservesSolidVolumeAndDensifiesMoreUnderPressure) {
   double last = 0.0;
   for (double P : {0.0, 2e3, 2e4}) {
-    const auto s = run({"build.layers=2", "sintering.pressure=" + std::to_string(P)});
+    const auto s = run({"build.layers=2", "sintering.pressure.mode=\"load\"",
+                        "sintering.pressure.value=" + std::to_string(P)});
     expect_conserved_and_bounded(s);
     const double rho = sinter::coupling::density_stats(s.cells, 1, 2).mean;
     EXPECT_GT(rho, last) << P << " Pa";
@@ -444,8 +446,72 @@ TEST(PokludaPipeline, ConservesSolidVolumeAndDensifiesMoreUnderPressure) {
 }
 
 TEST(PokludaPipeline, SingleCellLayerAndHugePressureBehave) {
-  const auto s = run({"build.cells_per_layer=1", "sintering.pressure=1e9"});
+  const auto s = run({"build.cells_per_layer=1", "sintering.pressure.mode=\"load\"", "sintering.pressure.value=1e9"});
   expect_conserved_and_bounded(s);
   ASSERT_EQ(s.layers.size(), 1u);
   EXPECT_GT(s.layers[0].density_mean, s.layers[0].packing_compressed);
+}
+
+// ---- Pressure programs and loading modes ---------------------------------------------------------
+
+TEST(DensificationLoading, DieAndFreeSidesScaleTheLoadTermOnly) {
+  // Skorohod-Olevsky closed forms (physics.md 3.2): the load term of a uniaxial P is rho (die) or 1/3
+  // (free sides) of the hydrostatic one; without load all three are the same.
+  DensificationParameters die, free_sides;
+  die.loading = Loading::Die;
+  free_sides.loading = Loading::FreeSides;
+  const DensificationModel h = pokluda_ms(), d = pokluda_ms(die), f = pokluda_ms(free_sides);
+  for (double rho : {0.66, 0.80, 0.95}) {
+    const double free_rate = h.reduced_rate(rho, 0.64, 0.0);
+    EXPECT_EQ(d.reduced_rate(rho, 0.64, 0.0), free_rate);
+    EXPECT_EQ(f.reduced_rate(rho, 0.64, 0.0), free_rate);
+    const double p = 5.0;
+    const double load_h = h.reduced_rate(rho, 0.64, p) - free_rate;
+    EXPECT_NEAR((d.reduced_rate(rho, 0.64, p) - free_rate) / load_h, rho, 1e-12) << rho;
+    EXPECT_NEAR((f.reduced_rate(rho, 0.64, p) - free_rate) / load_h, 1.0 / 3.0, 1e-12) << rho;
+  }
+}
+
+TEST(DensificationNetwork, CrosslinkedNetworkArrestsShrinkageAtItsStrainLimit) {
+  // With e_max = 3 %, rho can approach but never pass rho0/(1 - e_max)^3 = 0.7035 (from 0.64), however
+  // hot, long or pressed; the approach is exponential: the remaining strain decays like exp(-k t).
+  DensificationParameters p;
+  p.network_strain_limit = 0.03;
+  const DensificationModel m = pokluda_ms(p);
+  const double limit = 0.64 / std::pow(1.0 - 0.03, 3);
+  for (double P : {0.0, 1e4, 1e7}) {
+    DensificationState s{0.64, 0.64};
+    m.advance(s, 523.15, 523.15, P, P, 3600.0);
+    EXPECT_LE(s.density, limit) << P;
+    EXPECT_NEAR(s.density, limit, 1e-6) << P;
+  }
+  // Early on it is the linear melt (factor 1 - e/e_max ~ 1).
+  EXPECT_NEAR(m.reduced_rate(0.6401, 0.64, 0.0) / pokluda_ms().reduced_rate(0.6401, 0.64, 0.0), 1.0, 2e-3);
+  EXPECT_EQ(m.reduced_rate(limit, 0.64, 1e3), 0.0);
+}
+
+TEST(PokludaPipeline, PressureProgramsOrderTheDensityAndAreReported) {
+  // Fixed height (the paper's procedure) < a pressure for half the exposure < the pressure held throughout;
+  // hydrostatic > die > free sides at the same platform pressure.
+  const auto density = [](const sinter::coupling::BuildState& s) { return s.layers[0].density_mean; };
+  const auto fixed = run({});
+  const auto half = run({"sintering.pressure.mode=\"load\"", "sintering.pressure.value=[[0, 2e4], [10, 2e4], [10.05, 0]]"});
+  const auto full = run({"sintering.pressure.mode=\"load\"", "sintering.pressure.value=2e4"});
+  const auto hip = run({"sintering.pressure.mode=\"load\"", "sintering.pressure.value=2e4",
+                        "sintering.pressure.loading=\"hydrostatic\""});
+  const auto sides = run({"sintering.pressure.mode=\"load\"", "sintering.pressure.value=2e4",
+                          "sintering.pressure.loading=\"free_sides\""});
+  for (const auto* s : {&fixed, &half, &full, &hip, &sides}) expect_conserved_and_bounded(*s);
+  EXPECT_LT(density(fixed), density(half));
+  EXPECT_LT(density(half), density(full));
+  EXPECT_LT(density(sides), density(full));
+  EXPECT_LT(density(full), density(hip));
+  EXPECT_EQ(fixed.layers[0].applied_pressure, 0.0);
+  EXPECT_EQ(full.layers[0].applied_pressure, 2e4);
+  // The stack's shrinkage is what sintering took off the layer thickness (solid volume conserved).
+  for (const auto* s : {&fixed, &full}) {
+    const auto& l = s->layers[0];
+    const double h = 500e-6 * (1.0 - l.packing_compressed / l.density_mean);
+    EXPECT_NEAR(l.sintering_shrinkage / h, 1.0, 1e-9);
+  }
 }

@@ -1,6 +1,7 @@
 #include "viscous_sintering.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace sinter::coupling {
 
@@ -10,12 +11,20 @@ ModelDescription frenkel_sintering_description() {
           {}};
 }
 
+ModelDescription hopper_sintering_description() {
+  return {"hopper",
+          "Hopper (1990) exact neck growth of two coalescing viscous cylinders, used as a 3-D proxy: early necks "
+          "grow as tau |ln tau| (faster than Frenkel's sqrt(tau) at first, slower later); isotropic centre approach "
+          "to density (docs/models.md).",
+          {}};
+}
+
 ModelDescription pokluda_sintering_description() {
   const sintering::DensificationParameters d;
   return {"pokluda",
           "Pokluda-Bellehumeur-Vlachopoulos (1997) modified-Frenkel neck growth over the whole coalescence of two "
           "spheres, isotropic centre approach to density, blended into Mackenzie-Shuttleworth closed-pore "
-          "densification at switch_density; an external pressure adds to the sintering stress in both stages "
+          "densification at switch_density; an applied pressure adds to the sintering stress in both stages "
           "(docs/models.md).",
           {number("switch_density", d.switch_density, "",
                   "relative density above which the closed-pore (Mackenzie-Shuttleworth) stage acts alone")
@@ -28,9 +37,22 @@ ModelDescription pokluda_sintering_description() {
            number("pores_per_particle", d.pores_per_particle, "",
                   "closed pores per particle, n = N / (4/3 pi a^3) pores per unit solid volume")
                .above(0.0),
-           number("pressure", 0.0, "Pa",
-                  "external pressure held during all sintering (hydrostatic part of the applied stress)")
-               .at_least(0.0)}};
+           number("network_strain_limit", 0.0, "",
+                  "crosslinked powder: largest linear shrinkage the polymer network allows; the densification "
+                  "rate is multiplied by (1 - e/e_max). 0 = linear melt, no limit")
+               .range(0.0, 1.0),
+           text("pressure.mode", "fixed_height",
+                "fixed_height: the platform stays where compression left it and the layer sinters unloaded (the "
+                "paper's procedure); load: the platform presses the layer with pressure.value and follows its "
+                "shrinkage (the paper's outlook)")
+               .one_of({"fixed_height", "load"}),
+           curve("pressure.value", Table2{{0.0, 0.0}}, "Pa",
+                 "with mode = load: the platform's pressure, a number (held constant) or [[t, P], ...] with t in s "
+                 "from the start of the exposure (lamp on)"),
+           text("pressure.loading", "die",
+                "how the platform's uniaxial pressure loads the layer: die (laterally confined, hydrostatic "
+                "equivalent rho P), free_sides (P/3) or hydrostatic (P)")
+               .one_of({"die", "free_sides", "hydrostatic"})}};
 }
 
 sintering::DensificationParameters densification_parameters(const ParameterView& p) {
@@ -38,7 +60,31 @@ sintering::DensificationParameters densification_parameters(const ParameterView&
   d.switch_density = p.number("switch_density");
   d.switch_width = p.number("switch_width");
   d.pores_per_particle = p.number("pores_per_particle");
+  d.network_strain_limit = p.number("network_strain_limit");
+  const std::string& loading = p.text("pressure.loading");
+  d.loading = loading == "die"          ? sintering::Loading::Die
+              : loading == "free_sides" ? sintering::Loading::FreeSides
+                                        : sintering::Loading::Hydrostatic;
   return d;
+}
+
+PressureProgram pressure_program(const ParameterView& p) {
+  PressureProgram program;
+  program.loaded = p.text("pressure.mode") == "load";
+  const Table2& t = p.curve("pressure.value");
+  const std::string key = p.prefix() + ".pressure.value";
+  for (const auto& [time, P] : t)
+    if (!(P >= 0.0)) throw std::invalid_argument(key + ": pressures must be >= 0 Pa (the platform only pushes)");
+  const bool any_load = std::any_of(t.begin(), t.end(), [](const auto& r) { return r.second > 0.0; });
+  if (!program.loaded && any_load)
+    throw std::invalid_argument(key + ": a pressure is given but " + p.prefix() +
+                                ".pressure.mode is \"fixed_height\"; set mode = \"load\" to press the layer");
+  try {
+    program.pressure = t.size() == 1 ? thermal::PiecewiseLinear(t.front().second) : thermal::PiecewiseLinear(t);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(key + ": " + e.what());
+  }
+  return program;
 }
 
 ViscousSintering::ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> neck, const BuildContext& ctx)
@@ -50,18 +96,27 @@ ViscousSintering::ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> n
 }
 
 ViscousSintering::ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> neck,
-                                   const sintering::DensificationParameters& dp, double pressure,
+                                   const sintering::DensificationParameters& dp, PressureProgram pressure,
                                    const BuildContext& ctx)
     : ViscousSintering(std::move(neck), ctx) {
-  pressure_ = pressure;
+  pressure_ = std::move(pressure);
   if (ctx.powder_sintering)
     densification_ = std::make_unique<sintering::DensificationModel>(
         neck_, ctx.powder_sintering->viscosity, ctx.powder_sintering->surface_tension, 0.5 * ctx.powder.diameter,
         dp);
 }
 
-void ViscousSintering::sinter(BuildState& state, const TemperatureHistory& history) {
-  if (!clock_ || history.times.size() < 2) return;
+SinteringResult ViscousSintering::sinter(BuildState& state, const TemperatureHistory& history) {
+  SinteringResult result;
+  result.loaded = pressure_.loaded;
+  if (!clock_ || history.times.size() < 2) return result;
+  if (densification_) {
+    cell_P_.resize(history.times.size());
+    for (std::size_t k = 0; k < history.times.size(); ++k) {
+      cell_P_[k] = pressure_.loaded ? pressure_.pressure(history.times[k] - history.times.front()) : 0.0;
+      result.max_pressure = std::max(result.max_pressure, cell_P_[k]);
+    }
+  }
   ColumnCells& c = state.cells;
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (c.body[i] != static_cast<std::int32_t>(CellBody::Layer)) continue;
@@ -79,7 +134,6 @@ void ViscousSintering::sinter(BuildState& state, const TemperatureHistory& histo
     } else {
       // tau is then the free clock, a diagnostic: the density is the state advanced.
       cell_T_.resize(history.times.size());
-      cell_P_.assign(history.times.size(), pressure_);
       for (std::size_t k = 0; k < history.times.size(); ++k) cell_T_[k] = history.row(k)[i];
       sintering::DensificationState s{c.packing[i], c.initial_packing[i]};
       densification_->advance(s, history.times, cell_T_, cell_P_);
@@ -92,6 +146,7 @@ void ViscousSintering::sinter(BuildState& state, const TemperatureHistory& histo
     c.packing[i] = packing;
     c.neck_ratio[i] = neck;
   }
+  return result;
 }
 
 }  // namespace sinter::coupling

@@ -9,6 +9,7 @@
 #include "sinter/sintering/densification.hpp"
 #include "sinter/sintering/neck_growth.hpp"
 #include "sinter/sintering/sintering_clock.hpp"
+#include "sinter/thermal/piecewise_linear.hpp"
 
 namespace sinter::coupling {
 
@@ -19,25 +20,39 @@ namespace sinter::coupling {
 // - neck growth alone (`frenkel`): the neck-growth model maps tau to density;
 // - neck growth, then closed pores, under an external pressure (`pokluda`):
 //   sintering::DensificationModel advances each cell's density over its
-//   temperature history (linear between samples), the pressure held constant.
+//   temperature history (linear between samples) and the pressure program.
+
+// What the platform does while the layer sinters. `fixed_height` is the
+// paper's procedure (no load after compression: the platform stays where the
+// compression left it, the shrinking layer is not pressed); `load` presses the
+// layer with P(t), t from the start of the exposure (a constant for the
+// paper's outlook "maintain a constant vertical pressure"), the platform
+// following the shrinkage.
+struct PressureProgram {
+  bool loaded = false;
+  thermal::PiecewiseLinear pressure{0.0};  // Pa against s since lamp on
+};
+
 class ViscousSintering final : public SinteringModel {
 public:
   ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> neck, const BuildContext& ctx);
   ViscousSintering(std::unique_ptr<sintering::NeckGrowthModel> neck, const sintering::DensificationParameters& dp,
-                   double pressure, const BuildContext& ctx);
-  void sinter(BuildState& state, const TemperatureHistory& history) override;
+                   PressureProgram pressure, const BuildContext& ctx);
+  SinteringResult sinter(BuildState& state, const TemperatureHistory& history) override;
 
 private:
   std::shared_ptr<const sintering::NeckGrowthModel> neck_;
   std::unique_ptr<sintering::SinteringClock> clock_;                // null: powder does not sinter
   std::unique_ptr<sintering::DensificationModel> densification_;  // null: neck growth alone
-  double pressure_ = 0.0;                                            // Pa
+  PressureProgram pressure_;
   std::vector<double> cell_T_, cell_P_;                              // one cell's history, reused
 };
 
 ModelDescription frenkel_sintering_description();
 ModelDescription pokluda_sintering_description();
-// The closed-pore switch of a `pokluda` table.
+ModelDescription hopper_sintering_description();
+// The closed-pore switch, network limit and loading of a `pokluda` table.
 sintering::DensificationParameters densification_parameters(const ParameterView& p);
+PressureProgram pressure_program(const ParameterView& p);
 
 }  // namespace sinter::coupling

@@ -39,6 +39,9 @@ struct LayerResult {
   double max_window_temperature = 0.0;  // K
   double sintered_depth = 0.0;          // m, from the window, where density rose by > 0.01
   double overheated_thickness = 0.0;    // m of this layer whose peak temperature exceeds the degradation limit
+  double sintering_shrinkage = 0.0;     // m, how much the whole stack shrank in this exposure: the platform's
+                                        // travel under load, the gap left under a fixed platform
+  double applied_pressure = 0.0;        // Pa, largest pressure the platform applied in this exposure
   double absorbed_powder = 0.0;         // J/m^2
   double absorbed_window = 0.0;         // J/m^2
   double boundary_losses = 0.0;         // J/m^2

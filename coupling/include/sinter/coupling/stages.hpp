@@ -73,12 +73,18 @@ public:
   virtual double lamp_power() const = 0;
 };
 
+// What the sintering stage reports of one exposure.
+struct SinteringResult {
+  bool loaded = false;        // the platform pressed the layer (and followed its shrinkage)
+  double max_pressure = 0.0;  // Pa, largest applied pressure
+};
+
 class SinteringModel {
 public:
   virtual ~SinteringModel() = default;
   // Advance every powder cell's sintering state over the history and update
   // packing, neck ratio and (mass-conserving) thickness.
-  virtual void sinter(BuildState& state, const TemperatureHistory& history) = 0;
+  virtual SinteringResult sinter(BuildState& state, const TemperatureHistory& history) = 0;
 };
 
 class RiseModel {

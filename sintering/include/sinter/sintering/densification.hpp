@@ -20,8 +20,8 @@
 //   smoothstep 3x^2 - 2x^3 between, so the rate (hence d rho/dt) is continuous
 //   in rho and in time; switch_width = 0 gives a hard switch (rho continuous,
 //   d rho/dt jumps).
-// Without pressure and below the blend the state is exactly the neck model's
-// rho(tau): the ODE is autonomous in tau.
+// Without pressure, below the blend and without a network strain limit the
+// state is exactly the neck model's rho(tau): the ODE is autonomous in tau.
 //
 // Numerics: the ODE is integrated in u = (1 - rho)^(1/3), in which the
 // closed-pore term is smooth up to and through rho = 1 (free MS closes pores in
@@ -39,10 +39,23 @@
 
 namespace sinter::sintering {
 
+// How an applied pressure P loads the cell (physics.md 3.2, Skorohod-Olevsky
+// closed forms): the load term of d rho/dt relative to hydrostatic (HIP) loading
+// is rho for a uniaxial P in a rigid die (the printer's layer, confined
+// laterally by the container and the surrounding bed), 1/3 for a uniaxial P
+// with free sides (sinter-forging). The free-sintering term is not changed.
+enum class Loading { Hydrostatic, Die, FreeSides };
+
 struct DensificationParameters {
   double switch_density = 0.90;    // closed-pore (MS) stage alone above it
   double switch_width = 0.02;      // blending window below switch_density; 0 = hard switch
   double pores_per_particle = 1.0; // N: n = N / (4/3 pi a0^3)
+  // Crosslinked (network) polymer: the linear shrinkage e = 1 - (rho0/rho)^(1/3) cannot exceed the
+  // network's strain limit e_max; both stage rates are multiplied by (1 - e/e_max), so e approaches
+  // e_max exponentially (a Kelvin-Voigt-like elastic arrest of viscous flow) whatever the pressure.
+  // 0 = linear (uncrosslinked) melt, no limit.
+  double network_strain_limit = 0.0;
+  Loading loading = Loading::Hydrostatic;
 };
 
 struct DensificationState {
@@ -56,9 +69,15 @@ public:
   DensificationModel(std::shared_ptr<const NeckGrowthModel> neck, std::shared_ptr<const ViscosityModel> viscosity,
                      SurfaceTension gamma, double particle_radius, DensificationParameters p = {});
 
+  // Factor (1 - e/e_max) of a crosslinked network's strain limit (1 without one; 0 at the limit).
+  double network_factor(double density, double initial_density) const;
+  // The density at the network's strain limit, rho0/(1 - e_max)^3 (1 without a limit).
+  double network_density_limit(double initial_density) const;
+  // Hydrostatic equivalent of a unit applied pressure at this density (Loading).
+  double loading_factor(double density) const;
   // Weight w of the closed-pore stage at this density.
   double closed_pore_weight(double density) const;
-  // d rho / d tau at reduced pressure p_hat = P a0 / gamma; 0 at rho >= 1.
+  // d rho / d tau at reduced applied pressure p_hat = P a0 / gamma; 0 at rho >= 1.
   double reduced_rate(double density, double initial_density, double p_hat) const;
   // d rho / dt [1/s] at temperature T [K] and external pressure P [Pa].
   double rate(double density, double initial_density, double T, double P) const;

@@ -69,6 +69,29 @@ public:
   double angle(double tau) const;
 };
 
+// Hopper (1990) exact solution for two equal viscous cylinders of radius a0
+// coalescing under surface tension (plane Stokes flow; physics.md 2.3). The
+// shape is the conformal image of the unit circle with parameter nu from 1
+// (contact) to 0 (one cylinder of radius R_f = sqrt(2) a0):
+//   x/R_f = (1 - nu)/sqrt(1 + nu^2),   centre approach 1 - dL/L0 = (1 + nu)/sqrt(2 (1 + nu^2)),
+//   gamma t/(eta R_f) = (pi/4) Integral_{nu^2}^{1} dk / (k sqrt(1 + k) K(k)),
+// K the complete elliptic integral of the first kind (modulus k). Early necks
+// grow as (tau/pi)|ln tau| (Eggers, Lister & Stone 1999), not as sqrt(tau).
+// Used as a 3-D proxy (physics.md 2.3: it fits PE/PP doublets better than
+// Frenkel): rho = rho0/(1 - dL/L0)^3, bounded by 1. Its density rate vanishes
+// at contact, so it is a one-clock model: the densification stage, which
+// integrates the density ODE from contact, does not use it.
+class HopperNeckGrowth final : public NeckGrowthModel {
+public:
+  NeckState state(double tau, double initial_density) const override;
+  std::string name() const override { return "hopper"; }
+  double density_rate_at(double density, double initial_density) const override;
+  double clock_at_density(double density, double initial_density) const override;
+  // The map parameter nu(tau), tau = gamma t/(eta a0), and its inverse.
+  double nu(double tau) const;
+  static double clock_at_nu(double nu);
+};
+
 std::unique_ptr<NeckGrowthModel> make_neck_growth_model(const std::string& name);
 std::vector<std::string> neck_growth_models();
 
