@@ -1,5 +1,6 @@
 #include "sinter/sintering/viscosity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -12,12 +13,13 @@ WLFViscosity::WLFViscosity(WLFParameters p) : p_(p) {
   // The WLF denominator C2 + T - T_ref must stay positive over the flow range.
   if (p_.C2 + p_.T_glass - p_.T_ref <= 0.0)
     throw std::invalid_argument("WLF viscosity: C2 + T_glass - T_ref must be positive");
+  if (!(p_.eta_plateau >= 0.0)) throw std::invalid_argument("WLF viscosity: eta_plateau must be >= 0");
 }
 
 double WLFViscosity::viscosity(double T) const {
   if (T < p_.T_glass) return std::numeric_limits<double>::infinity();
   const double dT = T - p_.T_ref;
-  return p_.eta_ref * std::pow(10.0, -p_.C1 * dT / (p_.C2 + dT));
+  return std::max(p_.eta_plateau, p_.eta_ref * std::pow(10.0, -p_.C1 * dT / (p_.C2 + dT)));
 }
 
 ArrheniusViscosity::ArrheniusViscosity(ArrheniusParameters p) : p_(p) {

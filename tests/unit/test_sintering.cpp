@@ -33,6 +33,20 @@ TEST(Viscosity, NoFlowBelowTheGlassTransition) {
   EXPECT_EQ(clock.increment(298.15, 372.0, 100.0), 0.0);
 }
 
+TEST(Viscosity, PlateauFloorsTheWLFCurve) {
+  // With eta_plateau = 1e5 Pa s the WLF curve (1.1e4 at 200 C) is cut where it falls below 1e5: solve
+  // log10(1e5/1.1e4) = -C1 dT/(C2 + dT) for dT = -C2 L/(C1 + L), L = log10(1e5/1.1e4).
+  WLFParameters p;
+  p.eta_plateau = 1e5;
+  const WLFViscosity plain(WLFParameters{}), floored(p);
+  const double L = std::log10(1e5 / 1.1e4), T_cross = 473.15 - 147.8 * L / (4.41 + L);
+  EXPECT_NEAR(plain.viscosity(T_cross), 1e5, 1e-6);
+  EXPECT_EQ(floored.viscosity(T_cross - 5.0), plain.viscosity(T_cross - 5.0));
+  EXPECT_EQ(floored.viscosity(T_cross + 5.0), 1e5);
+  EXPECT_EQ(floored.viscosity(600.0), 1e5);
+  EXPECT_TRUE(std::isinf(floored.viscosity(370.0)));
+}
+
 TEST(Viscosity, ArrheniusReferencePoint) {
   const ArrheniusViscosity eta(ArrheniusParameters{});
   EXPECT_DOUBLE_EQ(eta.viscosity(473.15), 1.1e4);

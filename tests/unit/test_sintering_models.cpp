@@ -515,3 +515,38 @@ TEST(PokludaPipeline, PressureProgramsOrderTheDensityAndAreReported) {
     EXPECT_NEAR(l.sintering_shrinkage / h, 1.0, 1e-9);
   }
 }
+
+// ---- The oven reference ---------------------------------------------------------------------------
+
+namespace {
+sinter::coupling::BuildState run_oven(std::vector<std::string> o) {
+  const auto scene = sinter::app::load_scene(std::string(SINTER_SOURCE_DIR) + "/cases/oven_known_good.toml", o);
+  sinter::coupling::Build build(scene.scene, scene.materials);
+  auto state = build.initial_state();
+  sinter::coupling::BuildObserver none;
+  build.run(state, none);
+  return state;
+}
+}  // namespace
+
+TEST(OvenPipeline, IsothermalHoldUnderLoadIsTheDensificationLawAtConstantTandP) {
+  // 420 K for 600 s, no lag, no cooling, 8.87 kPa in a die: the pipeline must give what the law gives
+  // when advanced directly at constant T and P (one step; the result does not depend on the step).
+  const auto s = run_oven({"thermal.temperature=420", "thermal.hold_time=600", "thermal.cooling_time=0",
+                           "build.initial_temperature=420"});
+  DensificationParameters die;
+  die.loading = Loading::Die;
+  const DensificationState direct = advanced(pokluda_ms(die), {0.64, 0.64}, 420.0, 8870.0, 600.0);
+  ASSERT_GT(direct.density, 0.65);
+  ASSERT_LT(direct.density, 0.999);  // (0.97: even 147 C densifies the textbook melt in 10 min)
+  EXPECT_NEAR(s.layers[0].density_mean / direct.density, 1.0, 1e-9);
+  EXPECT_EQ(s.layers[0].applied_pressure, 8870.0);
+}
+
+TEST(OvenPipeline, LaggedPartFollowsTheOvenExponentially) {
+  // lag 600 s from 298.15 K towards 473.15 K: after the 1 h hold T = 473.15 - 175 exp(-6).
+  const auto s = run_oven({"thermal.lag=600", "thermal.cooling_time=0"});
+  EXPECT_NEAR(s.layers[0].max_temperature, 473.15 - 175.0 * std::exp(-6.0), 1e-9);
+  // The textbook linear-PS melt densifies the unlagged oven part to full density (physics.md sec. 0)...
+  EXPECT_EQ(run_oven({}).layers[0].density_mean, 1.0);
+}

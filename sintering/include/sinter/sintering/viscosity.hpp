@@ -15,13 +15,16 @@ public:
   virtual std::string name() const = 0;
 };
 
-// Williams-Landel-Ferry: log10(eta/eta_ref) = -C1 (T - T_ref) / (C2 + T - T_ref)
+// Williams-Landel-Ferry: log10(eta/eta_ref) = -C1 (T - T_ref) / (C2 + T - T_ref),
+// optionally floored at a plateau eta_plateau (an effective viscosity that
+// stops falling with temperature, e.g. a crosslinked or filled melt).
 struct WLFParameters {
   double C1 = 4.41;          // -
   double C2 = 147.8;         // K
   double T_ref = 473.15;     // K
   double eta_ref = 1.1e4;    // Pa s at T_ref
   double T_glass = 373.15;   // K; below it the melt does not flow
+  double eta_plateau = 0.0;  // Pa s; the viscosity never falls below it (0: no plateau)
 };
 
 class WLFViscosity final : public ViscosityModel {
