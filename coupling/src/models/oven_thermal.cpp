@@ -27,9 +27,9 @@ OvenThermal::OvenThermal(const ParameterView& p, const BuildContext&)
 ThermalCycleResult OvenThermal::run_cycle(BuildState& state, TemperatureHistory& history,
                                           const std::function<void(const ThermalSample&)>& on_sample) {
   std::vector<double>& T = state.cells.temperature;
-  const std::vector<double> start = T;
   history.clear(T.size());
   const double t0 = state.time;
+  if (lag_ == 0.0) std::fill(T.begin(), T.end(), oven_);  // follows at once: at the set point from the start
   history.append(t0, T);
   // Relaxation towards `target` from `from` after `elapsed` seconds.
   const auto relax = [&](double from, double target, double elapsed) {
