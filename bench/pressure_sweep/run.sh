@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Compression during sintering, explored (issue 7): the paper's SS print at its
-# lamp setting (500 W, 20 s) with the pokluda model and a constant pressure held
-# during sintering, 0 to 50 kPa. Writes sweep.csv, a table and a PNG plot.
+# lamp setting (500 W, 20 s) with a constant platform pressure held during
+# sintering, 0 to 50 kPa, for the two calibrated explanations of the paper's
+# densities (docs/calibration.md): the shipped case (crosslinked network) and the
+# linear melt (with the oven-lag explanation, which fits the lamp at 0.00569 m^2).
+# Writes the sweeps' CSVs, Markdown tables and one PNG plot.
 #   bench/pressure_sweep/run.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -9,6 +12,12 @@ root=$(cd "$here/../.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
 out=${2:-$root/runs/pressure_sweep}
 py=${PYTHON:-/usr/bin/python3}
-"$build/sinter" sweep "$root/cases/paper_ss_ground.toml" --set sintering.model=pokluda \
-  --set sintering.pressure.mode=load --vary sintering.pressure.value=0,1000,2000,5000,8870,10000,20000,30000,40000,50000 --out "$out" -q
-"$py" "$here/plot.py" "$out/sweep.csv" "$root/docs/figures/density_vs_pressure.png"
+pressures=0,1000,2000,5000,8870,10000,20000,30000,40000,50000
+"$build/sinter" sweep "$root/cases/paper_ss_ground.toml" --set sintering.pressure.mode=load \
+  --vary sintering.pressure.value=$pressures --out "$out/network" -q
+"$build/sinter" sweep "$root/cases/paper_ss_ground.toml" --set sintering.pressure.mode=load \
+  --set sintering.network_strain_limit=0 --set thermal.lamp.irradiated_area=0.00569 \
+  --vary sintering.pressure.value=$pressures --out "$out/linear" -q
+"$py" "$here/plot.py" "$root/docs/figures/density_vs_pressure.png" \
+  "crosslinked network (shipped case)=$out/network/sweep.csv" \
+  "linear melt (oven-lag explanation)=$out/linear/sweep.csv"

@@ -550,3 +550,37 @@ TEST(OvenPipeline, LaggedPartFollowsTheOvenExponentially) {
   // The textbook linear-PS melt densifies the unlagged oven part to full density (physics.md sec. 0)...
   EXPECT_EQ(run_oven({}).layers[0].density_mean, 1.0);
 }
+
+// ---- Validation: the calibrated cases against the paper's XCT densities ---------------------------
+
+namespace {
+sinter::coupling::BuildState run_case(const std::string& name) {
+  const auto scene = sinter::app::load_scene(std::string(SINTER_SOURCE_DIR) + "/cases/" + name, {});
+  sinter::coupling::Build build(scene.scene, scene.materials);
+  auto state = build.initial_state();
+  sinter::coupling::BuildObserver none;
+  build.run(state, none);
+  return state;
+}
+}  // namespace
+
+TEST(Calibration, ShippedCasesReproduceThePapersDensities) {
+  // paper-data.toml [experiment.density]: SS 0.70 (std over slices <= 0.01), RS 0.65 (std 0.007-0.009),
+  // oven "known good" 0.70. The tolerance is the paper's slice-to-slice spread, 0.01. The parameters were
+  // fitted on the oven and SS (scripts/calibrate_sintering.py); RS is their prediction.
+  const auto ss = run_case("paper_ss_ground.toml");
+  const auto rs = run_case("paper_rs_ground.toml");
+  const auto oven = run_case("oven_known_good.toml");
+  const auto mean = [](const sinter::coupling::BuildState& s) {
+    return sinter::coupling::density_stats(s.cells, 1, s.layers_done).mean;
+  };
+  EXPECT_NEAR(mean(ss), 0.70, 0.01);
+  EXPECT_NEAR(mean(rs), 0.65, 0.01);
+  EXPECT_NEAR(mean(oven), 0.70, 0.01);
+  // Above the first layers (printed on a cold window) every SS layer sits at the same density, as the
+  // XCT slices do: within the paper's 0.01.
+  for (const auto& l : ss.layers)
+    if (l.index > 4) {
+      EXPECT_NEAR(l.density_mean, 0.70, 0.01) << "layer " << l.index;
+    }
+}
