@@ -133,7 +133,8 @@ TEST(Pipeline, LampPowerFarTooHighStaysStableAndFlagsOverHeating) {
   // 100x the paper's lamp power: the solver must either finish with finite
   // temperatures or stop with a diagnosis; here it finishes, and the cells
   // whose peak exceeded the degradation limit (573.15 K) are reported.
-  const auto s = run(fast({"thermal.lamp.power=50000"}));
+  // The linear melt (no network arrest), so that density can run up to 1.
+  const auto s = run(fast({"thermal.lamp.power=50000", "sintering.network_strain_limit=0"}));
   double flagged = 0.0;
   for (std::size_t i = 0; i < s.cells.size(); ++i) {
     ASSERT_TRUE(std::isfinite(s.cells.temperature[i]));
@@ -144,6 +145,9 @@ TEST(Pipeline, LampPowerFarTooHighStaysStableAndFlagsOverHeating) {
   // Far above Tg densification is fast but bounded at 1.
   EXPECT_GT(s.layers[0].density_mean, 0.9);
   for (double p : s.cells.packing) EXPECT_LE(p, 1.0);
+  // The shipped (crosslinked) powder stays at its arrest, rho0/(1 - e_max)^3, however hot.
+  const auto arrested = run(fast({"thermal.lamp.power=50000"}));
+  EXPECT_NEAR(arrested.layers[0].density_mean, 0.64 / std::pow(1.0 - 0.0314, 3), 1e-6);
   // At the paper's setting nothing is over-heated.
   EXPECT_EQ(run(fast()).layers[0].overheated_thickness, 0.0);
 }

@@ -519,7 +519,9 @@ TEST(PokludaPipeline, PressureProgramsOrderTheDensityAndAreReported) {
 // ---- The oven reference ---------------------------------------------------------------------------
 
 namespace {
+// The oven case with the linear (textbook) melt: the shipped case carries the calibrated network arrest.
 sinter::coupling::BuildState run_oven(std::vector<std::string> o) {
+  o.insert(o.begin(), "sintering.network_strain_limit=0");
   const auto scene = sinter::app::load_scene(std::string(SINTER_SOURCE_DIR) + "/cases/oven_known_good.toml", o);
   sinter::coupling::Build build(scene.scene, scene.materials);
   auto state = build.initial_state();
