@@ -3,7 +3,8 @@ add_library(sinter_granular STATIC
   src/particle_csv.cpp
   src/contact_law.cpp
   src/dem_system.cpp
-  src/insertion.cpp)
+  src/insertion.cpp
+  src/voronoi_packing.cpp)
 add_library(sinter::granular ALIAS sinter_granular)
 target_include_directories(sinter_granular PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE sinter_warnings)
+target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE voro::voro sinter_warnings)

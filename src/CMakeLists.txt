@@ -6,7 +6,8 @@ add_library(sinter_app STATIC
   progress.cpp
   run_command.cpp
   sweep_command.cpp
-  dem_command.cpp)
+  dem_command.cpp
+  analyze_command.cpp)
 target_include_directories(sinter_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinter_app PUBLIC sinter::coupling tomlplusplus::tomlplusplus fmt::fmt
                       nlohmann_json::nlohmann_json sinter_hdf5 Threads::Threads PRIVATE sinter_warnings)

@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,23 @@ struct SweepOptions {
   bool quiet = false;
 };
 
+struct AnalyzeOptions {
+  std::filesystem::path snapshot;   // particles CSV or HDF5 snapshot
+  std::filesystem::path out;        // optional: analysis.json, rings.csv, local_packing.csv
+  double diameter = 0.0;            // m; 0 = mean particle diameter
+  std::string box;                  // xmin,xmax,ymin,ymax,zmin,zmax; empty = particles' extent
+  std::string center;               // cx,cy of the region and rings; empty = box centre
+  double cylinder = 0.0;            // m, radius of a z-cylinder wall about the centre; 0 = none
+  double bottom = std::numeric_limits<double>::quiet_NaN();  // m, region's bottom; NaN = box bottom
+  double region_radius = 15.0, region_height = 5.0, ring_width = 2.0, ring_max = 20.0;  // in diameters
+  bool keep_wall_cells = false;
+};
+
 // Each returns the process exit status: 0 success, 2 bad input, 1 failure.
 int run_command(const RunOptions& o);
 int check_command(const std::filesystem::path& scene, const std::vector<std::string>& overrides);
 int sweep_command(const SweepOptions& o);
 int dem_command(const RunOptions& o);
+int analyze_command(const AnalyzeOptions& o);
 
 }  // namespace sinter::app

@@ -4,6 +4,7 @@
 //   sinter check SCENE [--set key=value ...]
 //   sinter sweep SCENE --vary key=start:stop:count [...] --out DIR [--jobs N]
 //   sinter dem SCENE --out DIR [--set ...] | sinter dem --resume DIR
+//   sinter analyze SNAPSHOT [--out DIR] [--box ...] [--cylinder R] ...
 //   sinter schema            (prints the scene reference, docs/scenes.md)
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -54,6 +55,22 @@ int main(int argc, char** argv) {
   dem_cmd->add_option("--resume", dem_resume, "continue the killed DEM run in this output directory");
   dem_cmd->add_flag("--quiet,-q", dem.quiet, "no progress output");
 
+  AnalyzeOptions an;
+  auto* an_cmd = app.add_subcommand("analyze", "Voronoi packing analysis of a particle snapshot (CSV or HDF5)");
+  an_cmd->add_option("snapshot", an.snapshot, "particles CSV (x,y,z,...,radius,type) or sinter dem HDF5 snapshot")
+      ->required();
+  an_cmd->add_option("--out,-o", an.out, "write analysis.json, rings.csv and local_packing.csv here");
+  an_cmd->add_option("--diameter", an.diameter, "particle diameter d for the region and rings [m] (default: mean)");
+  an_cmd->add_option("--box", an.box, "container box xmin,xmax,ymin,ymax,zmin,zmax [m] (default: particles' extent)");
+  an_cmd->add_option("--center", an.center, "axis of the region, rings and cylinder: cx,cy [m] (default: box centre)");
+  an_cmd->add_option("--cylinder", an.cylinder, "radius of the container's cylindrical wall about the axis [m]");
+  an_cmd->add_option("--bottom", an.bottom, "z of the container bottom [m] (default: box bottom)");
+  an_cmd->add_option("--region-radius", an.region_radius, "printing region radius [d] (paper: 15)");
+  an_cmd->add_option("--region-height", an.region_height, "printing region height [d] (paper: 5)");
+  an_cmd->add_option("--ring-width", an.ring_width, "ring width [d] (paper: 2)");
+  an_cmd->add_option("--ring-max", an.ring_max, "outermost ring radius [d] (paper: 20)");
+  an_cmd->add_flag("--keep-wall-cells", an.keep_wall_cells, "keep Voronoi cells cut by a wall (default: discard)");
+
   app.add_subcommand("schema", "print the scene and material file reference (Markdown)");
 
   try {
@@ -86,6 +103,12 @@ int main(int argc, char** argv) {
       return dem_command(dem);
     }
     if (*sweep_cmd) return sweep_command(sweep);
+    if (*an_cmd) {
+      for (double v : {an.region_radius, an.region_height, an.ring_width, an.ring_max})
+        if (!(v > 0.0)) throw InputError("sinter analyze: region and ring sizes must be > 0 (in diameters)");
+      if (an.diameter < 0.0 || an.cylinder < 0.0) throw InputError("sinter analyze: --diameter and --cylinder must be >= 0");
+      return analyze_command(an);
+    }
     if (app.got_subcommand("schema")) {
       std::cout << sinter::coupling::schema_markdown();
       return 0;

@@ -12,6 +12,7 @@ add_executable(test_unit
   unit/test_sintering.cpp
   unit/test_sintering_models.cpp
   unit/test_hopper.cpp
+  unit/test_voronoi.cpp
   unit/test_granular.cpp
   unit/test_pipeline.cpp
   unit/test_scene_loader.cpp
@@ -22,7 +23,7 @@ gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60)
 
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
-foreach(t bad_scenes resume sweep outputs dem)
+foreach(t bad_scenes resume sweep outputs dem analyze)
   add_test(NAME cli.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})
