@@ -1,0 +1,51 @@
+#pragma once
+// Sphere-triangle-mesh contact detection: the closest point of every nearby
+// triangle, classified as a face, edge or vertex contact, each mesh feature
+// counted once. An edge or vertex contact is kept only where that feature is
+// the mesh's closest (the direction to the centre lies in its normal cone)
+// and no adjacent face already holds the contact, so a sphere on a flat mesh
+// of many triangles feels one contact, as on a plane, wherever it sits.
+// Triangles are binned on a uniform grid, so the cost scales with the
+// triangles near a particle, not with the mesh.
+#include <cstdint>
+#include <vector>
+
+#include "sinter/granular/triangle_mesh.hpp"
+
+namespace sinter::granular {
+
+enum class MeshFeature : std::uint8_t { Face, Edge, Vertex };
+
+struct MeshContact {
+  std::int32_t feature = 0;   // unique in the mesh: face t, edge T + e, vertex T + E + v
+  std::int32_t triangle = 0;  // a triangle holding the feature
+  MeshFeature kind = MeshFeature::Face;
+  Vec3 point{};               // closest point on the mesh
+  Vec3 normal{};              // unit, from the point towards the centre
+  double distance = 0.0;      // centre to point
+};
+
+// Closest point of triangle (a, b, c) to p; region: 0 face, 1-3 vertices a, b, c,
+// 4-6 edges ab, bc, ca.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region);
+
+class MeshContactFinder {
+public:
+  // bin_size: edge of the binning cells (about the particle diameter + skin).
+  MeshContactFinder(const TriangleMesh& mesh, double bin_size);
+  // Contacts of a sphere of centre c with every feature closer than `reach` (its radius).
+  void find(const Vec3& c, double reach, std::vector<MeshContact>& out) const;
+  const TriangleMesh& mesh() const { return mesh_; }
+
+private:
+  const TriangleMesh& mesh_;
+  Vec3 lo_{};
+  double h_ = 1.0;
+  std::int64_t n_[3] = {1, 1, 1};
+  std::vector<std::int64_t> bin_off_;
+  std::vector<std::int32_t> bin_tri_;
+  mutable std::vector<std::int32_t> candidates_;  // scratch (not thread-safe: one finder per thread)
+  mutable std::vector<MeshContact> raw_;
+};
+
+}  // namespace sinter::granular

@@ -1,0 +1,184 @@
+// Triangle-mesh walls (issue 4): STL input/output, welded topology, and sphere-mesh contact
+// detection against the analytic plane, edge and vertex distances.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "sinter/granular/mesh_contact.hpp"
+#include "sinter/granular/triangle_mesh.hpp"
+
+using namespace sinter::granular;
+
+namespace {
+// Axis-aligned box [0,L]^3 as 12 triangles, normals outward.
+TriangleMesh cube(double L) {
+  std::vector<Vec3> v;
+  for (int i = 0; i < 8; ++i) v.push_back({(i & 1) * L, ((i >> 1) & 1) * L, ((i >> 2) & 1) * L});
+  const std::vector<std::array<std::int32_t, 3>> t = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                                      {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return TriangleMesh(v, t);
+}
+// An n x n grid of squares of side h in the plane z = 0, each split along a random diagonal.
+TriangleMesh grid(int n, double h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<Vec3> v;
+  std::vector<std::array<std::int32_t, 3>> t;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) v.push_back({i * h, j * h, 0.0});
+  const auto id = [n](int i, int j) { return static_cast<std::int32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      if (rng() % 2) {
+        t.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+        t.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        t.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+        t.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    }
+  return TriangleMesh(v, t);
+}
+}  // namespace
+
+TEST(TriangleMesh, WeldedCubeHasTheTopologyOfAClosedSurface) {
+  const TriangleMesh m = cube(1.0);
+  EXPECT_EQ(m.vertex_count(), 8u);
+  EXPECT_EQ(m.triangle_count(), 12u);
+  EXPECT_EQ(m.edge_count(), 18u);  // Euler: V - E + F = 2
+  for (std::size_t e = 0; e < m.edge_count(); ++e) EXPECT_EQ(m.edge_triangle_end(e) - m.edge_triangle_begin(e), 2u);
+  EXPECT_NEAR(m.total_area(), 6.0, 1e-14);
+  // Outward normals: each points away from the centre.
+  for (std::size_t t = 0; t < 12; ++t) {
+    const Vec3& a = m.vertex(static_cast<std::size_t>(m.triangle(t)[0]));
+    const Vec3& n = m.normal(t);
+    EXPECT_GT((a[0] - 0.5) * n[0] + (a[1] - 0.5) * n[1] + (a[2] - 0.5) * n[2], 0.0);
+  }
+}
+
+TEST(TriangleMesh, StlRoundTripsInAsciiAndBinaryWithTransform) {
+  TriangleMesh m = grid(3, 1.0, 1);
+  const std::string a = ::testing::TempDir() + "/grid_ascii.stl", b = ::testing::TempDir() + "/grid_binary.stl";
+  write_stl_ascii(a, m);
+  write_stl_binary(b, m);
+  // mm -> m, a quarter turn about z, then an offset.
+  MeshTransform tr;
+  tr.scale = 1e-3;
+  tr.rotation_angle = std::numbers::pi / 2;
+  tr.offset = {0.1, 0.0, 0.2};
+  for (const std::string& path : {a, b}) {
+    const TriangleMesh r = read_stl(path, tr);
+    ASSERT_EQ(r.triangle_count(), m.triangle_count()) << path;
+    EXPECT_EQ(r.vertex_count(), 16u) << path;  // duplicated corners of the STL welded back
+    EXPECT_NEAR(r.total_area(), 9e-6, 1e-15) << path;
+    // (x, y) -> (-y, x) scaled, then offset: the grid spans x in [0.097, 0.1], y in [0, 0.003].
+    EXPECT_NEAR(r.lo()[0], 0.097, 1e-12);
+    EXPECT_NEAR(r.hi()[0], 0.1, 1e-12);
+    EXPECT_NEAR(r.hi()[1], 0.003, 1e-12);
+    EXPECT_NEAR(r.lo()[2], 0.2, 1e-12);
+  }
+  std::FILE* f = std::fopen((::testing::TempDir() + "/bad.stl").c_str(), "w");
+  std::fputs("solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0\n", f);
+  std::fclose(f);
+  EXPECT_THROW(read_stl(::testing::TempDir() + "/bad.stl"), std::runtime_error);
+}
+
+TEST(MeshContact, FlatMeshOfManyTrianglesActsAsOnePlaneEverywhere) {
+  // Sphere centres at random points and exactly above vertices and edge midpoints of a 20 x 20 grid:
+  // one contact, at the analytic plane distance, along +z.
+  const double h = 1e-3;
+  const TriangleMesh m = grid(20, h, 7);
+  const MeshContactFinder f(m, 2e-3);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(2 * h, 18 * h), z(0.1e-3, 0.99e-3);
+  std::vector<Vec3> centres;
+  for (int k = 0; k < 2000; ++k) centres.push_back({u(rng), u(rng), z(rng)});
+  for (int i = 2; i < 18; ++i)
+    for (int j = 2; j < 18; ++j) {
+      centres.push_back({i * h, j * h, 0.5e-3});            // above a vertex
+      centres.push_back({(i + 0.5) * h, j * h, 0.5e-3});    // above an edge
+      centres.push_back({(i + 0.5) * h, (j + 0.5) * h, 0.5e-3});  // above a diagonal
+    }
+  std::vector<MeshContact> out;
+  for (const Vec3& c : centres) {
+    f.find(c, 1e-3, out);
+    ASSERT_EQ(out.size(), 1u) << c[0] << " " << c[1] << " " << c[2];
+    EXPECT_NEAR(out[0].distance, c[2], 1e-15);
+    EXPECT_NEAR(out[0].normal[2], 1.0, 1e-12);
+  }
+  // A sphere bigger than the triangles (radius 5 h) still feels one contact.
+  f.find({10.3 * h, 9.7 * h, 2 * h}, 5 * h, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].distance, 2 * h, 1e-15);
+}
+
+TEST(MeshContact, ConvexEdgeAndVertexAreOneContactAtTheAnalyticDistance) {
+  const TriangleMesh m = cube(1.0);
+  const MeshContactFinder f(m, 0.5);
+  std::vector<MeshContact> out;
+  // Beyond the edge x = 1, z = 1 (along y), at 45 degrees: distance to the line.
+  f.find({1.2, 0.4, 1.2}, 0.5, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, MeshFeature::Edge);
+  EXPECT_NEAR(out[0].distance, 0.2 * std::numbers::sqrt2, 1e-14);
+  EXPECT_NEAR(out[0].normal[0], 1.0 / std::numbers::sqrt2, 1e-14);
+  // Off the corner (1, 1, 1): distance to the point.
+  f.find({1.1, 1.2, 1.3}, 0.5, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, MeshFeature::Vertex);
+  EXPECT_NEAR(out[0].distance, std::sqrt(0.01 + 0.04 + 0.09), 1e-14);
+  // Above the top face near its edge: the face only.
+  f.find({0.95, 0.5, 1.1}, 0.2, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, MeshFeature::Face);
+  EXPECT_NEAR(out[0].distance, 0.1, 1e-14);
+}
+
+TEST(MeshContact, ConcaveCornerInsideABoxTouchesThreeFaces) {
+  const TriangleMesh m = cube(1.0);
+  const MeshContactFinder f(m, 0.5);
+  std::vector<MeshContact> out;
+  f.find({0.1, 0.15, 0.2}, 0.3, out);
+  ASSERT_EQ(out.size(), 3u);
+  double d[3];
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(out[static_cast<std::size_t>(k)].kind, MeshFeature::Face);
+    d[k] = out[static_cast<std::size_t>(k)].distance;
+  }
+  std::sort(d, d + 3);
+  EXPECT_NEAR(d[0], 0.1, 1e-14);
+  EXPECT_NEAR(d[1], 0.15, 1e-14);
+  EXPECT_NEAR(d[2], 0.2, 1e-14);
+}
+
+TEST(MeshContact, BinningFindsWhatAFullSearchFinds) {
+  // A random triangle soup: the binned search and a single-bin search give the same contacts.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> v;
+  std::vector<std::array<std::int32_t, 3>> t;
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 c{u(rng), u(rng), u(rng)};
+    for (int q = 0; q < 3; ++q) v.push_back({c[0] + 0.1 * u(rng), c[1] + 0.1 * u(rng), c[2] + 0.1 * u(rng)});
+    t.push_back({3 * k, 3 * k + 1, 3 * k + 2});
+  }
+  const TriangleMesh m(v, t);
+  const MeshContactFinder binned(m, 0.05), single(m, 10.0);
+  std::vector<MeshContact> a, b;
+  std::size_t total = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 c{u(rng), u(rng), u(rng)};
+    binned.find(c, 0.04, a);
+    single.find(c, 0.04, b);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].feature, b[i].feature);
+      EXPECT_EQ(a[i].distance, b[i].distance);
+    }
+    total += a.size();
+  }
+  EXPECT_GT(total, 100u);
+}
