@@ -8,8 +8,10 @@
 #include <random>
 #include <string>
 
+#include "sinter/granular/apparatus_meshes.hpp"
 #include "sinter/granular/mesh_contact.hpp"
 #include "sinter/granular/triangle_mesh.hpp"
+#include "sinter/granular/wall_motion.hpp"
 
 using namespace sinter::granular;
 
@@ -181,4 +183,61 @@ TEST(MeshContact, BinningFindsWhatAFullSearchFinds) {
     total += a.size();
   }
   EXPECT_GT(total, 100u);
+}
+
+// ---- Part kinematics ------------------------------------------------------------------------------
+
+
+TEST(PartKinematics, VelocityIsTheTimeDerivativeOfTheSuperposedPose) {
+  // The paper's inner cylinder: rises, rotates, and (overlapping) the closing disc's oscillation and the
+  // bottom disc's shaking, all on one part to exercise the superposition.
+  PartKinematics k({0.01, -0.02, 0.0}, {0, 0, 1});
+  k.add({MotionKind::Translation, {0, 0, 0.1}, 0, 0, 0, {1, 0, 0}, 0.0, 0.01});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 2.0, 0, 0, {1, 0, 0}, 0.005, 0.05});
+  k.add({MotionKind::OscillatingRotation, {0, 0, 0}, 0, 0.3, 5.0, {1, 0, 0}, 0.0, 0.04});
+  k.add({MotionKind::Shaking, {0, 0, 0}, 0, 2e-3, 30.0, {1, 1, 0}, 0.002, 0.03});
+  const Vec3 ref{0.05, 0.01, 0.02};
+  for (double t : {0.001, 0.004, 0.0099, 0.012, 0.02, 0.029, 0.035, 0.045}) {
+    const double h = 1e-7;
+    const Vec3 a = k.to_world(ref, k.pose(t - h)), b = k.to_world(ref, k.pose(t + h));
+    const Pose p = k.pose(t);
+    const Vec3 v = k.velocity_at(k.to_world(ref, p), p);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(v[c], (b[c] - a[c]) / (2 * h), 1e-6) << "t " << t << " axis " << c;
+    const Vec3 back = k.to_reference(k.to_world(ref, p), p);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(back[c], ref[c], 1e-15);
+  }
+  // After every window the displacement is kept: 0.1 m/s for 0.01 s, 2 pi (0.045/2) rad, and the
+  // oscillations ended at their last phase.
+  const Pose end = k.pose(1.0);
+  EXPECT_NEAR(end.offset[2], 1e-3, 1e-15);
+  EXPECT_NEAR(end.angle, 2 * std::numbers::pi * 0.045 / 2.0 + 0.3 * std::sin(2 * std::numbers::pi * 5.0 * 0.04), 1e-12);
+  EXPECT_EQ(end.omega, 0.0);
+  EXPECT_THROW(k.add({MotionKind::Rotation, {0, 0, 0}, 0.0, 0, 0, {1, 0, 0}, 0.0, 1.0}), std::invalid_argument);
+}
+
+// ---- The printer's parts ----------------------------------------------------------------------------
+
+
+TEST(ApparatusMeshes, PartsHaveThePapersDiametersAndTheirAreas) {
+  const ApparatusGeometry g;
+  const double pi = std::numbers::pi;
+  // Polygonal circles of 96 facets: area ratio (n/2pi) sin(2pi/n) = 0.99929 for a disc,
+  // perimeter ratio (n/pi) sin(pi/n) = 0.99982 for a wall.
+  const double disc = 96 / (2 * pi) * std::sin(2 * pi / 96), wall = 96 / pi * std::sin(pi / 96);
+  const TriangleMesh bottom = make_bottom_disc(g);
+  EXPECT_NEAR(bottom.total_area() / (pi * 0.06 * 0.06), disc, 1e-9);
+  EXPECT_NEAR(bottom.hi()[0], 0.06, 1e-12);
+  const TriangleMesh inner = make_inner_cylinder(g);
+  const double inner_expected = 2 * pi * 0.0325 * 0.05 * wall + pi * 0.0325 * 0.0325 * disc + 4 * 0.01 * 0.005;
+  EXPECT_NEAR(inner.total_area() / inner_expected, 1.0, 1e-9);
+  EXPECT_NEAR(inner.lo()[2], g.platform_height, 1e-12);
+  const TriangleMesh disc_b = make_closing_disc(g);
+  const double vanes = 6 * 0.8 * (0.06 - 0.0325) * 0.01;
+  EXPECT_NEAR(disc_b.total_area() / (pi * (0.06 * 0.06 - 0.0325 * 0.0325) * disc + vanes), 1.0, 1e-3);
+  const TriangleMesh tube = make_outer_tube(g);
+  EXPECT_NEAR(tube.hi()[2], g.height, 1e-12);
+  // Two helical ribbons of width w over (top - bottom)/pitch turns: area ~ w * helix length at mid-radius.
+  const double turns = (0.055 - 0.015) / 0.03, rm = 0.06 - 0.004;
+  const double ribbon = 2 * 0.008 * turns * std::hypot(2 * pi * rm, 0.03);
+  EXPECT_NEAR((tube.total_area() - 2 * pi * 0.06 * 0.06 * wall) / ribbon, 1.0, 0.01);
 }

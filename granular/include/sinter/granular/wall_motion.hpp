@@ -1,0 +1,61 @@
+#pragma once
+// Prescribed rigid motion of a wall part (issue 4): a superposition of moves,
+// each active over its own [start, end) window. Rotations are about the
+// part's own axis (the printer's parts all turn about the container axis), so
+// their angles add; translations add.
+//   translation:          offset += v (t - t0)
+//   rotation:             angle  += 2 pi (t - t0) / period        (signed period)
+//   oscillating rotation: angle  += A sin(2 pi f (t - t0))
+//   shaking:              offset += A e sin(2 pi f (t - t0))
+// with t clamped to the window, so a finished move keeps its displacement.
+#include <limits>
+#include <vector>
+
+#include "sinter/granular/triangle_mesh.hpp"
+
+namespace sinter::granular {
+
+enum class MotionKind { Translation, Rotation, OscillatingRotation, Shaking };
+
+struct Motion {
+  MotionKind kind = MotionKind::Translation;
+  Vec3 velocity{0, 0, 0};   // m/s (translation)
+  double period = 0.0;      // s (rotation; negative turns clockwise about the axis)
+  double amplitude = 0.0;   // rad (oscillating rotation) or m (shaking)
+  double frequency = 0.0;   // Hz (oscillating rotation, shaking)
+  Vec3 direction{1, 0, 0};  // unit (shaking)
+  double start = 0.0, end = std::numeric_limits<double>::infinity();  // s
+};
+
+struct Pose {
+  Vec3 offset{0, 0, 0};  // m
+  double angle = 0.0;    // rad about the axis
+  Vec3 velocity{0, 0, 0};
+  double omega = 0.0;    // rad/s
+};
+
+class PartKinematics {
+public:
+  PartKinematics() = default;
+  PartKinematics(Vec3 axis_point, Vec3 axis);
+  void add(const Motion& m);  // throws std::invalid_argument on an inconsistent move
+  std::vector<Motion>& motions() { return motions_; }
+  const std::vector<Motion>& motions() const { return motions_; }
+
+  Pose pose(double t) const;
+  // Reference-frame point -> world at pose, and back.
+  Vec3 to_world(const Vec3& ref, const Pose& p) const;
+  Vec3 to_reference(const Vec3& world, const Pose& p) const;
+  // Rotate a direction by the pose's angle (reference -> world), and back.
+  Vec3 rotate(const Vec3& d, double angle) const;
+  // Velocity of the part's material point at world position x.
+  Vec3 velocity_at(const Vec3& x, const Pose& p) const;
+  const Vec3& axis() const { return axis_; }
+  const Vec3& axis_point() const { return point_; }
+
+private:
+  Vec3 point_{0, 0, 0}, axis_{0, 0, 1};
+  std::vector<Motion> motions_;
+};
+
+}  // namespace sinter::granular

@@ -1,0 +1,100 @@
+#include "sinter/granular/wall_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace sinter::granular {
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+}  // namespace
+
+PartKinematics::PartKinematics(Vec3 axis_point, Vec3 axis) : point_(axis_point) {
+  const double l = std::sqrt(dot(axis, axis));
+  if (!(l > 0.0)) throw std::invalid_argument("part kinematics: the axis must be non-zero");
+  axis_ = {axis[0] / l, axis[1] / l, axis[2] / l};
+}
+
+void PartKinematics::add(const Motion& m) {
+  if (!(m.end > m.start)) throw std::invalid_argument("motion: end must be after start");
+  if (m.kind == MotionKind::Rotation && !(m.period != 0.0 && std::isfinite(m.period)))
+    throw std::invalid_argument("rotation: period must be non-zero");
+  if ((m.kind == MotionKind::OscillatingRotation || m.kind == MotionKind::Shaking) && !(m.frequency > 0.0))
+    throw std::invalid_argument("oscillation: frequency must be > 0");
+  Motion n = m;
+  if (m.kind == MotionKind::Shaking) {
+    const double l = std::sqrt(dot(m.direction, m.direction));
+    if (!(l > 0.0)) throw std::invalid_argument("shaking: direction must be non-zero");
+    n.direction = {m.direction[0] / l, m.direction[1] / l, m.direction[2] / l};
+  }
+  motions_.push_back(n);
+}
+
+Pose PartKinematics::pose(double t) const {
+  Pose p;
+  for (const Motion& m : motions_) {
+    if (t <= m.start) continue;
+    const double s = std::min(t, m.end) - m.start;
+    const bool active = t < m.end;
+    switch (m.kind) {
+      case MotionKind::Translation:
+        for (std::size_t a = 0; a < 3; ++a) {
+          p.offset[a] += m.velocity[a] * s;
+          if (active) p.velocity[a] += m.velocity[a];
+        }
+        break;
+      case MotionKind::Rotation:
+        p.angle += kTwoPi * s / m.period;
+        if (active) p.omega += kTwoPi / m.period;
+        break;
+      case MotionKind::OscillatingRotation: {
+        const double w = kTwoPi * m.frequency;
+        p.angle += m.amplitude * std::sin(w * s);
+        if (active) p.omega += m.amplitude * w * std::cos(w * s);
+        break;
+      }
+      case MotionKind::Shaking: {
+        const double w = kTwoPi * m.frequency;
+        for (std::size_t a = 0; a < 3; ++a) {
+          p.offset[a] += m.amplitude * m.direction[a] * std::sin(w * s);
+          if (active) p.velocity[a] += m.amplitude * m.direction[a] * w * std::cos(w * s);
+        }
+        break;
+      }
+    }
+  }
+  return p;
+}
+
+Vec3 PartKinematics::rotate(const Vec3& d, double angle) const {
+  const double c = std::cos(angle), s = std::sin(angle);
+  const Vec3 kd = cross(axis_, d);
+  const double k = dot(axis_, d) * (1.0 - c);
+  return {d[0] * c + kd[0] * s + axis_[0] * k, d[1] * c + kd[1] * s + axis_[1] * k, d[2] * c + kd[2] * s + axis_[2] * k};
+}
+
+Vec3 PartKinematics::to_world(const Vec3& ref, const Pose& p) const {
+  const Vec3 r = rotate({ref[0] - point_[0], ref[1] - point_[1], ref[2] - point_[2]}, p.angle);
+  return {r[0] + point_[0] + p.offset[0], r[1] + point_[1] + p.offset[1], r[2] + point_[2] + p.offset[2]};
+}
+
+Vec3 PartKinematics::to_reference(const Vec3& world, const Pose& p) const {
+  const Vec3 r = rotate({world[0] - point_[0] - p.offset[0], world[1] - point_[1] - p.offset[1],
+                         world[2] - point_[2] - p.offset[2]},
+                        -p.angle);
+  return {r[0] + point_[0], r[1] + point_[1], r[2] + point_[2]};
+}
+
+Vec3 PartKinematics::velocity_at(const Vec3& x, const Pose& p) const {
+  // The axis moves with the part's translation.
+  const Vec3 r{x[0] - point_[0] - p.offset[0], x[1] - point_[1] - p.offset[1], x[2] - point_[2] - p.offset[2]};
+  const Vec3 w = cross(axis_, r);
+  return {p.velocity[0] + p.omega * w[0], p.velocity[1] + p.omega * w[1], p.velocity[2] + p.omega * w[2]};
+}
+
+}  // namespace sinter::granular
