@@ -10,6 +10,7 @@
 
 #include "sinter/granular/apparatus_meshes.hpp"
 #include "sinter/granular/mesh_contact.hpp"
+#include "sinter/granular/mesh_wall.hpp"
 #include "sinter/granular/triangle_mesh.hpp"
 #include "sinter/granular/wall_motion.hpp"
 
@@ -240,4 +241,97 @@ TEST(ApparatusMeshes, PartsHaveThePapersDiametersAndTheirAreas) {
   const double turns = (0.055 - 0.015) / 0.03, rm = 0.06 - 0.004;
   const double ribbon = 2 * 0.008 * turns * std::hypot(2 * pi * rm, 0.03);
   EXPECT_NEAR((tube.total_area() - 2 * pi * 0.06 * 0.06 * wall) / ribbon, 1.0, 0.01);
+}
+
+// ---- Mesh wall forces ------------------------------------------------------------------------------
+
+namespace {
+PairCoefficients ps_al() {
+  PairParameters p;
+  p.youngs_modulus_i = 5e6;
+  p.youngs_modulus_j = 70e9;
+  p.poisson_i = 0.3;
+  p.poisson_j = 0.33;
+  p.restitution = 0.5;
+  p.friction = 0.3;
+  p.rolling = RollingModel::EPSD2;
+  p.rolling_friction = 0.1;
+  p.cohesion_energy_density = 1e3;
+  return make_coefficients(p);
+}
+}  // namespace
+
+TEST(MeshWall, FlatMeshPushesExactlyAsTheAnalyticPlane) {
+  // A sphere pressed into a 20 x 20 triangulated plane, anywhere (above vertices and edges too), moving
+  // and spinning: the force and torque equal those of the analytic plane z = 0 (the same contact law with
+  // en = +z) to 1e-12 relative, so no edge or vertex is counted twice.
+  const double h = 1e-3;
+  MeshWall wall("plate", grid(20, h, 5), PartKinematics({0, 0, 0}, {0, 0, 1}), 1, 2e-3);
+  const PairCoefficients co = ps_al();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(2 * h, 18 * h), dz(0.97e-3, 0.999e-3), v(-0.1, 0.1);
+  for (int trial = 0; trial < 300; ++trial) {
+    ParticleStore p;
+    double x = u(rng), y = u(rng);
+    if (trial % 3 == 1) { x = std::round(x / h) * h; y = std::round(y / h) * h; }  // over a vertex
+    if (trial % 3 == 2) { x = std::round(x / h) * h; }                          // over an edge
+    p.push_back(x, y, dz(rng), 1e-3, 1);
+    p.vx[0] = v(rng); p.vy[0] = v(rng); p.vz[0] = v(rng);
+    p.wx[0] = 10 * v(rng); p.wy[0] = 10 * v(rng); p.wz[0] = 10 * v(rng);
+    const std::vector<double> mass{1050.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9};
+    wall.resize(1);
+    wall.build_near(p, 1e-4, 0.0);
+    double f[6] = {0, 0, 0, 0, 0, 0}, ov = 0.0;
+    std::int32_t nc = 0;
+    wall.add_forces(p, mass, &co, 1, 0.0, 1e-6, &f[0], &f[1], &f[2], &f[3], &f[4], &f[5], &nc, ov);
+    ASSERT_EQ(nc, 1) << x << " " << y;
+    ContactKinematics k{};
+    k.en[2] = 1.0;
+    k.overlap = 1e-3 - p.z[0];
+    k.r_eff = 1e-3;
+    k.m_eff = mass[0];
+    k.cr_i = p.z[0];
+    k.vrel[0] = p.vx[0]; k.vrel[1] = p.vy[0]; k.vrel[2] = p.vz[0];
+    k.wi[0] = p.wx[0]; k.wi[1] = p.wy[0]; k.wi[2] = p.wz[0];
+    k.contact_area = std::numbers::pi * (2e-3 * k.overlap - k.overlap * k.overlap);
+    double shear[3] = {0, 0, 0}, roll[3] = {0, 0, 0};
+    const ContactResult r = evaluate(co, k, {shear, roll}, 1e-6);
+    const double scale = std::hypot(r.force[0], r.force[1], r.force[2]);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(f[a], r.force[a], 1e-12 * scale) << "trial " << trial;
+      EXPECT_NEAR(f[3 + a], r.torque_i[a], 1e-12 * scale * 1e-3) << "trial " << trial;
+    }
+  }
+}
+
+TEST(MeshWall, RotatingDiscDragsAParticleAlongItsSurfaceVelocity) {
+  // A particle at rest on a disc turning at 2 rev/s: relative sliding is -omega x r, so friction pushes
+  // it along +omega x r, the disc's surface velocity at the contact, and the disc feels the reaction torque.
+  ApparatusGeometry g;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 0.5, 0, 0, {1, 0, 0}, 0.0, 1e9});
+  MeshWall disc("bottom", make_bottom_disc(g), k, 1, 4e-3);
+  const PairCoefficients co = ps_al();
+  ParticleStore p;
+  p.push_back(0.03, 0.01, 0.999e-3, 1e-3, 1);
+  const std::vector<double> mass{4.4e-6};
+  disc.resize(1);
+  disc.build_near(p, 1e-4, 0.0);
+  double f[6] = {0, 0, 0, 0, 0, 0}, ov = 0.0;
+  std::int32_t nc = 0;
+  for (int s = 0; s < 5; ++s) {  // a few steps, so the tangential spring builds up
+    for (double& q : f) q = 0.0;
+    nc = 0;
+    disc.add_forces(p, mass, &co, 1, 0.1 + s * 1e-6, 1e-6, &f[0], &f[1], &f[2], &f[3], &f[4], &f[5], &nc, ov);
+  }
+  ASSERT_EQ(nc, 1);
+  const double omega = 2 * std::numbers::pi / 0.5;
+  const double vw[2] = {-omega * 0.01, omega * 0.03};  // omega e_z x r
+  const double ft = std::hypot(f[0], f[1]);
+  ASSERT_GT(ft, 0.0);
+  EXPECT_NEAR((f[0] * vw[0] + f[1] * vw[1]) / (ft * std::hypot(vw[0], vw[1])), 1.0, 1e-9);
+  // The disc is held back: torque about its axis = -(r x f_t).z at the contact point.
+  const double arm_torque = -(0.03 * f[1] - 0.01 * f[0]);
+  EXPECT_NEAR(disc.axial_torque(), arm_torque, 1e-9 * std::abs(arm_torque) + 1e-15);
+  EXPECT_LT(disc.axial_torque(), 0.0);
 }

@@ -1,0 +1,80 @@
+#pragma once
+// A moving triangle-mesh wall part (issue 4): its mesh in a reference frame,
+// its prescribed rigid motion, and the contacts of particles with it. Each
+// particle keeps up to kSlots mesh contacts, keyed by the mesh feature (face,
+// edge, vertex) it touches, with the same tangential and rolling history as a
+// particle pair; the contact law is the pair's (contact_law.hpp). Particles
+// are searched only near the mesh: a Verlet list built with the mesh's pose at
+// the build, valid while neither the particles nor the mesh have moved more
+// than half the skin.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sinter/granular/contact_law.hpp"
+#include "sinter/granular/mesh_contact.hpp"
+#include "sinter/granular/particle_store.hpp"
+#include "sinter/granular/wall_motion.hpp"
+
+namespace sinter::granular {
+
+class MeshWall {
+public:
+  static constexpr int kSlots = 6;
+
+  MeshWall(std::string name, TriangleMesh reference_mesh, PartKinematics kinematics, std::int32_t type,
+           double bin_size);
+
+  const std::string& name() const { return name_; }
+  std::int32_t type() const { return type_; }
+  const TriangleMesh& mesh() const { return mesh_; }
+  PartKinematics& kinematics() { return kin_; }
+  const PartKinematics& kinematics() const { return kin_; }
+
+  void resize(std::size_t particles);
+  // Reorder per-particle state: new index k holds old particle order[k].
+  void permute(const std::vector<std::int32_t>& order);
+  void build_near(const ParticleStore& p, double skin, double time);
+  // Upper bound of how far any point of the mesh has moved since the last build.
+  double drift_since_build(double time) const;
+
+  // Adds the mesh's contact forces on the particles at `time`; coeffs is the pair table
+  // (ntypes x ntypes, type ids from 1). Returns the number of contacts; raises max_overlap.
+  long add_forces(const ParticleStore& p, const std::vector<double>& mass, const PairCoefficients* coeffs,
+                  int ntypes, double time, double dt, double* fx, double* fy, double* fz, double* tx, double* ty,
+                  double* tz, std::int32_t* ncontact, double& max_overlap);
+
+  // Force exerted by the particles on the part, torque about the origin, at the last add_forces.
+  const std::array<double, 6>& load() const { return load_; }
+  // Torque about the part's own axis (through its current position), N m.
+  double axial_torque() const { return axial_torque_; }
+  long overflowed_contacts() const { return overflow_; }  // contacts beyond kSlots (history not kept)
+
+  // Checkpoint state.
+  std::vector<std::int32_t>& slot_features() { return feature_; }
+  std::vector<double>& slot_shear() { return shear_; }
+  std::vector<double>& slot_roll() { return roll_; }
+  const std::vector<std::int32_t>& slot_features() const { return feature_; }
+  const std::vector<double>& slot_shear() const { return shear_; }
+  const std::vector<double>& slot_roll() const { return roll_; }
+
+private:
+  std::string name_;
+  TriangleMesh mesh_;
+  PartKinematics kin_;
+  std::unique_ptr<MeshContactFinder> finder_;
+  std::int32_t type_;
+  double max_extent_ = 0.0;  // largest distance of a mesh vertex from the axis point (reference frame)
+  std::vector<std::int32_t> near_;
+  Pose build_pose_{};
+  std::vector<std::int32_t> feature_;  // kSlots per particle, -1 = free
+  std::vector<double> shear_, roll_;   // 3 per slot
+  std::vector<std::uint8_t> touched_;  // kSlots per particle, scratch
+  std::vector<MeshContact> contacts_;  // scratch
+  std::array<double, 6> load_{};
+  double axial_torque_ = 0.0;
+  long overflow_ = 0;
+};
+
+}  // namespace sinter::granular
