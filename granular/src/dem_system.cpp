@@ -91,6 +91,14 @@ void DemSystem::add_cylinder(const CylinderWall& w) {
   wall_roll_ = wall_shear_;
 }
 
+std::size_t DemSystem::add_mesh(MeshWall w) {
+  if (w.type() < 1 || w.type() > ntypes_) throw std::invalid_argument("DEM: mesh wall '" + w.name() + "' has an unknown type");
+  w.resize(p_.size());
+  meshes_.push_back(std::move(w));
+  nbr_offset_.clear();  // force a build (and the mesh's near list) before the next forces
+  return meshes_.size() - 1;
+}
+
 void DemSystem::set_gravity(double gx, double gy, double gz) {
   g_[0] = gx;
   g_[1] = gy;
@@ -269,6 +277,7 @@ void DemSystem::build_neighbours() {
   plane_points0_.clear();
   for (const auto& w : planes_) plane_points0_.insert(plane_points0_.end(), {w.point[0], w.point[1], w.point[2]});
   build_wall_lists();
+  for (auto& m : meshes_) m.build_near(p_, skin_, time_);
   split_rows();
 }
 
@@ -508,6 +517,10 @@ void DemSystem::compute_forces() {
       }
     }
   }
+  // Mesh walls, at the current time (their pose is a function of time).
+  for (auto& m : meshes_)
+    m.add_forces(p_, mass_, coeffs_.data(), ntypes_, time_, dt, fx_.data(), fy_.data(), fz_.data(), tx_.data(),
+                 ty_.data(), tz_.data(), ncontact_.data(), max_overlap_);
 }
 
 void DemSystem::check_health() {
@@ -588,6 +601,8 @@ void DemSystem::step() {
                  dz = planes_[w].point[2] - plane_points0_[3 * w + 2];
     rebuild = dx * dx + dy * dy + dz * dz > lim;  // a moving wall may not outrun its list either
   }
+  for (std::size_t m = 0; m < meshes_.size() && !rebuild; ++m)
+    rebuild = meshes_[m].drift_since_build(time_) > 0.5 * skin_;  // nor may a moving mesh
   if (rebuild) build_neighbours();
   compute_forces();
   half_kick();
@@ -692,6 +707,13 @@ DemState DemSystem::state() const {
   s.peak_overlap = peak_overlap_;
   s.max_overlap = max_overlap_;
   s.contacts = contacts_;
+  for (const auto& m : meshes_) {
+    s.mesh_features.insert(s.mesh_features.end(), m.slot_features().begin(), m.slot_features().end());
+    s.mesh_shear.insert(s.mesh_shear.end(), m.slot_shear().begin(), m.slot_shear().end());
+    s.mesh_roll.insert(s.mesh_roll.end(), m.slot_roll().begin(), m.slot_roll().end());
+    s.mesh_normals.insert(s.mesh_normals.end(), m.slot_normals().begin(), m.slot_normals().end());
+    s.mesh_build_times.push_back(m.build_time());
+  }
   return s;
 }
 
@@ -703,6 +725,11 @@ void DemSystem::restore(const DemState& s) {
     throw std::invalid_argument("DEM restore: the state's walls do not match the scene's");
   if (s.forces.size() != 6 * n || s.nbr_offset.size() != (s.nbr_offset.empty() ? 0 : n + 1))
     throw std::invalid_argument("DEM restore: inconsistent state arrays");
+  const std::size_t slots = n * MeshWall::kSlots;
+  if (s.mesh_build_times.size() != meshes_.size() || s.mesh_features.size() != slots * meshes_.size() ||
+      s.mesh_shear.size() != 3 * slots * meshes_.size() || s.mesh_roll.size() != s.mesh_shear.size() ||
+      s.mesh_normals.size() != s.mesh_shear.size())
+    throw std::invalid_argument("DEM restore: the state's mesh walls do not match the scene's");
   p_ = s.particles;
   time_ = s.time;
   steps_ = s.steps;
@@ -733,6 +760,27 @@ void DemSystem::restore(const DemState& s) {
     for (int a = 0; a < 3; ++a) planes_[w].point[a] = s.plane_points[3 * w + static_cast<std::size_t>(a)];
   plane_points0_ = s.plane_points_build;
   if (!nbr_offset_.empty()) build_wall_lists();
+  for (std::size_t w = 0; w < meshes_.size(); ++w) {
+    MeshWall& m = meshes_[w];
+    const auto off = static_cast<std::ptrdiff_t>(w * slots);
+    // The near list is a function of the build positions and the mesh pose at the build: rebuild it
+    // exactly as it was, then put the history back.
+    if (!nbr_offset_.empty()) {
+      ParticleStore at_build = p_;
+      at_build.x = x0_;
+      at_build.y = y0_;
+      at_build.z = z0_;
+      m.build_near(at_build, skin_, s.mesh_build_times[w]);
+    }
+    std::copy(s.mesh_features.begin() + off, s.mesh_features.begin() + off + static_cast<std::ptrdiff_t>(slots),
+              m.slot_features().begin());
+    std::copy(s.mesh_shear.begin() + 3 * off, s.mesh_shear.begin() + 3 * off + static_cast<std::ptrdiff_t>(3 * slots),
+              m.slot_shear().begin());
+    std::copy(s.mesh_roll.begin() + 3 * off, s.mesh_roll.begin() + 3 * off + static_cast<std::ptrdiff_t>(3 * slots),
+              m.slot_roll().begin());
+    std::copy(s.mesh_normals.begin() + 3 * off,
+              s.mesh_normals.begin() + 3 * off + static_cast<std::ptrdiff_t>(3 * slots), m.slot_normals().begin());
+  }
   last_ke_ = s.last_ke;
   peak_overlap_ = s.peak_overlap;
   max_overlap_ = s.max_overlap;

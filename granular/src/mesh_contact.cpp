@@ -11,6 +11,10 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 Vec3 axpy(const Vec3& a, double s, const Vec3& d) { return {a[0] + s * d[0], a[1] + s * d[1], a[2] + s * d[2]}; }
 // Directions within this cosine of a feature's normal-cone boundary count as inside it.
 constexpr double kConeTolerance = 1e-9;
+// Two face contacts whose normals differ by less than this angle (20 degrees) are the same contact with a
+// faceted smooth surface seen from its concave side (a sphere inside a polygonal cylinder touches two
+// facets near their common edge): only the deepest is kept. Sharper concave corners (a box's) keep both.
+constexpr double kSameSurfaceCosine = 0.93969262078590838;
 }  // namespace
 
 // Voronoi regions of the triangle tested in turn (vertices, edges, face), with
@@ -127,9 +131,11 @@ void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContac
     }
     raw_.push_back(m);
   }
-  // Faces first, then edges, then vertices; each feature once.
+  // Faces first (deepest first), then edges, then vertices; each feature once.
   std::stable_sort(raw_.begin(), raw_.end(), [](const MeshContact& x, const MeshContact& y) {
-    return x.kind != y.kind ? x.kind < y.kind : x.feature < y.feature;
+    if (x.kind != y.kind) return x.kind < y.kind;
+    if (x.kind == MeshFeature::Face && x.distance != y.distance) return x.distance < y.distance;
+    return x.feature < y.feature;
   });
   const auto face_taken = [&](std::int32_t t) {
     for (const auto& m : out)
@@ -154,7 +160,10 @@ void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContac
     const MeshContact& m = raw_[r];
     if (r > 0 && raw_[r - 1].feature == m.feature && raw_[r - 1].kind == m.kind) continue;
     if (m.kind == MeshFeature::Face) {
-      out.push_back(m);
+      bool same_surface = false;
+      for (const auto& a : out)
+        same_surface = same_surface || dot(a.normal, m.normal) > kSameSurfaceCosine;
+      if (!same_surface) out.push_back(m);
     } else if (m.kind == MeshFeature::Edge) {
       if (edge_owns(static_cast<std::size_t>(m.feature - T), m.normal)) out.push_back(m);
     } else {

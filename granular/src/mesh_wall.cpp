@@ -6,14 +6,18 @@
 #include <stdexcept>
 
 namespace sinter::granular {
+namespace {
+constexpr double kInheritCosine = 0.70710678118654752;  // cos 45 degrees
+}  // namespace
 
 MeshWall::MeshWall(std::string name, TriangleMesh reference_mesh, PartKinematics kinematics, std::int32_t type,
                    double bin_size)
-    : name_(std::move(name)), mesh_(std::move(reference_mesh)), kin_(std::move(kinematics)), type_(type) {
-  finder_ = std::make_unique<MeshContactFinder>(mesh_, bin_size);
+    : name_(std::move(name)), mesh_(std::make_shared<const TriangleMesh>(std::move(reference_mesh))),
+      kin_(std::move(kinematics)), type_(type) {
+  finder_ = std::make_unique<MeshContactFinder>(*mesh_, bin_size);
   const Vec3& c = kin_.axis_point();
-  for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
-    const Vec3& x = mesh_.vertex(v);
+  for (std::size_t v = 0; v < mesh_->vertex_count(); ++v) {
+    const Vec3& x = mesh_->vertex(v);
     max_extent_ = std::max(max_extent_, std::hypot(x[0] - c[0], x[1] - c[1], x[2] - c[2]));
   }
 }
@@ -22,6 +26,7 @@ void MeshWall::resize(std::size_t n) {
   feature_.assign(n * kSlots, -1);
   shear_.assign(n * kSlots * 3, 0.0);
   roll_.assign(n * kSlots * 3, 0.0);
+  slot_normal_.assign(n * kSlots * 3, 0.0);
   touched_.assign(n * kSlots, 0);
   near_.clear();
 }
@@ -29,20 +34,23 @@ void MeshWall::resize(std::size_t n) {
 void MeshWall::permute(const std::vector<std::int32_t>& order) {
   const std::size_t n = order.size();
   std::vector<std::int32_t> f(n * kSlots);
-  std::vector<double> s(n * kSlots * 3), r(n * kSlots * 3);
+  std::vector<double> s(n * kSlots * 3), r(n * kSlots * 3), nn(n * kSlots * 3);
   for (std::size_t k = 0; k < n; ++k) {
     const auto o = static_cast<std::size_t>(order[k]);
     std::copy_n(&feature_[o * kSlots], kSlots, &f[k * kSlots]);
     std::copy_n(&shear_[o * kSlots * 3], kSlots * 3, &s[k * kSlots * 3]);
     std::copy_n(&roll_[o * kSlots * 3], kSlots * 3, &r[k * kSlots * 3]);
+    std::copy_n(&slot_normal_[o * kSlots * 3], kSlots * 3, &nn[k * kSlots * 3]);
   }
   feature_.swap(f);
   shear_.swap(s);
   roll_.swap(r);
+  slot_normal_.swap(nn);
   near_.clear();  // rebuilt with the neighbour list
 }
 
 void MeshWall::build_near(const ParticleStore& p, double skin, double time) {
+  build_time_ = time;
   build_pose_ = kin_.pose(time);
   near_.clear();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -66,6 +74,7 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
                           double* ty, double* tz, std::int32_t* ncontact, double& max_overlap) {
   load_.fill(0.0);
   axial_torque_ = 0.0;
+  records_.clear();
   const Pose pose = kin_.pose(time);
   const Vec3& axis = kin_.axis();
   const Vec3 axis_at{kin_.axis_point()[0] + pose.offset[0], kin_.axis_point()[1] + pose.offset[1],
@@ -79,26 +88,53 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
     std::uint8_t* touched = &touched_[i * kSlots];
     std::fill_n(touched, kSlots, std::uint8_t{0});
     const PairCoefficients& co = coeffs[static_cast<std::size_t>((p.type[i] - 1) * ntypes + (type_ - 1))];
-    for (const MeshContact& m : contacts_) {
-      int slot = -1;
-      for (int s = 0; s < kSlots; ++s)
-        if (feat[s] == m.feature) { slot = s; break; }
-      if (slot < 0)
-        for (int s = 0; s < kSlots; ++s)
-          if (feat[s] < 0 && !touched[s]) {
-            slot = s;
-            feat[s] = m.feature;
-            std::fill_n(&shear_[(i * kSlots + static_cast<std::size_t>(s)) * 3], 3, 0.0);
-            std::fill_n(&roll_[(i * kSlots + static_cast<std::size_t>(s)) * 3], 3, 0.0);
+    // Pass 1: contacts continuing on the same feature keep their slot.
+    slot_of_.assign(contacts_.size(), -1);
+    for (std::size_t c = 0; c < contacts_.size(); ++c)
+      for (int q = 0; q < kSlots; ++q)
+        if (feat[q] == contacts_[c].feature) {
+          slot_of_[c] = q;
+          touched[q] = 1;
+          break;
+        }
+    // Pass 2: a new feature takes over the history of an ended contact with a similar normal (the sphere
+    // moved across a triangle boundary), else a free slot with a fresh history.
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+      if (slot_of_[c] >= 0) continue;
+      const Vec3& nc = contacts_[c].normal;
+      int best = -1;
+      double best_dot = kInheritCosine;
+      for (int q = 0; q < kSlots; ++q) {
+        if (feat[q] < 0 || touched[q]) continue;
+        const double* nq = &slot_normal_[(i * kSlots + static_cast<std::size_t>(q)) * 3];
+        const double d = nq[0] * nc[0] + nq[1] * nc[1] + nq[2] * nc[2];
+        if (d > best_dot) { best_dot = d; best = q; }
+      }
+      if (best < 0)
+        for (int q = 0; q < kSlots; ++q)
+          if (feat[q] < 0 && !touched[q]) {
+            best = q;
+            std::fill_n(&shear_[(i * kSlots + static_cast<std::size_t>(q)) * 3], 3, 0.0);
+            std::fill_n(&roll_[(i * kSlots + static_cast<std::size_t>(q)) * 3], 3, 0.0);
             break;
           }
+      if (best >= 0) {
+        feat[best] = contacts_[c].feature;
+        touched[best] = 1;
+      }
+      slot_of_[c] = best;
+    }
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+      const MeshContact& m = contacts_[c];
+      const int slot = slot_of_[c];
       double scratch_shear[3] = {0, 0, 0}, scratch_roll[3] = {0, 0, 0};
       double* shear = scratch_shear;
       double* roll = scratch_roll;
       if (slot >= 0) {
-        touched[slot] = 1;
-        shear = &shear_[(i * kSlots + static_cast<std::size_t>(slot)) * 3];
-        roll = &roll_[(i * kSlots + static_cast<std::size_t>(slot)) * 3];
+        const std::size_t q = (i * kSlots + static_cast<std::size_t>(slot)) * 3;
+        shear = &shear_[q];
+        roll = &roll_[q];
+        std::copy_n(m.normal.data(), 3, &slot_normal_[q]);
       } else {
         ++overflow_;
       }
@@ -133,9 +169,10 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
       ++count;
       max_overlap = std::max(max_overlap, k.overlap);
       const double fw[3] = {-res.force[0], -res.force[1], -res.force[2]};
-      const double c[3] = {cp[0], cp[1], cp[2]};
+      if (record_) records_.push_back({ii, cp, {fw[0], fw[1], fw[2]}});
+      const double cpw[3] = {cp[0], cp[1], cp[2]};
       double tw[3];
-      cross(c, fw, tw);
+      cross(cpw, fw, tw);
       const double arm[3] = {cp[0] - axis_at[0], cp[1] - axis_at[1], cp[2] - axis_at[2]};
       double ta[3];
       cross(arm, fw, ta);

@@ -157,6 +157,19 @@ TEST(MeshContact, ConcaveCornerInsideABoxTouchesThreeFaces) {
   EXPECT_NEAR(d[2], 0.2, 1e-14);
 }
 
+TEST(MeshContact, InsideAFacetedCylinderASphereTouchesOneFacet) {
+  // Inside a 96-facet tube of radius 60 mm, a sphere pressed against the wall near a facet edge touches
+  // both facets; they are one surface (3.75 degrees apart): one contact, the deeper one.
+  const TriangleMesh tube = make_outer_tube(ApparatusGeometry{});
+  const MeshContactFinder f(tube, 4e-3);
+  std::vector<MeshContact> out;
+  for (double a : {0.0, 0.01, 2 * std::numbers::pi / 96 * 0.5}) {
+    f.find({0.0595 * std::cos(a), 0.0595 * std::sin(a), 0.002}, 1e-3, out);
+    ASSERT_EQ(out.size(), 1u) << a;
+    EXPECT_EQ(out[0].kind, MeshFeature::Face);
+  }
+}
+
 TEST(MeshContact, BinningFindsWhatAFullSearchFinds) {
   // A random triangle soup: the binned search and a single-bin search give the same contacts.
   std::mt19937_64 rng(11);

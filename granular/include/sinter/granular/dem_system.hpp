@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sinter/granular/contact_law.hpp"
+#include "sinter/granular/mesh_wall.hpp"
 #include "sinter/granular/particle_store.hpp"
 #include "sinter/granular/walls.hpp"
 
@@ -59,6 +60,10 @@ struct DemState {
   std::vector<double> plane_points_build;// 3 per plane, at the last neighbour build
   double last_ke = -1.0, peak_overlap = 0.0, max_overlap = 0.0;
   long contacts = 0;
+  // Mesh walls, concatenated in wall order: kSlots features, 3 kSlots shear and roll per particle.
+  std::vector<std::int32_t> mesh_features;
+  std::vector<double> mesh_shear, mesh_roll, mesh_normals;
+  std::vector<double> mesh_build_times;  // one per mesh wall
 };
 
 struct DemSettings {
@@ -79,6 +84,11 @@ public:
   void set_pair(std::int32_t t1, std::int32_t t2, const PairParameters& p);
   void add_plane(const PlaneWall& w);
   void add_cylinder(const CylinderWall& w);
+  // A moving triangle-mesh part; returns its index among the mesh walls.
+  std::size_t add_mesh(MeshWall w);
+  std::size_t mesh_count() const { return meshes_.size(); }
+  MeshWall& mesh(std::size_t w) { return meshes_.at(w); }
+  const MeshWall& mesh(std::size_t w) const { return meshes_.at(w); }
   void set_gravity(double gx, double gy, double gz);
   void schedule_gravity(const GravityChange& c);  // applied when time reaches c.time
 
@@ -177,6 +187,7 @@ private:
   double wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& plane_points) const;
   void build_wall_lists();  // from x0_ and plane_points0_
   std::vector<std::array<double, 6>> plane_load_, cylinder_load_;
+  std::vector<MeshWall> meshes_;
 
   double skin_ = 0.0;
   double time_ = 0.0;

@@ -5,6 +5,9 @@
 // the mesh's closest (the direction to the centre lies in its normal cone)
 // and no adjacent face already holds the contact, so a sphere on a flat mesh
 // of many triangles feels one contact, as on a plane, wherever it sits.
+// Seen from its concave side, a faceted smooth surface (a polygonal cylinder
+// from inside) would give two face contacts near a facet edge: face contacts
+// whose normals are within 20 degrees are one contact, the deepest.
 // Triangles are binned on a uniform grid, so the cost scales with the
 // triangles near a particle, not with the mesh.
 #include <cstdint>

@@ -6,7 +6,11 @@
 // particle pair; the contact law is the pair's (contact_law.hpp). Particles
 // are searched only near the mesh: a Verlet list built with the mesh's pose at
 // the build, valid while neither the particles nor the mesh have moved more
-// than half the skin.
+// than half the skin. When a contact moves from one feature to a neighbouring
+// one (a sphere sliding across the triangles of a flat or gently curved
+// surface), the new contact inherits the ended contact's history if their
+// normals are within 45 degrees, so the tangential spring is not reset at
+// every triangle boundary.
 #include <array>
 #include <memory>
 #include <string>
@@ -28,7 +32,7 @@ public:
 
   const std::string& name() const { return name_; }
   std::int32_t type() const { return type_; }
-  const TriangleMesh& mesh() const { return mesh_; }
+  const TriangleMesh& mesh() const { return *mesh_; }
   PartKinematics& kinematics() { return kin_; }
   const PartKinematics& kinematics() const { return kin_; }
 
@@ -50,18 +54,26 @@ public:
   // Torque about the part's own axis (through its current position), N m.
   double axial_torque() const { return axial_torque_; }
   long overflowed_contacts() const { return overflow_; }  // contacts beyond kSlots (history not kept)
+  // Keep every contact of the next add_forces calls (off by default): for diagnostics and tests.
+  struct ContactRecord { std::int32_t particle; Vec3 point; Vec3 force_on_wall; };
+  void record_contacts(bool on) { record_ = on; }
+  const std::vector<ContactRecord>& recorded_contacts() const { return records_; }
 
   // Checkpoint state.
   std::vector<std::int32_t>& slot_features() { return feature_; }
   std::vector<double>& slot_shear() { return shear_; }
   std::vector<double>& slot_roll() { return roll_; }
+  std::vector<double>& slot_normals() { return slot_normal_; }
+  const std::vector<double>& slot_normals() const { return slot_normal_; }
   const std::vector<std::int32_t>& slot_features() const { return feature_; }
   const std::vector<double>& slot_shear() const { return shear_; }
   const std::vector<double>& slot_roll() const { return roll_; }
+  double build_time() const { return build_time_; }
 
 private:
   std::string name_;
-  TriangleMesh mesh_;
+  std::shared_ptr<const TriangleMesh> mesh_;  // on the heap: the finder refers to it, and walls move
+  double build_time_ = 0.0;
   PartKinematics kin_;
   std::unique_ptr<MeshContactFinder> finder_;
   std::int32_t type_;
@@ -70,11 +82,15 @@ private:
   Pose build_pose_{};
   std::vector<std::int32_t> feature_;  // kSlots per particle, -1 = free
   std::vector<double> shear_, roll_;   // 3 per slot
+  std::vector<double> slot_normal_;    // 3 per slot: the contact normal at the last step (reference frame)
   std::vector<std::uint8_t> touched_;  // kSlots per particle, scratch
   std::vector<MeshContact> contacts_;  // scratch
+  std::vector<int> slot_of_;           // scratch: the slot of each contact
   std::array<double, 6> load_{};
   double axial_torque_ = 0.0;
   long overflow_ = 0;
+  bool record_ = false;
+  std::vector<ContactRecord> records_;
 };
 
 }  // namespace sinter::granular

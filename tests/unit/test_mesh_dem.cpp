@@ -1,0 +1,228 @@
+// Mesh walls in the DEM engine (issue 4): a sphere on a triangulated plane moves exactly as on the
+// analytic plane, edge and vertex impacts rebound as from the equivalent plane, a particle on a turning
+// disc is carried at the disc's velocity, torque sensing, and checkpoint/resume with mesh history.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "sinter/granular/apparatus_meshes.hpp"
+#include "sinter/granular/dem_system.hpp"
+
+using namespace sinter::granular;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kR = 1e-3;
+
+TriangleMesh grid(int n, double h, double z) {
+  std::vector<Vec3> v;
+  std::vector<std::array<std::int32_t, 3>> t;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) v.push_back({i * h, j * h, z});
+  const auto id = [n](int i, int j) { return static_cast<std::int32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      t.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return TriangleMesh(v, t);
+}
+TriangleMesh cube(double L) {
+  std::vector<Vec3> v;
+  for (int i = 0; i < 8; ++i) v.push_back({(i & 1) * L, ((i >> 1) & 1) * L, ((i >> 2) & 1) * L});
+  return TriangleMesh(v, {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}});
+}
+PairParameters pair(double mu = 0.3, double mu_r = 0.0) {
+  PairParameters p;
+  p.restitution = 0.6;
+  p.friction = mu;
+  if (mu_r > 0.0) {
+    p.rolling = RollingModel::EPSD2;
+    p.rolling_friction = mu_r;
+  }
+  return p;
+}
+DemSystem system(ParticleStore s, double dt, const PairParameters& p) {
+  DemSettings set;
+  set.dt = dt;
+  set.check_interval = 0;
+  set.skin = 2e-4;
+  DemSystem d(std::move(s), {MaterialType{1050, 5e6, 0.3}, MaterialType{2700, 7e10, 0.33}}, set);
+  d.set_pair(1, 1, p);
+  d.set_pair(1, 2, p);
+  d.set_pair(2, 2, p);
+  return d;
+}
+PartKinematics still() { return PartKinematics({0, 0, 0}, {0, 0, 1}); }
+}  // namespace
+
+TEST(MeshDem, SphereBouncingAndSlidingOnAMeshPlaneMovesAsOnTheAnalyticPlane) {
+  // Dropped over a vertex of a 10 x 10 triangulated plate with a sideways velocity and spin, under gravity:
+  // after 20,000 steps (bounces, sliding across edges, rolling) it is where the analytic plane puts it.
+  for (const Vec3 start : {Vec3{5e-3, 5e-3, 1.2e-3}, Vec3{4.3e-3, 6.1e-3, 1.05e-3}}) {
+    ParticleStore s;
+    s.push_back(start[0], start[1], start[2], kR, 1);
+    s.vx[0] = 0.05;
+    s.vy[0] = -0.03;
+    s.wz[0] = 20.0;
+    DemSystem plane = system(s, 2e-6, pair()), mesh = system(s, 2e-6, pair());
+    PlaneWall floor;
+    floor.type = 2;
+    plane.add_plane(floor);
+    mesh.add_mesh(MeshWall("plate", grid(10, 1e-3, 0.0), still(), 2, 2e-3));
+    plane.set_gravity(0, 0, -9.81);
+    mesh.set_gravity(0, 0, -9.81);
+    plane.run(20000);
+    mesh.run(20000);
+    const auto& a = plane.particles();
+    const auto& b = mesh.particles();
+    EXPECT_NEAR(b.x[0], a.x[0], 1e-12);
+    EXPECT_NEAR(b.y[0], a.y[0], 1e-12);
+    EXPECT_NEAR(b.z[0], a.z[0], 1e-12);
+    EXPECT_NEAR(b.vx[0], a.vx[0], 1e-9 * std::abs(a.vx[0]) + 1e-12);
+    EXPECT_NEAR(b.wz[0], a.wz[0], 1e-9 * std::abs(a.wz[0]) + 1e-12);
+    EXPECT_NEAR(mesh.force_z()[0], plane.force_z()[0], 1e-9 * std::abs(plane.force_z()[0]));
+    EXPECT_LT(a.z[0], kR);  // it did come to rest on the plate
+  }
+}
+
+TEST(MeshDem, EdgeAndVertexImpactsReboundAsFromTheEquivalentPlane) {
+  // A sphere flying at a cube's edge (or corner) along the feature's bisector meets it as it would meet the
+  // plane through the feature perpendicular to that direction: same rebound speed and contact duration.
+  const double L = 0.01, v = 0.3;
+  const Vec3 dirs[2] = {{1 / std::numbers::sqrt2, 0, 1 / std::numbers::sqrt2},
+                        {1 / std::numbers::sqrt3, 1 / std::numbers::sqrt3, 1 / std::numbers::sqrt3}};
+  const Vec3 feature[2] = {{L, 0.5 * L, L}, {L, L, L}};
+  for (int f = 0; f < 2; ++f) {
+    const Vec3& n = dirs[f];
+    const double gap = 1e-5;
+    ParticleStore s;
+    s.push_back(feature[f][0] + (kR + gap) * n[0], feature[f][1] + (kR + gap) * n[1], feature[f][2] + (kR + gap) * n[2],
+                kR, 1);
+    s.vx[0] = -v * n[0];
+    s.vy[0] = -v * n[1];
+    s.vz[0] = -v * n[2];
+    DemSystem mesh = system(s, 1e-7, pair()), plane = system(s, 1e-7, pair());
+    mesh.add_mesh(MeshWall("cube", cube(L), still(), 2, 2e-3));
+    PlaneWall w;
+    for (int a = 0; a < 3; ++a) {
+      w.point[a] = feature[f][static_cast<std::size_t>(a)];
+      w.normal[a] = n[static_cast<std::size_t>(a)];
+    }
+    w.type = 2;
+    plane.add_plane(w);
+    long tm = 0, tp = 0;
+    for (int k = 0; k < 40000; ++k) {
+      mesh.step();
+      plane.step();
+      tm += mesh.contacts_per_particle()[0] > 0;
+      tp += plane.contacts_per_particle()[0] > 0;
+    }
+    const auto& a = mesh.particles();
+    const auto& b = plane.particles();
+    ASSERT_GT(tp, 100);
+    EXPECT_EQ(tm, tp) << "feature " << f;
+    const double vm = a.vx[0] * n[0] + a.vy[0] * n[1] + a.vz[0] * n[2];
+    const double vp = b.vx[0] * n[0] + b.vy[0] * n[1] + b.vz[0] * n[2];
+    EXPECT_NEAR(vm / vp, 1.0, 1e-9) << "feature " << f;
+    EXPECT_NEAR(vp / v, 0.6, 0.03);  // the restitution, roughly (LIGGGHTS' mapping)
+  }
+}
+
+TEST(MeshDem, ParticleOnATurningDiscIsCarriedAtTheDiscsVelocity) {
+  // 1 rev/s, particle 30 mm from the axis, friction 0.5 and strong rolling resistance (it cannot roll away):
+  // after 0.3 s it moves with the disc, v = omega x r, within 1 %.
+  ApparatusGeometry g;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 1.0, 0, 0, {1, 0, 0}, 0.0, 1e9});
+  ParticleStore s;
+  s.push_back(0.03, 0.0, kR - 1e-6, kR, 1);
+  DemSystem d = system(s, 2e-6, pair(0.5, 1.0));
+  d.add_mesh(MeshWall("bottom", make_bottom_disc(g), k, 2, 4e-3));
+  d.set_gravity(0, 0, -9.81);
+  d.run(150000);
+  const auto& p = d.particles();
+  const double omega = 2 * kPi;
+  EXPECT_NEAR(p.vx[0], -omega * p.y[0], 0.01 * omega * 0.03);
+  EXPECT_NEAR(p.vy[0], omega * p.x[0], 0.01 * omega * 0.03);
+  EXPECT_NEAR(std::hypot(p.x[0], p.y[0]), 0.03, 1e-3);  // friction holds it against the centrifugal pull
+}
+
+TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
+  // 300 spheres in the outer tube (with its screw blades) turning at 4 rev/s over a static floor, gravity
+  // sideways so they press on the wall: the torque the tube reports about its axis equals sum(rho f_theta)
+  // over its contacts, and its load the sum of the contact forces.
+  ApparatusGeometry g;
+  g.height = 0.03;
+  g.screw_bottom = 0.004;
+  g.screw_top = 0.025;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
+  ParticleStore s;
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), z(1.5e-3, 0.02);
+  const TriangleMesh tube = make_outer_tube(g);
+  const MeshContactFinder clear(tube, 4e-3);
+  std::vector<MeshContact> touching;
+  while (s.size() < 300) {
+    const double x = 0.059 * u(rng), y = 0.059 * u(rng), zz = z(rng);
+    if (std::hypot(x, y) > 0.0589 || std::hypot(x, y) < 0.045) continue;  // against the wall, among the blades
+    clear.find({x, y, zz}, 1.05 * kR, touching);  // not inside the blades or the wall
+    bool free = touching.empty();
+    for (std::size_t i = 0; i < s.size() && free; ++i)
+      free = std::hypot(s.x[i] - x, s.y[i] - y, s.z[i] - zz) > 2.05 * kR;
+    if (free) s.push_back(x, y, zz, kR, 1);
+  }
+  DemSystem d = system(s, 2e-6, pair(0.5));
+  d.add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
+  PlaneWall floor;
+  floor.type = 2;
+  d.add_plane(floor);
+  d.set_gravity(9.81, 0, -9.81);
+  d.run(50000);
+  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_LT(std::hypot(d.particles().x[i], d.particles().y[i]), 0.06) << i;
+  d.mesh(0).record_contacts(true);
+  d.step();
+  const auto& rec = d.mesh(0).recorded_contacts();
+  ASSERT_GT(rec.size(), 10u);
+  double torque = 0.0, fsum[3] = {0, 0, 0}, scale = 0.0;
+  for (const auto& c : rec) {
+    const double rho = std::hypot(c.point[0], c.point[1]);
+    const double et[2] = {-c.point[1] / rho, c.point[0] / rho};  // azimuthal unit vector
+    torque += rho * (c.force_on_wall[0] * et[0] + c.force_on_wall[1] * et[1]);
+    for (int a = 0; a < 3; ++a) fsum[a] += c.force_on_wall[static_cast<std::size_t>(a)];
+    scale += rho * std::hypot(c.force_on_wall[0], c.force_on_wall[1]);
+  }
+  EXPECT_NEAR(d.mesh(0).axial_torque(), torque, 1e-12 * scale);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.mesh(0).load()[static_cast<std::size_t>(a)], fsum[a], 1e-12 * scale / 0.05);
+  EXPECT_LT(d.mesh(0).axial_torque(), 0.0);  // the powder brakes the turning tube
+}
+
+TEST(MeshDem, CheckpointWithMeshHistoryResumesBitwise) {
+  ApparatusGeometry g;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 0.5, 0, 0, {1, 0, 0}, 0.0, 1e9});
+  k.add({MotionKind::Shaking, {0, 0, 0}, 0, 5e-4, 20.0, {1, 0, 0}, 0.0, 1e9});
+  ParticleStore s;
+  for (int i = 0; i < 20; ++i) s.push_back(0.01 + 0.0025 * i, 0.002 * (i % 3), kR + 1e-5, kR, 1);
+  const auto make = [&] {
+    DemSystem d = system(s, 2e-6, pair(0.4, 0.2));
+    d.add_mesh(MeshWall("bottom", make_bottom_disc(g), k, 2, 4e-3));
+    d.set_gravity(0, 0, -9.81);
+    return d;
+  };
+  DemSystem a = make(), b = make();
+  a.run(6000);
+  b.run(3000);
+  const DemState st = b.state();
+  DemSystem c = make();
+  c.restore(st);
+  c.run(3000);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_EQ(a.particles().x[i], c.particles().x[i]);
+    EXPECT_EQ(a.particles().wz[i], c.particles().wz[i]);
+  }
+}
