@@ -9,6 +9,7 @@
 
 #include "sinter/granular/apparatus_meshes.hpp"
 #include "sinter/granular/dem_system.hpp"
+#include "sinter/granular/move_schedule.hpp"
 
 using namespace sinter::granular;
 
@@ -225,4 +226,93 @@ TEST(MeshDem, CheckpointWithMeshHistoryResumesBitwise) {
     EXPECT_EQ(a.particles().x[i], c.particles().x[i]);
     EXPECT_EQ(a.particles().wz[i], c.particles().wz[i]);
   }
+}
+
+// ---- The schedule and closed-loop moves -------------------------------------------------------------
+
+
+TEST(MoveSchedule, CoverageOfAHexagonalMonolayerIsTheAreaFraction) {
+  // A hexagonal monolayer of touching spheres on the bottom covers pi/(2 sqrt 3) = 0.9069 of the disc; one
+  // lifted by more than the tolerance is not seen.
+  ParticleStore p;
+  const double r = 1e-3;
+  for (int j = -30; j <= 30; ++j)
+    for (int i = -30; i <= 30; ++i) p.push_back((i + 0.5 * (j % 2)) * 2 * r, j * std::sqrt(3.0) * r, r, r, 1);
+  CoverageView v;
+  v.radius = 0.02;
+  v.pixels = 800;
+  EXPECT_NEAR(bottom_coverage(p, v), kPi / (2 * std::sqrt(3.0)), 0.005);
+  for (double& z : p.z) z = r * 1.2;
+  EXPECT_EQ(bottom_coverage(p, v), 0.0);
+}
+
+TEST(MoveSchedule, MovesChainOverlapAndAClosedLoopShakeEndsOnCoverageBeforeItsCap) {
+  // 200 particles poured as a column (14 mm wide) onto a bottom disc that shakes, inside a 15 mm fence: the shake is capped at
+  // 0.5 s but must stop earlier, when the camera sees 35 % of the printing disc (radius 15 mm) covered; the move after it starts right then,
+  // and a move that overlaps the shake runs on its own clock.
+  ApparatusGeometry g;
+  ParticleStore s;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  while (s.size() < 200) {
+    const double x = 0.007 * u(rng), y = 0.007 * u(rng), z = 0.002 + 0.028 * (0.5 * u(rng) + 0.5);
+    bool free = true;
+    for (std::size_t i = 0; i < s.size() && free; ++i) free = std::hypot(s.x[i] - x, s.y[i] - y, s.z[i] - z) > 2.05 * kR;
+    if (free) s.push_back(x, y, z, kR, 1);
+  }
+  DemSystem d = system(s, 1e-5, pair(0.3));
+  d.add_mesh(MeshWall("bottom", make_bottom_disc(g), still(), 2, 4e-3));
+  g.platform_height = 0.02;
+  d.add_mesh(MeshWall("inner", make_inner_cylinder(g), still(), 2, 4e-3));
+  CylinderWall fence;  // keeps the powder over the printing disc while it spreads
+  fence.radius = 0.015;
+  fence.type = 2;
+  d.add_cylinder(fence);
+  d.set_gravity(0, 0, -9.81);
+  MoveSpec shake;
+  shake.name = "6";
+  shake.mesh = 0;
+  shake.motion.kind = MotionKind::Shaking;
+  shake.motion.amplitude = 2e-3;
+  shake.motion.frequency = 20.0;
+  shake.start = 0.02;
+  shake.duration = 0.5;
+  shake.until = MoveEnd::Coverage;
+  shake.threshold = 0.35;
+  shake.coverage.radius = 0.015;
+  shake.coverage.pixels = 200;
+  MoveSpec press;
+  press.name = "8";
+  press.mesh = 1;
+  press.motion.kind = MotionKind::Translation;
+  press.motion.velocity = {0, 0, -0.01};
+  press.after = "6";
+  press.duration = 0.05;
+  MoveSpec turn;  // overlaps the shake
+  turn.name = "2a";
+  turn.mesh = 1;
+  turn.motion.kind = MotionKind::Rotation;
+  turn.motion.period = 0.1;
+  turn.start = 0.0;
+  turn.duration = 0.1;
+  MoveSchedule sched({shake, press, turn}, d);
+  const double covered0 = bottom_coverage(d.particles(), shake.coverage);
+  for (int k = 0; k < 60000 && sched.records()[1].reason.empty(); ++k) {
+    d.step();
+    if (d.steps_done() % 100 == 0) sched.update(d);
+  }
+  const auto& r = sched.records();
+  EXPECT_LT(covered0, 0.35);
+  EXPECT_EQ(r[0].reason.rfind("coverage", 0), 0u) << r[0].reason;
+  EXPECT_GE(r[0].measured, 0.35);
+  EXPECT_LT(r[0].end, 0.52);                        // before its cap
+  EXPECT_DOUBLE_EQ(r[1].start, r[0].end);           // the next move starts when it ends
+  EXPECT_EQ(r[1].reason, "duration");
+  EXPECT_DOUBLE_EQ(r[2].end, 0.1);                  // the overlapping move kept its own window
+  // The platform moved down by exactly 0.01 m/s x 0.05 s.
+  EXPECT_NEAR(d.mesh(1).kinematics().pose(d.time()).offset[2], -5e-4, 1e-15);
+  // Saved and restored, the schedule is the same.
+  MoveSchedule again({shake, press, turn}, d);
+  again.restore(sched.state(), sched.reasons(), d);
+  EXPECT_EQ(again.records()[0].end, r[0].end);
 }
