@@ -15,6 +15,18 @@ gtest_discover_tests(test_thermal DISCOVERY_TIMEOUT 60)
 add_executable(test_fv3d
   fv3d_test_main.cpp
   test_fv3d_analytic.cpp
+  test_fv3d_mms.cpp
+  test_fv3d_energy.cpp
+  test_fv3d_extremes.cpp
+  test_fv3d_mpi.cpp
 )
 target_link_libraries(test_fv3d PRIVATE sinter::thermal GTest::gtest sinter_warnings)
 gtest_discover_tests(test_fv3d DISCOVERY_TIMEOUT 60)
+# 2 MPI ranks against the serial solve (mpirun here runs as root in containers).
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+if(MPIEXEC_PROGRAM)
+  add_test(NAME fv3d.mpi_two_ranks
+           COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:test_fv3d>
+                   --gtest_filter=Fv3dMpi.*)
+  set_tests_properties(fv3d.mpi_two_ranks PROPERTIES ENVIRONMENT "FV3D_EXPECT_RANKS=2" TIMEOUT 120)
+endif()

@@ -164,7 +164,7 @@ struct Fv3dSolver::Impl final : detail::EmbeddedLinearSystem {
   detail::UniqueDM da;
   detail::UniqueVec Tg, Tl, Bg, Xg, CVg;   // DMDA global/local work vectors
   std::array<detail::UniqueVec, kLossComponents> gvec;  // dLoss/dT per cell, J/(s K)
-  detail::UniqueMat K, M;
+  detail::UniqueMat K, M, P;   // frozen Jacobian, C V - gamma K, and M at the last preconditioner setup
   detail::UniqueKSP ksp;
   detail::UniqueVec Y;                     // the state Vec wrapped by y
   // ---- SUNDIALS objects (declared after the Vec they wrap; context first of them)
@@ -399,8 +399,12 @@ struct Fv3dSolver::Impl final : detail::EmbeddedLinearSystem {
     if (new_pc || std::abs(gamma / gamma_pc - 1.0) > 0.3) {
       new_pc = true;
       gamma_pc = gamma;
+      // The preconditioner is built from its own copy P of M: when gamma later moves
+      // (by < 30 %) the Krylov method uses the exact M while the preconditioner (GAMG's
+      // smoothers and their eigenvalue estimates) stays consistent with P.
+      check_petsc(MatCopy(M.get(), P.get(), SAME_NONZERO_PATTERN), "MatCopy");
     }
-    check_petsc(KSPSetOperators(ksp.get(), M.get(), M.get()), "KSPSetOperators");
+    check_petsc(KSPSetOperators(ksp.get(), M.get(), P.get()), "KSPSetOperators");
     check_petsc(KSPSetReusePreconditioner(ksp.get(), new_pc ? PETSC_FALSE : PETSC_TRUE),
                 "KSPSetReusePreconditioner");
     if (new_pc) ++pc_setups;
@@ -417,8 +421,13 @@ struct Fv3dSolver::Impl final : detail::EmbeddedLinearSystem {
     check_petsc(KSPGetConvergedReason(ksp.get(), &reason), "KSPGetConvergedReason");
     if (reason < 0) {
       ++lin_failures;
-      need_jacobian = true;
-      throw std::range_error("KSP did not converge (reason " + std::to_string(static_cast<int>(reason)) + ")");
+      // Running out of iterations still leaves a reduced residual: hand the correction to
+      // the Newton iteration, which tests convergence itself (as SUNDIALS' own Krylov
+      // solvers do with SUNLS_RES_REDUCED). A breakdown or NaN is a recoverable failure.
+      if (reason != KSP_DIVERGED_ITS) {
+        need_jacobian = true;
+        throw std::range_error("KSP did not converge (reason " + std::to_string(static_cast<int>(reason)) + ")");
+      }
     }
     std::array<PetscScalar, kLossComponents> dots{};
     std::array<Vec, kLossComponents> gs{gvec[0].get(), gvec[1].get(), gvec[2].get()};
@@ -497,6 +506,7 @@ Fv3dSolver::Fv3dSolver(Fv3dGrid grid, ColumnMaterials materials, Fv3dBoundaries 
   m.bc = boundaries;
   m.split = lamp;
   m.opt = options;
+  m.comm = options.this_rank_only ? PETSC_COMM_SELF : PETSC_COMM_WORLD;
   MPI_Comm_rank(m.comm, &m.rank);
   MPI_Comm_size(m.comm, &m.size);
   m.nx = m.g.nx;
@@ -544,6 +554,9 @@ Fv3dSolver::Fv3dSolver(Fv3dGrid grid, ColumnMaterials materials, Fv3dBoundaries 
     Mat b = nullptr;
     check_petsc(DMCreateMatrix(da, &b), "DMCreateMatrix");
     m.M.reset(b);
+    Mat c = nullptr;
+    check_petsc(DMCreateMatrix(da, &c), "DMCreateMatrix");
+    m.P.reset(c);
   }
   {
     KSP k = nullptr;

@@ -2,7 +2,7 @@
 // Three-dimensional finite-volume heat conduction through the fused-silica window
 // and the powder/part above it, on a structured PETSc DMDA, integrated with
 // SUNDIALS CVODE (BDF) on SUNDIALS' PETSc N_Vector, Newton with an assembled
-// 7-point Jacobian solved by a PETSc KSP (default CG + GAMG). MPI-parallel over
+// 7-point Jacobian solved by a PETSc KSP (default CG + block-Jacobi ILU). MPI-parallel over
 // PETSC_COMM_WORLD: every public call is collective unless stated otherwise.
 //
 // Geometry: x, y lateral (uniform spacing, the footprint centred on the lamp map's
@@ -49,11 +49,17 @@ struct Fv3dOptions {
   long max_steps = 100000;     // per advance() call
   double max_step = 0.0;       // s, 0 = unlimited
   // Linear solver defaults; PETSc options (-ksp_type, -pc_type, -ksp_rtol, ...) override them.
+  // Default CG + block Jacobi with ILU(0) per rank (for these M-matrices a symmetric
+  // preconditioner): robust at any conductivity contrast. -pc_type hypre (BoomerAMG)
+  // needs fewer iterations on large grids; -pc_type gamg needs
+  // -pc_gamg_use_sa_esteig 0 -mg_levels_ksp_chebyshev_esteig 0,0.1,0,1.2 at high contrast
+  // (its default Chebyshev eigenvalue estimate makes the preconditioner indefinite there).
   std::string ksp_type = "cg";
-  std::string pc_type = "gamg";
+  std::string pc_type = "bjacobi";
   double ksp_rtol = 1e-8;      // relative to the right-hand side of each Newton correction
   int ksp_max_it = 1000;
   long jacobian_max_age = 20;  // steps between Jacobian evaluations (also re-evaluated on Newton failure)
+  bool this_rank_only = false; // solve on PETSC_COMM_SELF instead of PETSC_COMM_WORLD (a serial reference)
 };
 
 struct Fv3dEnergy {          // J, accumulated over advance() calls
