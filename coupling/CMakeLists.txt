@@ -10,6 +10,7 @@ add_library(sinter_coupling STATIC
   src/models/uniform_deposition.cpp
   src/models/platform_compression.cpp
   src/models/column1d_thermal.cpp
+  src/models/fv3d_thermal.cpp
   src/models/viscous_sintering.cpp
   src/models/platform_rise.cpp)
 add_library(sinter::coupling ALIAS sinter_coupling)

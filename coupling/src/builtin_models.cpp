@@ -3,6 +3,7 @@
 #include "sinter/coupling/registry.hpp"
 
 #include "models/column1d_thermal.hpp"
+#include "models/fv3d_thermal.hpp"
 #include "models/platform_compression.hpp"
 #include "models/platform_rise.hpp"
 #include "models/uniform_deposition.hpp"
@@ -39,6 +40,7 @@ const Registry<ThermalModel>& thermal_registry() {
   static const auto r = [] {
     Registry<ThermalModel> reg;
     reg.add(Column1DThermal::description(), make<Column1DThermal, ThermalModel>);
+    reg.add(Fv3dThermal::description(), make<Fv3dThermal, ThermalModel>);
     return reg;
   }();
   return r;

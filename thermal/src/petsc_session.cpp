@@ -29,6 +29,11 @@ PetscSession::~PetscSession() {
   }
 }
 
+void PetscSession::ensure() {
+  if (active()) return;
+  static PetscSession process_session;  // finalised during static destruction, after main()
+}
+
 bool PetscSession::active() {
   PetscBool up = PETSC_FALSE, down = PETSC_FALSE;
   if (PetscInitialized(&up) != 0 || PetscFinalized(&down) != 0) return false;

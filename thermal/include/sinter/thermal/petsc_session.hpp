@@ -14,6 +14,9 @@ public:
   PetscSession(const PetscSession&) = delete;
   PetscSession& operator=(const PetscSession&) = delete;
 
+  // Start PETSc for the rest of the process unless it is already running (a session
+  // finalised at exit). For library code that may run without a session in main().
+  static void ensure();
   static bool active();                 // PETSc is initialised and not yet finalised
   static int rank();                    // of PETSC_COMM_WORLD (0 if not active)
   static int size();

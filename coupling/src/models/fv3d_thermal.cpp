@@ -1,0 +1,190 @@
+#include "fv3d_thermal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sinter/thermal/petsc_session.hpp"
+
+namespace sinter::coupling {
+
+ModelDescription Fv3dThermal::description() {
+  return {
+      "fv3d",
+      "3D finite-volume conduction (PETSc DMDA, CVODE BDF + KSP) over the printing area under the lamp's irradiance "
+      "map; z rows = the stack's cells; hands the lateral mean of each row to sintering.",
+      {
+          number("sintering_time", 20.0, "s", "lamp-on time per layer").at_least(0.0),
+          number("cooling_time", 20.0, "s", "lamp-off time until the next layer (the next deposition)").at_least(0.0),
+          number("history_interval", 0.05, "s", "temperature sampling interval handed to the sintering stage").above(0.0),
+          text("bed_conductivity", "zehner_schlunder", "effective conductivity model of the powder bed")
+              .one_of(thermal::effective_conductivity_models()),
+          text("gas", "air", "gas filling the pores (name in the materials file, [gases.*])").refers_to("gases"),
+          number("rtol", 1e-6, "", "CVODE relative tolerance").range(1e-12, 1e-2),
+          number("atol", 1e-6, "K", "CVODE absolute tolerance").range(1e-14, 1.0),
+          number("max_step", 0.0, "s", "largest CVODE step, 0 = unlimited").at_least(0.0),
+          integer("max_steps", 100000, "most CVODE steps per lamp-on or lamp-off segment").range(1, 100000000),
+          integer("grid.nx", 8, "cells along x (1 allowed)").range(1, 100000),
+          integer("grid.ny", 8, "cells along y (1 allowed)").range(1, 100000),
+          number("grid.width", 0.0, "m",
+                 "extent along x, centred on the lamp; 0 = the square circumscribing apparatus.printing_diameter")
+              .at_least(0.0),
+          number("grid.depth", 0.0, "m", "extent along y; 0 = as grid.width").at_least(0.0),
+          text("ksp_type", "cg", "PETSc Krylov method (PETSC_OPTIONS=\"-ksp_type ...\" overrides)"),
+          text("pc_type", "bjacobi", "PETSc preconditioner (e.g. bjacobi, hypre, gamg; -pc_type overrides)"),
+          number("ksp_rtol", 1e-8, "", "relative tolerance of each Newton linear solve").range(1e-14, 1e-1),
+          integer("jacobian_max_age", 20, "CVODE steps between Jacobian (and preconditioner) evaluations")
+              .range(1, 100000),
+          number("lamp.power", 500.0, "W", "electrical lamp power").at_least(0.0),
+          number("lamp.efficiency", 0.85, "", "fraction of the lamp power radiated towards the window").range(0.0, 1.0),
+          text("lamp.map", "hot_zones", "irradiance map: uniform, hot_zones (background + two zones) or csv")
+              .one_of({"uniform", "hot_zones", "csv"}),
+          number("lamp.map_width", 0.0775, "m",
+                 "x extent of the irradiance map, which carries power x efficiency; with lamp.map_height the default "
+                 "area 0.0775^2 = 0.006 m^2 matches column1d's lamp.irradiated_area")
+              .above(0.0),
+          number("lamp.map_height", 0.0775, "m", "y extent of the irradiance map").above(0.0),
+          number("lamp.peak_ratio", 1.5, "",
+                 "hot-zone irradiance / background (the paper reports stronger zones, no ratio: an assumption)")
+              .at_least(1.0),
+          number("lamp.zone_width", 0.010, "m", "hot-zone size along x (paper: about 10 x 30 mm)").above(0.0),
+          number("lamp.zone_length", 0.030, "m", "hot-zone size along y").above(0.0),
+          number("lamp.zone1_x", 0.0, "m", "centre of hot zone 1 (the part centre sits under it)"),
+          number("lamp.zone1_y", 0.0, "m", "centre of hot zone 1, y"),
+          number("lamp.zone2_x", 0.020, "m", "centre of hot zone 2, x"),
+          number("lamp.zone2_y", 0.0, "m", "centre of hot zone 2, y"),
+          text("lamp.csv", "", "relative-irradiance raster (lamp.map = csv): row 0 at -map_height/2, path relative "
+                               "to the working directory"),
+          number("lamp.window_reflectance", 0.07, "", "fraction reflected at the window's faces (Fresnel, 4 faces)").range(0.0, 1.0),
+          number("lamp.window_absorbed_fraction", 0.12, "",
+                 "fraction absorbed in the fused silica (the lamp's tail beyond ~3.5-4 um)").range(0.0, 1.0),
+          number("lamp.powder_absorptivity", 0.2, "", "fraction of the irradiance reaching the powder that it absorbs").range(0.0, 1.0),
+          number("lamp.extinction_scale", 1.0, "", "multiplies the bed extinction coefficient 1.5 phi/((1-phi) d)").above(0.0),
+          number("bottom.h", 60.0, "W/(m^2 K)",
+                 "heat transfer from the window's outer face to the (fan-cooled) lamp chamber (as column1d)")
+              .at_least(0.0),
+          number("bottom.emissivity", 0.9, "", "long-wave emissivity of the window's outer face").range(0.0, 1.0),
+          number("bottom.temperature", 298.15, "K", "lamp chamber temperature").above(0.0),
+          number("top.h", 200.0, "W/(m^2 K)", "contact conductance from the substrate to the aluminium platform").at_least(0.0),
+          number("top.temperature", 298.15, "K", "platform temperature").above(0.0),
+          number("lateral.h", 0.0, "W/(m^2 K)",
+                 "side faces: 0 = adiabatic; a contact conductance to the aluminium container or a convection "
+                 "coefficient")
+              .at_least(0.0),
+          number("lateral.emissivity", 0.0, "", "side faces' long-wave emissivity (0 = no radiation)").range(0.0, 1.0),
+          number("lateral.temperature", 298.15, "K", "container / surroundings temperature at the sides").above(0.0),
+      }};
+}
+
+Fv3dThermal::Fv3dThermal(const ParameterView& p, const BuildContext& ctx) {
+  const ParameterView scene(ctx.scene, "");
+  materials_.window = ctx.materials.solids.at(scene.text("apparatus.window.material"));
+  materials_.powder_solid = *ctx.powder_solid;
+  materials_.gas = ctx.materials.gases.at(p.text("gas"));
+  materials_.bed_conductivity = thermal::make_effective_conductivity(p.text("bed_conductivity"));
+  boundaries_.bottom = {p.number("bottom.h"), p.number("bottom.emissivity"), p.number("bottom.temperature")};
+  boundaries_.top = {p.number("top.h"), 0.0, p.number("top.temperature")};
+  boundaries_.lateral = {p.number("lateral.h"), p.number("lateral.emissivity"), p.number("lateral.temperature")};
+  split_.window_reflectance = p.number("lamp.window_reflectance");
+  split_.window_absorbed_fraction = p.number("lamp.window_absorbed_fraction");
+  split_.powder_absorptivity = p.number("lamp.powder_absorptivity");
+  split_.extinction_scale = p.number("lamp.extinction_scale");
+  split_.particle_diameter = ctx.powder.diameter;
+  if (split_.window_reflectance + split_.window_absorbed_fraction > 1.0)
+    throw std::invalid_argument(
+        "thermal.lamp.window_reflectance + thermal.lamp.window_absorbed_fraction must not exceed 1");
+  options_.rtol = p.number("rtol");
+  options_.atol = p.number("atol");
+  options_.max_step = p.number("max_step");
+  options_.max_steps = static_cast<long>(p.integer("max_steps"));
+  options_.ksp_type = p.text("ksp_type");
+  options_.pc_type = p.text("pc_type");
+  options_.ksp_rtol = p.number("ksp_rtol");
+  options_.jacobian_max_age = static_cast<long>(p.integer("jacobian_max_age"));
+  nx_ = static_cast<int>(p.integer("grid.nx"));
+  ny_ = static_cast<int>(p.integer("grid.ny"));
+  width_ = p.number("grid.width");
+  if (width_ == 0.0) width_ = scene.number("apparatus.printing_diameter");
+  depth_ = p.number("grid.depth");
+  if (depth_ == 0.0) depth_ = width_;
+  power_ = p.number("lamp.power");
+  on_time_ = p.number("sintering_time");
+  off_time_ = p.number("cooling_time");
+  history_dt_ = p.number("history_interval");
+
+  const double radiated = power_ * p.number("lamp.efficiency");
+  const double mw = p.number("lamp.map_width"), mh = p.number("lamp.map_height");
+  const std::string& kind = p.text("lamp.map");
+  if (kind == "uniform") {
+    map_ = std::make_shared<thermal::LampIrradianceMap>(thermal::LampIrradianceMap::uniform(mw, mh, radiated));
+  } else if (kind == "hot_zones") {
+    const double w = p.number("lamp.zone_width"), l = p.number("lamp.zone_length");
+    map_ = std::make_shared<thermal::LampIrradianceMap>(thermal::LampIrradianceMap::analytic(
+        mw, mh,
+        {{p.number("lamp.zone1_x"), p.number("lamp.zone1_y"), w, l},
+         {p.number("lamp.zone2_x"), p.number("lamp.zone2_y"), w, l}},
+        p.number("lamp.peak_ratio"), radiated));
+  } else {
+    if (p.text("lamp.csv").empty()) throw std::invalid_argument("thermal.lamp.csv: required when thermal.lamp.map = \"csv\"");
+    map_ = std::make_shared<thermal::LampIrradianceMap>(
+        thermal::LampIrradianceMap::from_csv(p.text("lamp.csv"), mw, mh, radiated));
+  }
+  // The map's integral is its normalisation target, power x efficiency.
+  if (std::abs(map_->integral() - radiated) > 1e-9 * std::max(radiated, 1e-300))
+    throw std::logic_error("Fv3dThermal: the irradiance map does not integrate to power x efficiency");
+  thermal::PetscSession::ensure();
+}
+
+ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory& history,
+                                          const std::function<void(const ThermalSample&)>& on_sample) {
+  const ColumnCells& c = state.cells;
+  thermal::Fv3dGrid g;
+  g.nx = nx_;
+  g.ny = ny_;
+  g.width = width_;
+  g.depth = depth_;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    g.dz.push_back(c.thickness[i]);
+    const bool window = c.body[i] == static_cast<std::int32_t>(CellBody::Window);
+    g.body.push_back(window ? thermal::ColumnBody::Window : thermal::ColumnBody::Powder);
+    g.packing.push_back(window ? 1.0 : std::min(1.0, c.packing[i]));
+  }
+  thermal::Fv3dSolver solver(std::move(g), materials_, boundaries_, split_, options_);
+  solver.set_lamp(*map_);
+  solver.set_temperature_rows(state.cells.temperature);
+  budget_ = solver.lamp_budget();
+  const double H0 = solver.stored_heat();
+  history.clear(c.size());
+  history.append(state.time, state.cells.temperature);
+
+  bool lamp_on = true;
+  std::vector<double> means;
+  auto observer = [&](double t) {
+    means = solver.row_means();
+    history.append(t, means);
+    if (on_sample) on_sample(ThermalSample{t, lamp_on, means});
+  };
+  const double t0 = state.time, t1 = t0 + on_time_, t2 = t1 + off_time_;
+  if (on_time_ > 0.0) solver.advance(t0, t1, 1.0, history_dt_, observer);
+  lamp_on = false;
+  if (off_time_ > 0.0) solver.advance(t1, t2, 0.0, history_dt_, observer);
+  const auto final_means = solver.row_means();
+  std::copy(final_means.begin(), final_means.end(), state.cells.temperature.begin());
+
+  // Energies per m^2 of the footprint (column1d's convention: per unit area of the column).
+  const double A = solver.footprint_area();
+  const auto& e = solver.energy();
+  ThermalCycleResult r;
+  r.absorbed_powder = e.absorbed_powder / A;
+  r.absorbed_window = e.absorbed_window / A;
+  r.boundary_losses = e.losses() / A;
+  r.stored_heat_change = (solver.stored_heat() - H0) / A;
+  stats_ = solver.stats();
+  r.steps = stats_.steps;
+  r.rhs_evals = stats_.rhs_evals;
+  r.newton_iters = stats_.newton_iters;
+  r.failures = stats_.newton_failures + stats_.error_test_failures + stats_.linear_failures;
+  return r;
+}
+
+}  // namespace sinter::coupling
