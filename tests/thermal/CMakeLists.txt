@@ -21,12 +21,20 @@ add_executable(test_fv3d
   test_fv3d_mpi.cpp
 )
 target_link_libraries(test_fv3d PRIVATE sinter::thermal GTest::gtest sinter_warnings)
-gtest_discover_tests(test_fv3d DISCOVERY_TIMEOUT 60)
+# LeakSanitizer is off for these processes: OpenMPI's dlopen'ed components leak at
+# MPI_Finalize with stacks that end in unloaded modules, so they cannot be suppressed.
+# AddressSanitizer's other checks (and UBSan) stay on.
+set(FV3D_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+gtest_discover_tests(test_fv3d DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}")
 # 2 MPI ranks against the serial solve (mpirun here runs as root in containers).
 find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
 if(MPIEXEC_PROGRAM)
   add_test(NAME fv3d.mpi_two_ranks
            COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:test_fv3d>
                    --gtest_filter=Fv3dMpi.*)
-  set_tests_properties(fv3d.mpi_two_ranks PROPERTIES ENVIRONMENT "FV3D_EXPECT_RANKS=2" TIMEOUT 120)
+  set_tests_properties(fv3d.mpi_two_ranks PROPERTIES ENVIRONMENT "FV3D_EXPECT_RANKS=2;${FV3D_TEST_ENV}" TIMEOUT 120)
 endif()
+
+# bench/fv3d/run.sh drives this (not a test).
+add_executable(bench_fv3d ${PROJECT_SOURCE_DIR}/bench/fv3d/bench_fv3d.cpp)
+target_link_libraries(bench_fv3d PRIVATE sinter::thermal MPI::MPI_CXX sinter_warnings)

@@ -6,6 +6,9 @@
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
+  // Listing the tests (ctest's discovery at build time) needs no PETSc: do not start
+  // MPI for it (under ASan, OpenMPI's finalisation leaks would fail the build).
+  if (testing::GTEST_FLAG(list_tests)) return RUN_ALL_TESTS();
   const sinter::thermal::PetscSession petsc(&argc, &argv);
   if (sinter::thermal::PetscSession::rank() != 0) {
     // One rank reports; the others still run every (collective) test.
