@@ -1,7 +1,7 @@
-"""Speed/accuracy table of the heat solvers on 3 layers of cases/paper_ss_fv3d.toml.
+"""Speed/accuracy table of the heat solvers on 12 layers of cases/paper_ss_fv3d.toml.
 
 Each case is a `sinter run` with --set overrides; the error in the peak (row-mean)
-temperature and in the sintered depth of every layer is taken against the finest
+temperature and in the sintered depth of layers 10-12 (the first that sinter) is taken against the finest
 fv3d run. Usage: table.py SINTER SCENE OUTDIR
 """
 import json
@@ -13,13 +13,13 @@ from pathlib import Path
 
 sinter, scene, outdir = sys.argv[1], sys.argv[2], Path(sys.argv[3])
 outdir.mkdir(parents=True, exist_ok=True)
-base = ["build.layers=3"]
+base = ["build.layers=12"]
+shown = slice(9, 12)  # layers 10-12
 cases = [
     # name, overrides
     ("fv3d 3x3, 10 cells/layer, window 24", ["thermal.grid.nx=3", "thermal.grid.ny=3"]),
     ("fv3d 5x5, 10 cells/layer, window 24 (scene)", []),
     ("fv3d 9x9, 10 cells/layer, window 24", ["thermal.grid.nx=9", "thermal.grid.ny=9"]),
-    ("fv3d 17x17, 10 cells/layer, window 24", ["thermal.grid.nx=17", "thermal.grid.ny=17"]),
     ("fv3d 5x5, 5 cells/layer, window 12", ["build.cells_per_layer=5", "apparatus.window.cells=12"]),
     ("fv3d 5x5, 20 cells/layer, window 48", ["build.cells_per_layer=20", "apparatus.window.cells=48",
                                               "apparatus.window.grading=1.1"]),
@@ -28,8 +28,8 @@ cases = [
     ("fv3d 5x5, uniform lamp", ["thermal.lamp.map=uniform"]),
     ("column1d (paper_ss_ground.toml, uniform mean irradiance)", ["SCENE=paper_ss_ground.toml"]),
 ]
-finest = ("fv3d 33x33, 20 cells/layer, window 48, rtol 1e-8",
-          ["thermal.grid.nx=33", "thermal.grid.ny=33", "build.cells_per_layer=20", "apparatus.window.cells=48",
+finest = ("fv3d 17x17, 20 cells/layer, window 48, rtol 1e-8",
+          ["thermal.grid.nx=17", "thermal.grid.ny=17", "build.cells_per_layer=20", "apparatus.window.cells=48",
            "apparatus.window.grading=1.1", "thermal.rtol=1e-8", "thermal.atol=1e-8"])
 
 
@@ -49,14 +49,14 @@ def run(name, sets):
     wall = time.perf_counter() - t0
     s = json.loads((d / "summary.json").read_text())
     return {"wall": wall, "steps": s["solver"]["steps"], "peak": s["max_temperature"],
-            "depth": [l["sintered_depth"] for l in s["layers"]], "density": s["density_mean"]}
+            "depth": [l["sintered_depth"] for l in s["layers"]][shown], "density": s["density_mean"]}
 
 
 ref = run(*finest)
 print(f"reference: {finest[0]}: wall {ref['wall']:.1f} s, peak {ref['peak']:.2f} K, "
       f"sintered depth {', '.join(f'{x*1e6:.0f}' for x in ref['depth'])} um")
 print()
-print("| case | wall | CVODE steps | peak T (row mean) | error | sintered depth per layer | max error |")
+print("| case | wall | CVODE steps | peak T (row mean) | error | sintered depth, layers 10-12 | max error |")
 print("|---|---|---|---|---|---|---|")
 for name, sets in cases:
     try:
