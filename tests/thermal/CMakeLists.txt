@@ -7,6 +7,7 @@ add_executable(test_thermal
   test_column1d_energy.cpp
   test_column1d_analytic.cpp
   test_column1d_interface.cpp
+  test_lamp_irradiance_map.cpp
 )
 target_link_libraries(test_thermal PRIVATE sinter::thermal GTest::gtest_main sinter_warnings)
 gtest_discover_tests(test_thermal DISCOVERY_TIMEOUT 60)

@@ -180,13 +180,13 @@ double LampIrradianceMap::at(double x, double y) const {
 }
 
 double LampIrradianceMap::peak() const {
+  // rects_[0] is the background; the zones after it are disjoint, each adding its value.
   double p = 0.0;
-  double bg = 0.0;
-  for (const auto& r : rects_) {
-    if (&r == &rects_.front()) bg = r.value;
-    p = std::max(p, r.value);
+  if (!rects_.empty()) {
+    double zone = 0.0;
+    for (std::size_t i = 1; i < rects_.size(); ++i) zone = std::max(zone, rects_[i].value);
+    p = rects_.front().value + zone;
   }
-  if (rects_.size() > 1) p += bg;
   for (double v : raster_) p = std::max(p, v);
   return scale_ * p;
 }
