@@ -39,3 +39,9 @@ endif()
 # bench/fv3d/run.sh drives this (not a test).
 add_executable(bench_fv3d ${PROJECT_SOURCE_DIR}/bench/fv3d/bench_fv3d.cpp)
 target_link_libraries(bench_fv3d PRIVATE sinter::thermal MPI::MPI_CXX sinter_warnings)
+
+# The fv3d model in the build pipeline (energy closure; uniform lamp = column1d).
+add_test(NAME fv3d.scene_pipeline
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fv3d_scene_check.py $<TARGET_FILE:sinter>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fv3d_scene)
+set_tests_properties(fv3d.scene_pipeline PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}" TIMEOUT 120)

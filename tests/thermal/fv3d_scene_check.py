@@ -1,0 +1,50 @@
+"""End-to-end check of thermal.model = "fv3d" in the build pipeline.
+
+1. cases/paper_ss_fv3d.toml (hot-zone lamp), 3 layers: the energy balance of every
+   layer closes to 1e-5 relative (CVODE rtol = atol = 1e-6 on the scene).
+2. The same scene with a uniform lamp map of exactly column1d's irradiated area
+   (0.006 m^2) and adiabatic sides is column1d's problem on every column: the
+   peak temperature and every layer's density agree with paper_ss_ground.toml
+   (column1d) to 0.01 K / 1e-6 (both integrate to rtol 1e-6 on ~400 K).
+Usage: fv3d_scene_check.py SINTER SOURCE_DIR WORK_DIR
+"""
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+sinter, src, work = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
+shutil.rmtree(work, ignore_errors=True)
+work.mkdir(parents=True)
+
+
+def run(scene, name, *sets):
+    out = work / name
+    args = [sinter, "run", str(src / "cases" / scene), "--out", str(out), "-q", "--set", "build.layers=3"]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+    return json.loads((out / "summary.json").read_text())
+
+
+ok = True
+hot = run("paper_ss_fv3d.toml", "hot")
+res = max(abs(l["energy_residual"]) for l in hot["layers"])
+print(f"fv3d hot zones: max layer energy residual {res:.3e}, max temperature {hot['max_temperature']:.3f} K")
+if not (hot["layers_done"] == 3 and res < 1e-5):
+    ok = False
+    print("FAIL: energy residual or layer count")
+
+side = math.sqrt(0.006)
+uni = run("paper_ss_fv3d.toml", "uniform", "thermal.lamp.map=uniform", f"thermal.lamp.map_width={side!r}",
+          f"thermal.lamp.map_height={side!r}")
+col = run("paper_ss_ground.toml", "column1d")
+dT = abs(uni["max_temperature"] - col["max_temperature"])
+dphi = max(abs(a["density_mean"] - b["density_mean"]) for a, b in zip(uni["layers"], col["layers"]))
+print(f"fv3d uniform vs column1d: |dT_max| {dT:.3e} K, max |d density| {dphi:.3e}")
+if not (dT < 0.01 and dphi < 1e-6):
+    ok = False
+    print("FAIL: fv3d under a uniform lamp does not reproduce column1d")
+sys.exit(0 if ok else 1)
