@@ -109,6 +109,7 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     f.create_group("/particles");
     for (int k = 0; k < 10; ++k) f.write(std::string("/particles/") + kParticleFields[k], field(p, k), "SI");
     f.write("/particles/type", p.type, "1");
+    f.write("/particles/id", p.id, "1");  // storage order: the engine's reordering
     f.write("/gravity", std::vector<double>(s.gravity, s.gravity + 3), "m/s^2");
     f.write("/gravity_schedule", s.gravity_schedule, "s, m/s^2 x3");
     f.write("/forces", s.forces, "N, N m");
@@ -150,6 +151,7 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
   wall = f.attribute_double("/", "wall_seconds");
   for (int k = 0; k < 10; ++k) field(s.particles, k) = f.read_doubles(std::string("/particles/") + kParticleFields[k]);
   s.particles.type = f.read_int32("/particles/type");
+  if (f.exists("/particles/id")) s.particles.id = f.read_int32("/particles/id");
   const auto g = f.read_doubles("/gravity");
   for (int a = 0; a < 3; ++a) s.gravity[a] = g.at(static_cast<std::size_t>(a));
   s.gravity_schedule = f.read_doubles("/gravity_schedule");

@@ -76,6 +76,9 @@ const FileSchema& dem_schema() {
           number("time", std::nullopt, "s", "simulated time").above(0.0),
           number("skin", 0.0, "m", "Verlet skin; 0 = 0.2 x largest radius").at_least(0.0),
           integer("threads", 1, "OpenMP threads of the force loop (same count, same result)").range(1, 1024),
+          integer("reorder_interval", 10,
+                  "sort the particle storage along a Morton curve every this many neighbour builds (0 = never); "
+                  "outputs stay in input order").range(0, 1000000),
           number("max_impact_speed", 1.0, "m/s", "largest expected impact speed, for the stability check").above(0.0),
           boolean("check_time_step", true, "refuse a dt above the safe step"),
           number("max_overlap_fraction", 0.2, "", "stop with a diagnosis above this overlap / radius").above(0.0),
@@ -184,6 +187,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   set.dt = g.number("dt");
   set.skin = g.number("skin");
   set.threads = static_cast<int>(g.integer("threads"));
+  set.reorder_interval = static_cast<int>(g.integer("reorder_interval"));
   set.max_impact_speed = g.number("max_impact_speed");
   set.max_overlap_fraction = g.number("max_overlap_fraction");
   scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);

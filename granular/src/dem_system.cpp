@@ -37,19 +37,54 @@ DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, D
     rmax = std::max(rmax, p_.radius[i]);
   }
   skin_ = settings_.skin > 0.0 ? settings_.skin : 0.2 * rmax;
-  mass_.resize(n);
-  inertia_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = p_.radius[i];
-    mass_[i] = types_[static_cast<std::size_t>(p_.type[i] - 1)].density * 4.0 / 3.0 * kPi * r * r * r;
-    inertia_[i] = 0.4 * mass_[i] * r * r;
-  }
+  p_.id.resize(n);  // the given order is the id order
+  for (std::size_t i = 0; i < n; ++i) p_.id[i] = static_cast<std::int32_t>(i);
+  derive_per_particle();
   for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->assign(n, 0.0);
   ncontact_.assign(n, 0);
   const auto nt = static_cast<std::size_t>(ntypes_ * ntypes_);
   coeffs_.resize(nt);
   params_.resize(nt);
   pair_set_.assign(nt, false);
+}
+
+void DemSystem::derive_per_particle() {
+  const std::size_t n = p_.size();
+  mass_.resize(n);
+  inertia_.resize(n);
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  index_of_id_.assign(n, -1);
+  identity_ = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = p_.radius[i];
+    mass_[i] = types_[static_cast<std::size_t>(p_.type[i] - 1)].density * 4.0 / 3.0 * kPi * r * r * r;
+    inertia_[i] = 0.4 * mass_[i] * r * r;
+    inv_mass_[i] = 1.0 / mass_[i];
+    inv_inertia_[i] = 1.0 / inertia_[i];
+    const auto id = static_cast<std::size_t>(p_.id[i]);
+    if (id >= n || index_of_id_[id] >= 0) throw std::invalid_argument("DEM: particle ids must be a permutation of 0..n-1");
+    index_of_id_[id] = static_cast<std::int32_t>(i);
+    identity_ = identity_ && id == i;
+  }
+}
+
+const ParticleStore& DemSystem::particles() const {
+  if (identity_) return p_;
+  if (view_version_ != version_) {
+    const std::size_t n = p_.size();
+    view_ = p_;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(index_of_id_[k]);
+      view_.x[k] = p_.x[i]; view_.y[k] = p_.y[i]; view_.z[k] = p_.z[i];
+      view_.vx[k] = p_.vx[i]; view_.vy[k] = p_.vy[i]; view_.vz[k] = p_.vz[i];
+      view_.wx[k] = p_.wx[i]; view_.wy[k] = p_.wy[i]; view_.wz[k] = p_.wz[i];
+      view_.radius[k] = p_.radius[i]; view_.type[k] = p_.type[i];
+      view_.id[k] = static_cast<std::int32_t>(k);
+    }
+    view_version_ = version_;
+  }
+  return view_;
 }
 
 void DemSystem::set_pair(std::int32_t t1, std::int32_t t2, const PairParameters& p) {
@@ -198,6 +233,7 @@ void DemSystem::build_neighbours() {
   while (n > 0 && cells_for(h) > static_cast<double>(4 * n + 64)) h *= 1.5;
   long dims[3];
   for (int a = 0; a < 3; ++a) dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
+  if (settings_.reorder_interval > 0 && n > 1 && (builds_ - 1) % settings_.reorder_interval == 0) reorder(lo, h, dims);
   const long ncell = n > 0 ? dims[0] * dims[1] * dims[2] : 1;
   cell_head_.assign(static_cast<std::size_t>(ncell), -1);
   cell_next_.assign(n, -1);
@@ -269,18 +305,137 @@ void DemSystem::build_neighbours() {
   plane_points0_.clear();
   for (const auto& w : planes_) plane_points0_.insert(plane_points0_.end(), {w.point[0], w.point[1], w.point[2]});
   build_wall_lists();
-  split_rows();
+  derive_live();
+  setup_threads();
+}
+
+namespace {
+// Spreads the low 21 bits of v to every third bit (Morton interleaving).
+std::uint64_t spread3(std::uint64_t v) {
+  v &= 0x1fffffULL;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vector<T>& scratch) {
+  const std::size_t n = order.size();
+  scratch.resize(n);
+  for (std::size_t k = 0; k < n; ++k) scratch[k] = v[static_cast<std::size_t>(order[k])];
+  std::copy(scratch.begin(), scratch.end(), v.begin());
+}
+}  // namespace
+
+void DemSystem::reorder(const double lo[3], double h, const long dims[3]) {
+  const std::size_t n = p_.size();
+  // Cell coordinates on at most 21 bits per axis (coarsened for huge grids).
+  int shift = 0;
+  while ((std::max({dims[0], dims[1], dims[2]}) >> shift) >= (1L << 21)) ++shift;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      const long c = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / h)) >> shift;
+      code |= spread3(static_cast<std::uint64_t>(c)) << a;
+    }
+    key[i] = {code, static_cast<std::int32_t>(i)};
+  }
+  std::sort(key.begin(), key.end());  // (code, current index): unique keys, deterministic
+  std::vector<std::int32_t> order(n), rank(n);
+  bool same = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    order[k] = key[k].second;
+    rank[static_cast<std::size_t>(key[k].second)] = static_cast<std::int32_t>(k);
+    same = same && key[k].second == static_cast<std::int32_t>(k);
+  }
+  if (same) return;
+  ++reorders_;
+  std::vector<double> sd;
+  std::vector<std::int32_t> si;
+  for (auto* v : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.radius}) permute(*v, order, sd);
+  permute(p_.type, order, si);
+  permute(p_.id, order, si);
+  // Forces are recomputed after every build; permuted anyway so the arrays stay consistent.
+  for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) permute(*v, order, sd);
+  permute(ncontact_, order, si);
+  if (x0_.size() == n)
+    for (auto* v : {&x0_, &y0_, &z0_}) permute(*v, order, sd);
+  const std::size_t nw = planes_.size() + cylinders_.size();
+  if (nw > 0) {
+    const std::size_t b = 3 * nw;
+    for (auto* v : {&wall_shear_, &wall_roll_}) {
+      sd.assign(v->size(), 0.0);
+      for (std::size_t k = 0; k < n; ++k)
+        std::copy_n(v->begin() + static_cast<std::ptrdiff_t>(b * static_cast<std::size_t>(order[k])), b,
+                    sd.begin() + static_cast<std::ptrdiff_t>(b * k));
+      v->swap(sd);
+    }
+  }
+  derive_per_particle();  // the same formula per particle: bitwise the values they had
+  // The old neighbour list in the new numbering, rows sorted, history alongside,
+  // so that build_neighbours() carries it as usual.
+  if (!nbr_offset_.empty()) {
+    std::vector<std::int64_t> off(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
+        const std::int32_t a = rank[i], b2 = rank[static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)])];
+        ++off[static_cast<std::size_t>(std::min(a, b2)) + 1];
+      }
+    for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
+    std::vector<std::int64_t> fill(off.begin(), off.end() - 1);
+    std::vector<std::pair<std::int32_t, std::int64_t>> ent(nbr_.size());  // (new partner, old slot)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
+        const std::int32_t a = rank[i], b2 = rank[static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)])];
+        ent[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b2))]++)] = {std::max(a, b2), s};
+      }
+    std::vector<std::int32_t> nn(nbr_.size());
+    std::vector<double> ns(shear_.size()), nr(roll_.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      std::sort(ent.begin() + off[i], ent.begin() + off[i + 1]);
+      for (std::int64_t s = off[i]; s < off[i + 1]; ++s) {
+        const auto& e = ent[static_cast<std::size_t>(s)];
+        nn[static_cast<std::size_t>(s)] = e.first;
+        for (int k = 0; k < 3; ++k) {
+          ns[static_cast<std::size_t>(3 * s + k)] = shear_[static_cast<std::size_t>(3 * e.second + k)];
+          nr[static_cast<std::size_t>(3 * s + k)] = roll_[static_cast<std::size_t>(3 * e.second + k)];
+        }
+      }
+    }
+    nbr_offset_ = std::move(off);
+    nbr_ = std::move(nn);
+    shear_ = std::move(ns);
+    roll_ = std::move(nr);
+  }
+  ++version_;
+}
+
+void DemSystem::derive_live() {
+  live_.resize(nbr_.size());
+  for (std::size_t s = 0; s < nbr_.size(); ++s) {
+    const double* a = &shear_[3 * s];
+    const double* b = &roll_[3 * s];
+    live_[s] = (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0 || b[0] != 0.0 || b[1] != 0.0 || b[2] != 0.0) ? 1 : 0;
+  }
 }
 
 void DemSystem::build_wall_lists() {
   const std::size_t n = p_.size(), nw = planes_.size() + cylinders_.size();
-  wall_near_.assign(nw, {});
+  wall_i_.clear();
+  wall_w_.clear();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t w = 0; w < nw; ++w) {
-      if (wall_distance(w, x0_[i], y0_[i], z0_[i], plane_points0_) < p_.radius[i] + skin_)
-        wall_near_[w].push_back(static_cast<std::int32_t>(i));
-      else
+      if (wall_distance(w, x0_[i], y0_[i], z0_[i], plane_points0_) < p_.radius[i] + skin_) {
+        wall_i_.push_back(static_cast<std::int32_t>(i));
+        wall_w_.push_back(static_cast<std::int32_t>(w));
+      } else {
         clear_history(&wall_shear_[3 * (i * nw + w)], &wall_roll_[3 * (i * nw + w)]);
+      }
     }
 }
 
@@ -302,210 +457,275 @@ double DemSystem::wall_distance(std::size_t w, double x, double y, double z, con
   return cw.inside ? cw.radius - rho : rho - cw.radius;
 }
 
-// Thread chunks of consecutive rows with about equal neighbour counts.
-void DemSystem::split_rows() {
+// Thread chunks of consecutive rows with about equal neighbour counts, the
+// ghost slots of partners beyond a chunk, and each chunk's wall contacts.
+void DemSystem::setup_threads() {
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   row_split_.assign(nt + 1, n);
   row_split_[0] = 0;
-  if (nbr_offset_.empty()) return;
-  const auto total = static_cast<double>(nbr_.size());
-  std::size_t t = 1;
-  for (std::size_t i = 0; i < n && t < nt; ++i)
-    while (t < nt && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nt))
-      row_split_[t++] = i + 1;
+  if (!nbr_offset_.empty()) {
+    const auto total = static_cast<double>(nbr_.size());
+    std::size_t t = 1;
+    for (std::size_t i = 0; i < n && t < nt; ++i)
+      while (t < nt && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nt))
+        row_split_[t++] = i + 1;
+  }
+  ghost_split_.assign(nt + 1, 0);
+  ghost_target_.clear();
+  nbr_write_.clear();
+  if (nt > 1 && !nbr_offset_.empty()) {
+    nbr_write_.resize(nbr_.size());
+    std::vector<std::int32_t> foreign;
+    for (std::size_t t = 0; t < nt; ++t) {
+      const auto sb = static_cast<std::size_t>(nbr_offset_[row_split_[t]]);
+      const auto se = static_cast<std::size_t>(nbr_offset_[row_split_[t + 1]]);
+      const auto end = static_cast<std::int32_t>(row_split_[t + 1]);
+      foreign.clear();
+      for (std::size_t s = sb; s < se; ++s)
+        if (nbr_[s] >= end) foreign.push_back(nbr_[s]);
+      std::sort(foreign.begin(), foreign.end());
+      foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
+      const std::size_t base = ghost_target_.size();
+      for (std::size_t s = sb; s < se; ++s) {
+        const std::int32_t j = nbr_[s];
+        nbr_write_[s] = j < end ? j
+                                : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
+      }
+      ghost_target_.insert(ghost_target_.end(), foreign.begin(), foreign.end());
+      ghost_split_[t + 1] = ghost_target_.size();
+    }
+  }
+  const std::size_t len = n + ghost_target_.size();
+  for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->resize(len, 0.0);
+  ncontact_.resize(len, 0);
+  touch_slot_.resize(nbr_.size());
+  touch_row_.resize(nbr_.size());
+  wall_split_.assign(nt + 1, wall_i_.size());
+  for (std::size_t t = 0; t <= nt; ++t)
+    wall_split_[t] = static_cast<std::size_t>(
+        std::lower_bound(wall_i_.begin(), wall_i_.end(), static_cast<std::int32_t>(row_split_[t])) - wall_i_.begin());
+  tally_.resize(nt);
+  for (auto& tl : tally_) tl.loads.assign(planes_.size() + cylinders_.size(), {});
 }
 
-void DemSystem::pair_forces(std::size_t row_begin, std::size_t row_end, double* __restrict fx,
-                            double* __restrict fy, double* __restrict fz, double* __restrict tx,
-                            double* __restrict ty, double* __restrict tz, std::int32_t* __restrict nc,
-                            long& contacts, double& max_overlap) {
+// Pairs, then walls, of thread t's own particles. Two passes over the pairs:
+// the first finds the touching slots (and forgets the history of the ones that
+// stopped touching) and compacts them, the second evaluates the contact law on
+// those only, without the not-touching branch in its way.
+void DemSystem::thread_forces(std::size_t t) {
+  const std::size_t n = p_.size();
+  const std::size_t row_begin = row_split_[t], row_end = row_split_[t + 1];
   const double dt = settings_.dt;
-  const double* x = p_.x.data();
-  const double* y = p_.y.data();
-  const double* z = p_.z.data();
-  const double* r = p_.radius.data();
-  // Local tallies: the caller's slots of different threads share a cache line.
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict z = p_.z.data();
+  const double* __restrict r = p_.radius.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict vz = p_.vz.data();
+  const double* __restrict wx = p_.wx.data();
+  const double* __restrict wy = p_.wy.data();
+  const double* __restrict wz = p_.wz.data();
+  const double* __restrict m = mass_.data();
+  const std::int32_t* __restrict type = p_.type.data();
+  double* __restrict fx = fx_.data();
+  double* __restrict fy = fy_.data();
+  double* __restrict fz = fz_.data();
+  double* __restrict tx = tx_.data();
+  double* __restrict ty = ty_.data();
+  double* __restrict tz = tz_.data();
+  std::int32_t* __restrict nc = ncontact_.data();
+  const std::int32_t* __restrict nbr = nbr_.data();
+  const std::int32_t* __restrict wr = nbr_write_.empty() ? nbr : nbr_write_.data();
+  std::uint8_t* __restrict live = live_.data();
+  // Zero this thread's particles and ghosts.
+  auto zero = [&](std::size_t a, std::size_t b) {
+    for (std::size_t i = a; i < b; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
+  };
+  zero(row_begin, row_end);
+  zero(n + ghost_split_[t], n + ghost_split_[t + 1]);
   long n_contacts = 0;
   double overlap_max = 0.0;
-  for (std::size_t i = row_begin; i < row_end; ++i) {
-    for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
-      const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
-      double* shear = &shear_[static_cast<std::size_t>(3 * s)];
-      double* roll = &roll_[static_cast<std::size_t>(3 * s)];
+  if (!nbr_offset_.empty()) {
+    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
+    std::int32_t* __restrict ts = touch_slot_.data();
+    std::int32_t* __restrict tr = touch_row_.data();
+    std::size_t m_end = slot_begin;
+    for (std::size_t i = row_begin; i < row_end; ++i) {
+      const auto se = static_cast<std::size_t>(nbr_offset_[i + 1]);
+      for (auto s = static_cast<std::size_t>(nbr_offset_[i]); s < se; ++s) {
+        const auto j = static_cast<std::size_t>(nbr[s]);
+        const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+        const double rsum = r[i] + r[j];
+        const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
+        ts[m_end] = static_cast<std::int32_t>(s);  // branch-free compaction
+        tr[m_end] = static_cast<std::int32_t>(i);
+        m_end += touching ? 1 : 0;
+        if (!touching && live[s]) {
+          clear_history(&shear_[3 * s], &roll_[3 * s]);
+          live[s] = 0;
+        }
+      }
+    }
+    for (std::size_t k = slot_begin; k < m_end; ++k) {
+      const auto s = static_cast<std::size_t>(ts[k]);
+      const auto i = static_cast<std::size_t>(tr[k]);
+      const auto j = static_cast<std::size_t>(nbr[s]);
+      const auto jw = static_cast<std::size_t>(wr[s]);
       const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
       const double rsum = r[i] + r[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= rsum * rsum) {
-        clear_history(shear, roll);
-        if (record_fn_) slot_fn_[static_cast<std::size_t>(s)] = 0.0;
-        continue;
-      }
       const double dist = std::sqrt(d2);
       const double inv = 1.0 / dist;
-      ContactKinematics k;
-      k.en[0] = dx * inv;
-      k.en[1] = dy * inv;
-      k.en[2] = dz * inv;
-      k.overlap = rsum - dist;
-      k.r_eff = r[i] * r[j] / rsum;
-      k.m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
-      k.cr_i = r[i] - 0.5 * k.overlap;
-      k.cr_j = r[j] - 0.5 * k.overlap;
-      k.vrel[0] = p_.vx[i] - p_.vx[j];
-      k.vrel[1] = p_.vy[i] - p_.vy[j];
-      k.vrel[2] = p_.vz[i] - p_.vz[j];
-      k.wi[0] = p_.wx[i]; k.wi[1] = p_.wy[i]; k.wi[2] = p_.wz[i];
-      k.wj[0] = p_.wx[j]; k.wj[1] = p_.wy[j]; k.wj[2] = p_.wz[j];
+      ContactKinematics c;
+      c.en[0] = dx * inv;
+      c.en[1] = dy * inv;
+      c.en[2] = dz * inv;
+      c.overlap = rsum - dist;
+      c.r_eff = r[i] * r[j] / rsum;
+      c.m_eff = m[i] * m[j] / (m[i] + m[j]);
+      c.cr_i = r[i] - 0.5 * c.overlap;
+      c.cr_j = r[j] - 0.5 * c.overlap;
+      c.vrel[0] = vx[i] - vx[j];
+      c.vrel[1] = vy[i] - vy[j];
+      c.vrel[2] = vz[i] - vz[j];
+      c.wi[0] = wx[i]; c.wi[1] = wy[i]; c.wi[2] = wz[i];
+      c.wj[0] = wx[j]; c.wj[1] = wy[j]; c.wj[2] = wz[j];
       const double dr = r[i] - r[j];
-      k.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) / (4.0 * d2);
-      const ContactResult res = evaluate(coeff(p_.type[i], p_.type[j]), k, {shear, roll}, dt);
-      if (record_fn_) slot_fn_[static_cast<std::size_t>(s)] = res.normal_force;
+      c.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) * (0.25 * inv * inv);
+      const ContactResult res = evaluate(coeff(type[i], type[j]), c, {&shear_[3 * s], &roll_[3 * s]}, dt);
+      live[s] = 1;
+      if (record_fn_) slot_fn_[s] = res.normal_force;
       fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
-      fx[j] -= res.force[0]; fy[j] -= res.force[1]; fz[j] -= res.force[2];
+      fx[jw] -= res.force[0]; fy[jw] -= res.force[1]; fz[jw] -= res.force[2];
       tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
-      tx[j] += res.torque_j[0]; ty[j] += res.torque_j[1]; tz[j] += res.torque_j[2];
+      tx[jw] += res.torque_j[0]; ty[jw] += res.torque_j[1]; tz[jw] += res.torque_j[2];
       ++nc[i];
-      ++nc[j];
-      ++n_contacts;
-      overlap_max = std::max(overlap_max, k.overlap);
+      ++nc[jw];
+      overlap_max = std::max(overlap_max, c.overlap);
     }
-  }
-  contacts += n_contacts;
-  max_overlap = std::max(max_overlap, overlap_max);
-}
-
-void DemSystem::compute_forces() {
-  const std::size_t n = p_.size();
-  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
-  std::fill(fx_.begin(), fx_.end(), 0.0);
-  std::fill(fy_.begin(), fy_.end(), 0.0);
-  std::fill(fz_.begin(), fz_.end(), 0.0);
-  std::fill(tx_.begin(), tx_.end(), 0.0);
-  std::fill(ty_.begin(), ty_.end(), 0.0);
-  std::fill(tz_.begin(), tz_.end(), 0.0);
-  std::fill(ncontact_.begin(), ncontact_.end(), 0);
-  contacts_ = 0;
-  max_overlap_ = 0.0;
-  const double dt = settings_.dt;
-  const double* x = p_.x.data();
-  const double* y = p_.y.data();
-  const double* z = p_.z.data();
-  const double* r = p_.radius.data();
-  const int nt = std::max(1, settings_.threads);
-  if (nt == 1) {
-    pair_forces(0, n, fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(),
-                contacts_, max_overlap_);
-  } else {
-    thread_forces_.resize(static_cast<std::size_t>(nt));
-    thread_contacts_.assign(static_cast<std::size_t>(nt), 0);
-    thread_overlap_.assign(static_cast<std::size_t>(nt), 0.0);
-    auto& contacts = thread_contacts_;
-    auto& overlap = thread_overlap_;
-#pragma omp parallel num_threads(nt)
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      ThreadForces& b = thread_forces_[t];
-      for (auto* v : {&b.fx, &b.fy, &b.fz, &b.tx, &b.ty, &b.tz}) v->assign(n, 0.0);
-      b.nc.assign(n, 0);
-      pair_forces(row_split_[t], row_split_[t + 1], b.fx.data(), b.fy.data(), b.fz.data(), b.tx.data(), b.ty.data(),
-                  b.tz.data(), b.nc.data(), contacts[t], overlap[t]);
-#pragma omp barrier
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        double sx = 0, sy = 0, sz = 0, ux = 0, uy = 0, uz = 0;
-        std::int32_t c = 0;
-        for (const ThreadForces& q : thread_forces_) {  // fixed order: deterministic
-          sx += q.fx[i]; sy += q.fy[i]; sz += q.fz[i];
-          ux += q.tx[i]; uy += q.ty[i]; uz += q.tz[i];
-          c += q.nc[i];
-        }
-        fx_[i] = sx; fy_[i] = sy; fz_[i] = sz; tx_[i] = ux; ty_[i] = uy; tz_[i] = uz; ncontact_[i] = c;
-      }
-    }
-    for (int t = 0; t < nt; ++t) {
-      contacts_ += contacts[static_cast<std::size_t>(t)];
-      max_overlap_ = std::max(max_overlap_, overlap[static_cast<std::size_t>(t)]);
-    }
+    n_contacts = static_cast<long>(m_end - slot_begin);
   }
 
   // Walls: planes first, then cylinders; history slot (i, w) is contiguous per particle.
   const std::size_t nw = planes_.size() + cylinders_.size();
+  ThreadTally& tally = tally_[t];
+  for (auto& l : tally.loads) l.fill(0.0);
+  for (std::size_t e = wall_split_[t]; e < wall_split_[t + 1]; ++e) {
+    const auto i = static_cast<std::size_t>(wall_i_[e]);
+    const auto w = static_cast<std::size_t>(wall_w_[e]);
+    const bool is_plane = w < planes_.size();
+    double* shear = &wall_shear_[3 * (i * nw + w)];
+    double* roll = &wall_roll_[3 * (i * nw + w)];
+    ContactKinematics k{};
+    double contact_point[3];
+    double wall_v[3] = {0, 0, 0};
+    std::int32_t wtype;
+    double dist;
+    if (is_plane) {
+      const PlaneWall& pw = planes_[w];
+      dist = (x[i] - pw.point[0]) * pw.normal[0] + (y[i] - pw.point[1]) * pw.normal[1] +
+             (z[i] - pw.point[2]) * pw.normal[2];
+      for (int a = 0; a < 3; ++a) { k.en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
+      if (pw.extent > 0.0) {  // finite disc: the contact point must lie on it
+        const double px = x[i] - dist * pw.normal[0] - pw.point[0], py = y[i] - dist * pw.normal[1] - pw.point[1],
+                     pz = z[i] - dist * pw.normal[2] - pw.point[2];
+        if (px * px + py * py + pz * pz > pw.extent * pw.extent) dist = 1e300;
+      }
+      wtype = pw.type;
+      k.wj[0] = k.wj[1] = k.wj[2] = 0.0;
+    } else {
+      const CylinderWall& cw = cylinders_[w - planes_.size()];
+      const double ux = x[i] - cw.centre[0], uy = y[i] - cw.centre[1];
+      const double rho = std::sqrt(ux * ux + uy * uy);
+      if (z[i] < cw.z_min || z[i] > cw.z_max || rho == 0.0) { dist = 1e300; }
+      else {
+        dist = cw.inside ? cw.radius - rho : rho - cw.radius;
+        const double sgn = cw.inside ? -1.0 : 1.0;
+        k.en[0] = sgn * ux / rho;
+        k.en[1] = sgn * uy / rho;
+        k.en[2] = 0.0;
+        // Surface velocity of the rotating cylinder at the contact point.
+        wall_v[0] = -cw.omega_z * cw.radius * uy / rho;
+        wall_v[1] = cw.omega_z * cw.radius * ux / rho;
+      }
+      wtype = cw.type;
+      k.wj[0] = k.wj[1] = 0.0;
+      k.wj[2] = cw.omega_z;
+    }
+    if (dist >= r[i]) {
+      clear_history(shear, roll);
+      continue;
+    }
+    k.overlap = r[i] - dist;
+    k.r_eff = r[i];
+    k.m_eff = m[i];
+    k.cr_i = dist;
+    k.cr_j = 0.0;
+    k.vrel[0] = vx[i] - wall_v[0];
+    k.vrel[1] = vy[i] - wall_v[1];
+    k.vrel[2] = vz[i] - wall_v[2];
+    k.wi[0] = wx[i]; k.wi[1] = wy[i]; k.wi[2] = wz[i];
+    k.contact_area = kPi * (2.0 * r[i] * k.overlap - k.overlap * k.overlap);
+    const ContactResult res = evaluate(coeff(type[i], wtype), k, {shear, roll}, dt);
+    fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
+    tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
+    ++nc[i];
+    overlap_max = std::max(overlap_max, k.overlap);
+    contact_point[0] = x[i] - dist * k.en[0];
+    contact_point[1] = y[i] - dist * k.en[1];
+    contact_point[2] = z[i] - dist * k.en[2];
+    const double fw[3] = {-res.force[0], -res.force[1], -res.force[2]};
+    double tw[3];
+    cross(contact_point, fw, tw);
+    auto& load = tally.loads[w];
+    for (int a = 0; a < 3; ++a) {
+      load[static_cast<std::size_t>(a)] += fw[a];
+      load[static_cast<std::size_t>(3 + a)] += tw[a] + res.torque_j[a];
+    }
+  }
+  tally.contacts = n_contacts;
+  tally.overlap = overlap_max;
+}
+
+// After every thread's own pass: the ghosts (partners beyond a thread's rows)
+// are added to their particles by the thread that owns them, in ghost order.
+void DemSystem::compute_forces() {
+  const std::size_t n = p_.size();
+  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  if (row_split_.size() != nt + 1) setup_threads();
+  if (nt == 1) {
+    thread_forces(0);
+  } else {
+#pragma omp parallel num_threads(static_cast<int>(nt))
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      thread_forces(t);
+#pragma omp barrier
+      const auto lo = static_cast<std::int32_t>(row_split_[t]), hi = static_cast<std::int32_t>(row_split_[t + 1]);
+      for (std::size_t g = 0; g < ghost_target_.size(); ++g) {
+        const std::int32_t j = ghost_target_[g];
+        if (j < lo || j >= hi) continue;
+        const auto ju = static_cast<std::size_t>(j), gu = n + g;
+        fx_[ju] += fx_[gu]; fy_[ju] += fy_[gu]; fz_[ju] += fz_[gu];
+        tx_[ju] += tx_[gu]; ty_[ju] += ty_[gu]; tz_[ju] += tz_[gu];
+        ncontact_[ju] += ncontact_[gu];
+      }
+    }
+  }
+  contacts_ = 0;
+  max_overlap_ = 0.0;
   for (auto& l : plane_load_) l.fill(0.0);
   for (auto& l : cylinder_load_) l.fill(0.0);
-  for (std::size_t w = 0; w < nw; ++w) {
-    const bool is_plane = w < planes_.size();
-    for (const std::int32_t ii : wall_near_[w]) {
-      const auto i = static_cast<std::size_t>(ii);
-      double* shear = &wall_shear_[3 * (i * nw + w)];
-      double* roll = &wall_roll_[3 * (i * nw + w)];
-      ContactKinematics k{};
-      double contact_point[3];
-      double wall_v[3] = {0, 0, 0};
-      std::int32_t wtype;
-      double dist;
-      if (is_plane) {
-        const PlaneWall& pw = planes_[w];
-        dist = (x[i] - pw.point[0]) * pw.normal[0] + (y[i] - pw.point[1]) * pw.normal[1] +
-               (z[i] - pw.point[2]) * pw.normal[2];
-        for (int a = 0; a < 3; ++a) { k.en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
-        if (pw.extent > 0.0) {  // finite disc: the contact point must lie on it
-          const double px = x[i] - dist * pw.normal[0] - pw.point[0], py = y[i] - dist * pw.normal[1] - pw.point[1],
-                       pz = z[i] - dist * pw.normal[2] - pw.point[2];
-          if (px * px + py * py + pz * pz > pw.extent * pw.extent) dist = 1e300;
-        }
-        wtype = pw.type;
-        k.wj[0] = k.wj[1] = k.wj[2] = 0.0;
-      } else {
-        const CylinderWall& cw = cylinders_[w - planes_.size()];
-        const double ux = x[i] - cw.centre[0], uy = y[i] - cw.centre[1];
-        const double rho = std::sqrt(ux * ux + uy * uy);
-        if (z[i] < cw.z_min || z[i] > cw.z_max || rho == 0.0) { dist = 1e300; }
-        else {
-          dist = cw.inside ? cw.radius - rho : rho - cw.radius;
-          const double s = cw.inside ? -1.0 : 1.0;
-          k.en[0] = s * ux / rho;
-          k.en[1] = s * uy / rho;
-          k.en[2] = 0.0;
-          // Surface velocity of the rotating cylinder at the contact point.
-          wall_v[0] = -cw.omega_z * cw.radius * uy / rho;
-          wall_v[1] = cw.omega_z * cw.radius * ux / rho;
-        }
-        wtype = cw.type;
-        k.wj[0] = k.wj[1] = 0.0;
-        k.wj[2] = cw.omega_z;
-      }
-      if (dist >= r[i]) {
-        clear_history(shear, roll);
-        continue;
-      }
-      k.overlap = r[i] - dist;
-      k.r_eff = r[i];
-      k.m_eff = mass_[i];
-      k.cr_i = dist;
-      k.cr_j = 0.0;
-      k.vrel[0] = p_.vx[i] - wall_v[0];
-      k.vrel[1] = p_.vy[i] - wall_v[1];
-      k.vrel[2] = p_.vz[i] - wall_v[2];
-      k.wi[0] = p_.wx[i]; k.wi[1] = p_.wy[i]; k.wi[2] = p_.wz[i];
-      k.contact_area = kPi * (2.0 * r[i] * k.overlap - k.overlap * k.overlap);
-      const ContactResult res = evaluate(coeff(p_.type[i], wtype), k, {shear, roll}, dt);
-      fx_[i] += res.force[0]; fy_[i] += res.force[1]; fz_[i] += res.force[2];
-      tx_[i] += res.torque_i[0]; ty_[i] += res.torque_i[1]; tz_[i] += res.torque_i[2];
-      ++ncontact_[i];
-      max_overlap_ = std::max(max_overlap_, k.overlap);
-      contact_point[0] = x[i] - dist * k.en[0];
-      contact_point[1] = y[i] - dist * k.en[1];
-      contact_point[2] = z[i] - dist * k.en[2];
-      const double fw[3] = {-res.force[0], -res.force[1], -res.force[2]};
-      double tw[3];
-      cross(contact_point, fw, tw);
-      auto& load = is_plane ? plane_load_[w] : cylinder_load_[w - planes_.size()];
-      for (int a = 0; a < 3; ++a) {
-        load[static_cast<std::size_t>(a)] += fw[a];
-        load[static_cast<std::size_t>(3 + a)] += tw[a] + res.torque_j[a];
-      }
+  for (const ThreadTally& tl : tally_) {  // thread order: deterministic
+    contacts_ += tl.contacts;
+    max_overlap_ = std::max(max_overlap_, tl.overlap);
+    for (std::size_t w = 0; w < tl.loads.size(); ++w) {
+      auto& load = w < planes_.size() ? plane_load_[w] : cylinder_load_[w - planes_.size()];
+      for (std::size_t a = 0; a < 6; ++a) load[a] += tl.loads[w][a];
     }
   }
 }
@@ -543,6 +763,7 @@ void DemSystem::check_health() {
 }
 
 void DemSystem::step() {
+  ++version_;
   const std::size_t n = p_.size();
   const double dt = settings_.dt, h = 0.5 * dt;
   if (nbr_offset_.empty()) {
@@ -555,7 +776,7 @@ void DemSystem::step() {
   auto half_kick = [&] {
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (std::size_t i = 0; i < n; ++i) {
-      const double im = 1.0 / mass_[i], ii = 1.0 / inertia_[i];
+      const double im = inv_mass_[i], ii = inv_inertia_[i];
       p_.vx[i] += h * (fx_[i] * im + g_[0]);
       p_.vy[i] += h * (fy_[i] * im + g_[1]);
       p_.vz[i] += h * (fz_[i] * im + g_[2]);
@@ -673,7 +894,7 @@ DemState DemSystem::state() const {
     const double f[6] = {fx_[i], fy_[i], fz_[i], tx_[i], ty_[i], tz_[i]};
     std::copy(f, f + 6, s.forces.begin() + static_cast<std::ptrdiff_t>(6 * i));
   }
-  s.contacts_per_particle = ncontact_;
+  s.contacts_per_particle.assign(ncontact_.begin(), ncontact_.begin() + static_cast<std::ptrdiff_t>(n));
   s.nbr_offset = nbr_offset_;
   s.nbr = nbr_;
   s.shear = shear_;
@@ -704,6 +925,12 @@ void DemSystem::restore(const DemState& s) {
   if (s.forces.size() != 6 * n || s.nbr_offset.size() != (s.nbr_offset.empty() ? 0 : n + 1))
     throw std::invalid_argument("DEM restore: inconsistent state arrays");
   p_ = s.particles;
+  if (p_.id.size() != n) {  // a state without ids: stored in id order
+    p_.id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) p_.id[i] = static_cast<std::int32_t>(i);
+  }
+  derive_per_particle();  // throws if the ids are not a permutation
+  ++version_;
   time_ = s.time;
   steps_ = s.steps;
   builds_ = s.builds;
@@ -711,11 +938,6 @@ void DemSystem::restore(const DemState& s) {
   gravity_schedule_.clear();
   for (std::size_t k = 0; k + 3 < s.gravity_schedule.size(); k += 4)
     gravity_schedule_.push_back({s.gravity_schedule[k], {s.gravity_schedule[k + 1], s.gravity_schedule[k + 2], s.gravity_schedule[k + 3]}});
-  for (std::size_t i = 0; i < n; ++i) {
-    fx_[i] = s.forces[6 * i]; fy_[i] = s.forces[6 * i + 1]; fz_[i] = s.forces[6 * i + 2];
-    tx_[i] = s.forces[6 * i + 3]; ty_[i] = s.forces[6 * i + 4]; tz_[i] = s.forces[6 * i + 5];
-  }
-  ncontact_ = s.contacts_per_particle;
   nbr_offset_ = s.nbr_offset;
   nbr_ = s.nbr;
   shear_ = s.shear;
@@ -737,7 +959,13 @@ void DemSystem::restore(const DemState& s) {
   peak_overlap_ = s.peak_overlap;
   max_overlap_ = s.max_overlap;
   contacts_ = s.contacts;
-  split_rows();
+  derive_live();
+  setup_threads();
+  for (std::size_t i = 0; i < n; ++i) {
+    fx_[i] = s.forces[6 * i]; fy_[i] = s.forces[6 * i + 1]; fz_[i] = s.forces[6 * i + 2];
+    tx_[i] = s.forces[6 * i + 3]; ty_[i] = s.forces[6 * i + 4]; tz_[i] = s.forces[6 * i + 5];
+    ncontact_[i] = i < s.contacts_per_particle.size() ? s.contacts_per_particle[i] : 0;
+  }
 }
 
 }  // namespace sinter::granular

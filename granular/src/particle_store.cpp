@@ -7,6 +7,7 @@ namespace sinter::granular {
 void ParticleStore::reserve(std::size_t n) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &radius}) v->reserve(n);
   type.reserve(n);
+  id.reserve(n);
 }
 
 void ParticleStore::push_back(double px, double py, double pz, double r, std::int32_t t) {
@@ -14,6 +15,7 @@ void ParticleStore::push_back(double px, double py, double pz, double r, std::in
   for (auto* v : {&vx, &vy, &vz, &wx, &wy, &wz}) v->push_back(0.0);
   radius.push_back(r);
   type.push_back(t);
+  id.push_back(static_cast<std::int32_t>(id.size()));
 }
 
 double ParticleStore::solid_volume() const {

@@ -69,6 +69,11 @@ struct DemSettings {
   int check_interval = 100;            // steps between blow-up checks
   double max_impact_speed = 1.0;       // m/s, for the stability analysis
   int threads = 1;                     // OpenMP threads of the force loop; results depend only on this count
+  // Reorder the particle storage along a Morton (Z-order) curve over the cell
+  // grid at the first neighbour build and then every reorder_interval builds,
+  // so that spatial neighbours are neighbours in memory; 0 = never. Outputs
+  // (particles(), forces, snapshots, CSV) stay in id order.
+  int reorder_interval = 10;
 };
 
 class DemSystem {
@@ -98,8 +103,13 @@ public:
   // Throws std::invalid_argument if the state does not fit this system (particle or wall counts).
   void restore(const DemState& s);
 
-  const ParticleStore& particles() const { return p_; }
-  ParticleStore& particles() { return p_; }
+  // The particles in id order (the order given to the constructor), whatever
+  // the storage order; a cached copy after a reorder, refreshed when the state
+  // has changed. Do not keep the reference across step().
+  const ParticleStore& particles() const;
+  // The storage order (what the force loop walks): ids of the stored particles.
+  const std::vector<std::int32_t>& storage_ids() const { return p_.id; }
+  long reorders() const { return reorders_; }
   double time() const { return time_; }
   long steps_done() const { return steps_; }
   double dt() const { return settings_.dt; }
@@ -111,24 +121,42 @@ public:
   double elastic_energy() const;
   long contact_count() const { return contacts_; }
   double max_overlap() const { return max_overlap_; }
-  const std::vector<double>& force_x() const { return fx_; }
-  const std::vector<double>& force_y() const { return fy_; }
-  const std::vector<double>& force_z() const { return fz_; }
-  const std::vector<std::int32_t>& contacts_per_particle() const { return ncontact_; }
+  // Forces and contact counts per particle, in id order (cached like particles()).
+  const std::vector<double>& force_x() const { return id_ordered(fx_, view_fx_, view_fx_version_); }
+  const std::vector<double>& force_y() const { return id_ordered(fy_, view_fy_, view_fy_version_); }
+  const std::vector<double>& force_z() const { return id_ordered(fz_, view_fz_, view_fz_version_); }
+  const std::vector<std::int32_t>& contacts_per_particle() const { return id_ordered(ncontact_, view_nc_, view_nc_version_); }
   // Force and torque (about the origin) exerted by the particles on a wall.
   std::array<double, 6> plane_load(std::size_t w) const { return plane_load_.at(w); }
   std::array<double, 6> cylinder_load(std::size_t w) const { return cylinder_load_.at(w); }
   PlaneWall& plane(std::size_t w) { return planes_.at(w); }
   CylinderWall& cylinder(std::size_t w) { return cylinders_.at(w); }
   long neighbour_builds() const { return builds_; }
-  double mass(std::size_t i) const { return mass_[i]; }
+  double mass(std::size_t id) const { return mass_[static_cast<std::size_t>(index_of_id_[id])]; }
 
 private:
   void compute_forces();
   void build_neighbours();
   void check_health();
+  // Sorts the storage along the Morton curve of the cell grid of a build
+  // (origin lo, cell size h, dims cells), carrying every per-particle array and
+  // the contact history; ties keep the current order, so it is deterministic.
+  void reorder(const double lo[3], double h, const long dims[3]);
+  void derive_per_particle();  // masses, inertias, their inverses, index_of_id_
+  void setup_threads();        // row split, ghost slots, wall split; after a build or a restore
+  void derive_live();          // live_ from the history (after a build or a restore)
   const PairCoefficients& coeff(std::int32_t ti, std::int32_t tj) const {
     return coeffs_[static_cast<std::size_t>((ti - 1) * ntypes_ + (tj - 1))];
+  }
+  template <class T>
+  const std::vector<T>& id_ordered(const std::vector<T>& stored, std::vector<T>& view, long& version) const {
+    if (version != version_) {
+      const std::size_t n = p_.size();
+      view.resize(n);
+      for (std::size_t k = 0; k < n; ++k) view[static_cast<std::size_t>(p_.id[k])] = stored[k];
+      version = version_;
+    }
+    return view;
   }
 
   ParticleStore p_;
@@ -138,7 +166,8 @@ private:
   std::vector<PairCoefficients> coeffs_;
   std::vector<PairParameters> params_;
   std::vector<bool> pair_set_;
-  std::vector<double> mass_, inertia_;
+  std::vector<double> mass_, inertia_, inv_mass_, inv_inertia_;
+  // Per stored particle; with threads > 1 followed by the ghost slots (below).
   std::vector<double> fx_, fy_, fz_, tx_, ty_, tz_;
   std::vector<std::int32_t> ncontact_;
   double g_[3] = {0, 0, 0};
@@ -148,30 +177,37 @@ private:
   std::vector<std::int64_t> nbr_offset_;
   std::vector<std::int32_t> nbr_;
   std::vector<double> shear_, roll_;     // 3 per neighbour slot
+  std::vector<std::uint8_t> live_;       // per slot: its history may be non-zero (derived, not state)
   std::vector<double> x0_, y0_, z0_;     // positions at the last build
   std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
   std::vector<std::int32_t> cell_next_;
 
-  // Per-thread force buffers (threads > 1), reduced in thread order so the
-  // result is bitwise the same for the same thread count.
-  struct ThreadForces {
-    std::vector<double> fx, fy, fz, tx, ty, tz;
-    std::vector<std::int32_t> nc;
+  // Threads: thread t owns the rows (and particles) [row_split_[t], row_split_[t+1])
+  // and writes their forces directly. A partner j beyond that range is written
+  // to a ghost slot n + g of the force arrays instead (nbr_write_), and the ghosts
+  // are added to their particles after the loop in a fixed order: bitwise the
+  // same result for the same thread count, no per-step zeroing or reduction of
+  // whole per-thread arrays.
+  std::vector<std::size_t> row_split_;
+  std::vector<std::int32_t> nbr_write_;     // per slot: where the partner's reaction goes
+  std::vector<std::size_t> ghost_split_;    // thread t's ghosts: [ghost_split_[t], ghost_split_[t+1])
+  std::vector<std::int32_t> ghost_target_;  // per ghost: the stored particle it adds to
+  std::vector<std::int32_t> touch_slot_, touch_row_;  // compacted touching slots, in each thread's slot range
+  struct alignas(64) ThreadTally {
+    long contacts = 0;
+    double overlap = 0.0;
+    std::vector<std::array<double, 6>> loads;  // per wall
   };
-  std::vector<ThreadForces> thread_forces_;
-  std::vector<long> thread_contacts_;     // per-thread tallies, kept to avoid a per-step allocation
-  std::vector<double> thread_overlap_;
-  std::vector<std::size_t> row_split_;  // first row of each thread's chunk, balanced by neighbour count
-  void split_rows();
-  void pair_forces(std::size_t row_begin, std::size_t row_end, double* fx, double* fy, double* fz, double* tx,
-                   double* ty, double* tz, std::int32_t* nc, long& contacts, double& max_overlap);
+  std::vector<ThreadTally> tally_;
+  void thread_forces(std::size_t t);  // pairs and walls of thread t's own particles
 
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
   std::vector<double> wall_shear_, wall_roll_;  // 3 per (particle, wall)
-  // Per wall, the particles within radius + skin of it at the last build: only
-  // they can touch it before the next build (the Verlet argument, as for pairs).
-  std::vector<std::vector<std::int32_t>> wall_near_;
+  // The (particle, wall) pairs within radius + skin at the last build, sorted by
+  // particle: only they can touch before the next build (the Verlet argument).
+  std::vector<std::int32_t> wall_i_, wall_w_;
+  std::vector<std::size_t> wall_split_;          // per thread, into wall_i_
   std::vector<double> plane_points0_;           // plane points at the last build (moving planes)
   // Distance of a centre (x, y, z) from wall w, with plane w's point taken from plane_points.
   double wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& plane_points) const;
@@ -186,6 +222,17 @@ private:
   double last_ke_ = -1.0;
   bool record_fn_ = false;
   std::vector<double> slot_fn_;  // per neighbour slot, when recording
+
+  // Id order of the outputs.
+  std::vector<std::int32_t> index_of_id_;  // storage index of each id
+  bool identity_ = true;                   // storage order == id order
+  long version_ = 0;                       // bumped whenever the state changes
+  long reorders_ = 0;
+  mutable ParticleStore view_;
+  mutable long view_version_ = -1;
+  mutable std::vector<double> view_fx_, view_fy_, view_fz_;
+  mutable std::vector<std::int32_t> view_nc_;
+  mutable long view_fx_version_ = -1, view_fy_version_ = -1, view_fz_version_ = -1, view_nc_version_ = -1;
 };
 
 }  // namespace sinter::granular

@@ -13,6 +13,10 @@ struct ParticleStore {
   std::vector<double> wx, wy, wz;  // rad/s
   std::vector<double> radius;      // m
   std::vector<std::int32_t> type;  // material type, >= 1 (LIGGGHTS convention)
+  // Persistent identity: the particle's index in the order it was given (file,
+  // scene, insertion). The engine reorders its storage along a space-filling
+  // curve; outputs are written in id order, so the reordering is invisible.
+  std::vector<std::int32_t> id;
 
   std::size_t size() const { return x.size(); }
   void reserve(std::size_t n);
