@@ -7,3 +7,7 @@ add_library(sinter_granular STATIC
 add_library(sinter::granular ALIAS sinter_granular)
 target_include_directories(sinter_granular PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE sinter_warnings)
+# sqrt without errno, and no trapping FP exceptions assumed: the same IEEE results
+# (no reassociation, no contraction), but no branch to the
+# library per sqrt and selects may be speculated, so the batched contact loops vectorise.
+target_compile_options(sinter_granular PRIVATE -fno-math-errno -fno-trapping-math)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -509,11 +510,13 @@ void DemSystem::setup_threads() {
   for (auto& tl : tally_) tl.loads.assign(planes_.size() + cylinders_.size(), {});
 }
 
-// Pairs, then walls, of thread t's own particles. Two passes over the pairs:
-// the first finds the touching slots (and forgets the history of the ones that
-// stopped touching) and compacts them, the second evaluates the contact law on
-// those only, without the not-touching branch in its way.
+// Pairs, then walls, of thread t's own particles. The first pass over the
+// pairs finds the touching slots (and forgets the history of those that
+// stopped touching) and compacts them; the second gathers them in batches of
+// one material pair, computes their geometry and calls the contact law on the
+// batch (contact_law.hpp), then scatters forces and history back.
 void DemSystem::thread_forces(std::size_t t) {
+  constexpr int kB = 64;
   const std::size_t n = p_.size();
   const std::size_t row_begin = row_split_[t], row_end = row_split_[t + 1];
   const double dt = settings_.dt;
@@ -539,14 +542,17 @@ void DemSystem::thread_forces(std::size_t t) {
   const std::int32_t* __restrict nbr = nbr_.data();
   const std::int32_t* __restrict wr = nbr_write_.empty() ? nbr : nbr_write_.data();
   std::uint8_t* __restrict live = live_.data();
+  double* __restrict shear = shear_.data();
+  double* __restrict roll = roll_.data();
   // Zero this thread's particles and ghosts.
-  auto zero = [&](std::size_t a, std::size_t b) {
-    for (std::size_t i = a; i < b; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
+  auto zero = [&](std::size_t a, std::size_t e) {
+    for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
   };
   zero(row_begin, row_end);
   zero(n + ghost_split_[t], n + ghost_split_[t + 1]);
   long n_contacts = 0;
   double overlap_max = 0.0;
+  ContactBatch<kB> b;
   if (!nbr_offset_.empty()) {
     const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
     std::int32_t* __restrict ts = touch_slot_.data();
@@ -563,78 +569,135 @@ void DemSystem::thread_forces(std::size_t t) {
         tr[m_end] = static_cast<std::int32_t>(i);
         m_end += touching ? 1 : 0;
         if (!touching && live[s]) {
-          clear_history(&shear_[3 * s], &roll_[3 * s]);
+          clear_history(&shear[3 * s], &roll[3 * s]);
           live[s] = 0;
         }
       }
     }
+    n_contacts = static_cast<long>(m_end - slot_begin);
+    // Per lane: slot, i, where j's reaction goes, and the raw geometry.
+    std::size_t ls[kB], li[kB], lj[kB];
+    double d2[kB], rs[kB], ri[kB], rj[kB], mi[kB], mj[kB];
+    const PairCoefficients* cur = nullptr;
+    auto flush = [&] {
+      const int cnt = b.count;
+#pragma omp simd
+      for (int l = 0; l < cnt; ++l) {
+        const double dist = std::sqrt(d2[l]);
+        const double inv = 1.0 / dist;
+        b.enx[l] *= inv;  // held dx, dy, dz
+        b.eny[l] *= inv;
+        b.enz[l] *= inv;
+        const double ov = rs[l] - dist;
+        b.overlap[l] = ov;
+        b.r_eff[l] = ri[l] * rj[l] / rs[l];
+        b.m_eff[l] = mi[l] * mj[l] / (mi[l] + mj[l]);
+        b.cr_i[l] = ri[l] - 0.5 * ov;
+        b.cr_j[l] = rj[l] - 0.5 * ov;
+        const double dr = ri[l] - rj[l];
+        b.area[l] = kPi * std::max(0.0, (d2[l] - dr * dr) * (rs[l] * rs[l] - d2[l])) * (0.25 * inv * inv);
+      }
+      evaluate(*cur, b, dt);
+      for (int l = 0; l < cnt; ++l) {
+        const std::size_t s = ls[l], i = li[l], jw = lj[l];
+        shear[3 * s] = b.sx[l]; shear[3 * s + 1] = b.sy[l]; shear[3 * s + 2] = b.sz[l];
+        roll[3 * s] = b.rx[l]; roll[3 * s + 1] = b.ry[l]; roll[3 * s + 2] = b.rz[l];
+        live[s] = 1;
+        if (record_fn_) slot_fn_[s] = b.fn[l];
+        fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
+        fx[jw] -= b.fx[l]; fy[jw] -= b.fy[l]; fz[jw] -= b.fz[l];
+        tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
+        tx[jw] += b.tjx[l]; ty[jw] += b.tjy[l]; tz[jw] += b.tjz[l];
+        ++nc[i];
+        ++nc[jw];
+        overlap_max = std::max(overlap_max, b.overlap[l]);
+      }
+      b.count = 0;
+    };
     for (std::size_t k = slot_begin; k < m_end; ++k) {
       const auto s = static_cast<std::size_t>(ts[k]);
       const auto i = static_cast<std::size_t>(tr[k]);
       const auto j = static_cast<std::size_t>(nbr[s]);
-      const auto jw = static_cast<std::size_t>(wr[s]);
+      const PairCoefficients* cc = &coeff(type[i], type[j]);
+      if (cc != cur) {
+        if (b.count > 0) flush();
+        cur = cc;
+      }
+      const int l = b.count++;
+      ls[l] = s;
+      li[l] = i;
+      lj[l] = static_cast<std::size_t>(wr[s]);
       const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-      const double rsum = r[i] + r[j];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double dist = std::sqrt(d2);
-      const double inv = 1.0 / dist;
-      ContactKinematics c;
-      c.en[0] = dx * inv;
-      c.en[1] = dy * inv;
-      c.en[2] = dz * inv;
-      c.overlap = rsum - dist;
-      c.r_eff = r[i] * r[j] / rsum;
-      c.m_eff = m[i] * m[j] / (m[i] + m[j]);
-      c.cr_i = r[i] - 0.5 * c.overlap;
-      c.cr_j = r[j] - 0.5 * c.overlap;
-      c.vrel[0] = vx[i] - vx[j];
-      c.vrel[1] = vy[i] - vy[j];
-      c.vrel[2] = vz[i] - vz[j];
-      c.wi[0] = wx[i]; c.wi[1] = wy[i]; c.wi[2] = wz[i];
-      c.wj[0] = wx[j]; c.wj[1] = wy[j]; c.wj[2] = wz[j];
-      const double dr = r[i] - r[j];
-      c.contact_area = kPi * std::max(0.0, (d2 - dr * dr) * (rsum * rsum - d2)) * (0.25 * inv * inv);
-      const ContactResult res = evaluate(coeff(type[i], type[j]), c, {&shear_[3 * s], &roll_[3 * s]}, dt);
-      live[s] = 1;
-      if (record_fn_) slot_fn_[s] = res.normal_force;
-      fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
-      fx[jw] -= res.force[0]; fy[jw] -= res.force[1]; fz[jw] -= res.force[2];
-      tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
-      tx[jw] += res.torque_j[0]; ty[jw] += res.torque_j[1]; tz[jw] += res.torque_j[2];
-      ++nc[i];
-      ++nc[jw];
-      overlap_max = std::max(overlap_max, c.overlap);
+      b.enx[l] = dx;
+      b.eny[l] = dy;
+      b.enz[l] = dz;
+      d2[l] = dx * dx + dy * dy + dz * dz;
+      rs[l] = r[i] + r[j];
+      ri[l] = r[i];
+      rj[l] = r[j];
+      mi[l] = m[i];
+      mj[l] = m[j];
+      b.vx[l] = vx[i] - vx[j];
+      b.vy[l] = vy[i] - vy[j];
+      b.vz[l] = vz[i] - vz[j];
+      b.wix[l] = wx[i]; b.wiy[l] = wy[i]; b.wiz[l] = wz[i];
+      b.wjx[l] = wx[j]; b.wjy[l] = wy[j]; b.wjz[l] = wz[j];
+      b.sx[l] = shear[3 * s]; b.sy[l] = shear[3 * s + 1]; b.sz[l] = shear[3 * s + 2];
+      b.rx[l] = roll[3 * s]; b.ry[l] = roll[3 * s + 1]; b.rz[l] = roll[3 * s + 2];
+      if (b.count == kB) flush();
     }
-    n_contacts = static_cast<long>(m_end - slot_begin);
+    if (b.count > 0) flush();
   }
 
-  // Walls: planes first, then cylinders; history slot (i, w) is contiguous per particle.
+  // Walls: per particle planes first, then cylinders; history slot (i, w) is contiguous per particle.
   const std::size_t nw = planes_.size() + cylinders_.size();
   ThreadTally& tally = tally_[t];
   for (auto& l : tally.loads) l.fill(0.0);
+  std::size_t li[kB], lw[kB];
+  double ldist[kB];
+  const PairCoefficients* cur = nullptr;
+  auto flush_walls = [&] {
+    evaluate(*cur, b, dt);
+    for (int l = 0; l < b.count; ++l) {
+      const std::size_t i = li[l], w = lw[l], h = 3 * (i * nw + w);
+      wall_shear_[h] = b.sx[l]; wall_shear_[h + 1] = b.sy[l]; wall_shear_[h + 2] = b.sz[l];
+      wall_roll_[h] = b.rx[l]; wall_roll_[h + 1] = b.ry[l]; wall_roll_[h + 2] = b.rz[l];
+      fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
+      tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
+      ++nc[i];
+      overlap_max = std::max(overlap_max, b.overlap[l]);
+      const double dist = ldist[l];
+      const double contact_point[3] = {x[i] - dist * b.enx[l], y[i] - dist * b.eny[l], z[i] - dist * b.enz[l]};
+      const double fw[3] = {-b.fx[l], -b.fy[l], -b.fz[l]};
+      double tw[3];
+      cross(contact_point, fw, tw);
+      auto& load = tally.loads[w];
+      const double tj[3] = {b.tjx[l], b.tjy[l], b.tjz[l]};
+      for (int a = 0; a < 3; ++a) {
+        load[static_cast<std::size_t>(a)] += fw[a];
+        load[static_cast<std::size_t>(3 + a)] += tw[a] + tj[a];
+      }
+    }
+    b.count = 0;
+  };
   for (std::size_t e = wall_split_[t]; e < wall_split_[t + 1]; ++e) {
     const auto i = static_cast<std::size_t>(wall_i_[e]);
     const auto w = static_cast<std::size_t>(wall_w_[e]);
-    const bool is_plane = w < planes_.size();
-    double* shear = &wall_shear_[3 * (i * nw + w)];
-    double* roll = &wall_roll_[3 * (i * nw + w)];
-    ContactKinematics k{};
-    double contact_point[3];
-    double wall_v[3] = {0, 0, 0};
+    const std::size_t h = 3 * (i * nw + w);
+    double en[3] = {0, 0, 0}, wall_v[3] = {0, 0, 0}, ww[3] = {0, 0, 0};
     std::int32_t wtype;
     double dist;
-    if (is_plane) {
+    if (w < planes_.size()) {
       const PlaneWall& pw = planes_[w];
       dist = (x[i] - pw.point[0]) * pw.normal[0] + (y[i] - pw.point[1]) * pw.normal[1] +
              (z[i] - pw.point[2]) * pw.normal[2];
-      for (int a = 0; a < 3; ++a) { k.en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
+      for (int a = 0; a < 3; ++a) { en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
       if (pw.extent > 0.0) {  // finite disc: the contact point must lie on it
         const double px = x[i] - dist * pw.normal[0] - pw.point[0], py = y[i] - dist * pw.normal[1] - pw.point[1],
                      pz = z[i] - dist * pw.normal[2] - pw.point[2];
         if (px * px + py * py + pz * pz > pw.extent * pw.extent) dist = 1e300;
       }
       wtype = pw.type;
-      k.wj[0] = k.wj[1] = k.wj[2] = 0.0;
     } else {
       const CylinderWall& cw = cylinders_[w - planes_.size()];
       const double ux = x[i] - cw.centre[0], uy = y[i] - cw.centre[1];
@@ -643,79 +706,66 @@ void DemSystem::thread_forces(std::size_t t) {
       else {
         dist = cw.inside ? cw.radius - rho : rho - cw.radius;
         const double sgn = cw.inside ? -1.0 : 1.0;
-        k.en[0] = sgn * ux / rho;
-        k.en[1] = sgn * uy / rho;
-        k.en[2] = 0.0;
+        en[0] = sgn * ux / rho;
+        en[1] = sgn * uy / rho;
         // Surface velocity of the rotating cylinder at the contact point.
         wall_v[0] = -cw.omega_z * cw.radius * uy / rho;
         wall_v[1] = cw.omega_z * cw.radius * ux / rho;
       }
       wtype = cw.type;
-      k.wj[0] = k.wj[1] = 0.0;
-      k.wj[2] = cw.omega_z;
+      ww[2] = cw.omega_z;
     }
     if (dist >= r[i]) {
-      clear_history(shear, roll);
+      clear_history(&wall_shear_[h], &wall_roll_[h]);
       continue;
     }
-    k.overlap = r[i] - dist;
-    k.r_eff = r[i];
-    k.m_eff = m[i];
-    k.cr_i = dist;
-    k.cr_j = 0.0;
-    k.vrel[0] = vx[i] - wall_v[0];
-    k.vrel[1] = vy[i] - wall_v[1];
-    k.vrel[2] = vz[i] - wall_v[2];
-    k.wi[0] = wx[i]; k.wi[1] = wy[i]; k.wi[2] = wz[i];
-    k.contact_area = kPi * (2.0 * r[i] * k.overlap - k.overlap * k.overlap);
-    const ContactResult res = evaluate(coeff(type[i], wtype), k, {shear, roll}, dt);
-    fx[i] += res.force[0]; fy[i] += res.force[1]; fz[i] += res.force[2];
-    tx[i] += res.torque_i[0]; ty[i] += res.torque_i[1]; tz[i] += res.torque_i[2];
-    ++nc[i];
-    overlap_max = std::max(overlap_max, k.overlap);
-    contact_point[0] = x[i] - dist * k.en[0];
-    contact_point[1] = y[i] - dist * k.en[1];
-    contact_point[2] = z[i] - dist * k.en[2];
-    const double fw[3] = {-res.force[0], -res.force[1], -res.force[2]};
-    double tw[3];
-    cross(contact_point, fw, tw);
-    auto& load = tally.loads[w];
-    for (int a = 0; a < 3; ++a) {
-      load[static_cast<std::size_t>(a)] += fw[a];
-      load[static_cast<std::size_t>(3 + a)] += tw[a] + res.torque_j[a];
+    const PairCoefficients* cc = &coeff(type[i], wtype);
+    if (cc != cur) {
+      if (b.count > 0) flush_walls();
+      cur = cc;
     }
+    const int l = b.count++;
+    li[l] = i;
+    lw[l] = w;
+    ldist[l] = dist;
+    const double ov = r[i] - dist;
+    b.enx[l] = en[0]; b.eny[l] = en[1]; b.enz[l] = en[2];
+    b.overlap[l] = ov;
+    b.r_eff[l] = r[i];
+    b.m_eff[l] = m[i];
+    b.cr_i[l] = dist;
+    b.cr_j[l] = 0.0;
+    b.vx[l] = vx[i] - wall_v[0];
+    b.vy[l] = vy[i] - wall_v[1];
+    b.vz[l] = vz[i] - wall_v[2];
+    b.wix[l] = wx[i]; b.wiy[l] = wy[i]; b.wiz[l] = wz[i];
+    b.wjx[l] = ww[0]; b.wjy[l] = ww[1]; b.wjz[l] = ww[2];
+    b.area[l] = kPi * (2.0 * r[i] * ov - ov * ov);
+    b.sx[l] = wall_shear_[h]; b.sy[l] = wall_shear_[h + 1]; b.sz[l] = wall_shear_[h + 2];
+    b.rx[l] = wall_roll_[h]; b.ry[l] = wall_roll_[h + 1]; b.rz[l] = wall_roll_[h + 2];
+    if (b.count == kB) flush_walls();
   }
+  if (b.count > 0) flush_walls();
   tally.contacts = n_contacts;
   tally.overlap = overlap_max;
 }
 
 // After every thread's own pass: the ghosts (partners beyond a thread's rows)
 // are added to their particles by the thread that owns them, in ghost order.
-void DemSystem::compute_forces() {
+void DemSystem::add_ghosts(std::size_t t) {
   const std::size_t n = p_.size();
-  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
-  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  if (row_split_.size() != nt + 1) setup_threads();
-  if (nt == 1) {
-    thread_forces(0);
-  } else {
-#pragma omp parallel num_threads(static_cast<int>(nt))
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      thread_forces(t);
-#pragma omp barrier
-      const auto lo = static_cast<std::int32_t>(row_split_[t]), hi = static_cast<std::int32_t>(row_split_[t + 1]);
-      for (std::size_t g = 0; g < ghost_target_.size(); ++g) {
-        const std::int32_t j = ghost_target_[g];
-        if (j < lo || j >= hi) continue;
-        const auto ju = static_cast<std::size_t>(j), gu = n + g;
-        fx_[ju] += fx_[gu]; fy_[ju] += fy_[gu]; fz_[ju] += fz_[gu];
-        tx_[ju] += tx_[gu]; ty_[ju] += ty_[gu]; tz_[ju] += tz_[gu];
-        ncontact_[ju] += ncontact_[gu];
-      }
-    }
+  const auto lo = static_cast<std::int32_t>(row_split_[t]), hi = static_cast<std::int32_t>(row_split_[t + 1]);
+  for (std::size_t g = 0; g < ghost_target_.size(); ++g) {
+    const std::int32_t j = ghost_target_[g];
+    if (j < lo || j >= hi) continue;
+    const auto ju = static_cast<std::size_t>(j), gu = n + g;
+    fx_[ju] += fx_[gu]; fy_[ju] += fy_[gu]; fz_[ju] += fz_[gu];
+    tx_[ju] += tx_[gu]; ty_[ju] += ty_[gu]; tz_[ju] += tz_[gu];
+    ncontact_[ju] += ncontact_[gu];
   }
+}
+
+void DemSystem::finish_forces() {
   contacts_ = 0;
   max_overlap_ = 0.0;
   for (auto& l : plane_load_) l.fill(0.0);
@@ -728,6 +778,22 @@ void DemSystem::compute_forces() {
       for (std::size_t a = 0; a < 6; ++a) load[a] += tl.loads[w][a];
     }
   }
+}
+
+// Forces of the current state (the first step; step() does the same inline).
+void DemSystem::compute_forces() {
+  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  if (row_split_.size() != nt + 1) setup_threads();
+#pragma omp parallel num_threads(static_cast<int>(nt)) if (nt > 1)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    thread_forces(t);
+#pragma omp barrier
+    add_ghosts(t);
+  }
+  finish_forces();
 }
 
 void DemSystem::check_health() {
@@ -762,41 +828,40 @@ void DemSystem::check_health() {
   last_ke_ = ke;
 }
 
-void DemSystem::step() {
-  ++version_;
-  const std::size_t n = p_.size();
-  const double dt = settings_.dt, h = 0.5 * dt;
-  if (nbr_offset_.empty()) {
-    build_neighbours();
-    compute_forces();
+void DemSystem::kick(std::size_t begin, std::size_t end) {
+  const double h = 0.5 * settings_.dt;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double im = inv_mass_[i], ii = inv_inertia_[i];
+    p_.vx[i] += h * (fx_[i] * im + g_[0]);
+    p_.vy[i] += h * (fy_[i] * im + g_[1]);
+    p_.vz[i] += h * (fz_[i] * im + g_[2]);
+    p_.wx[i] += h * tx_[i] * ii;
+    p_.wy[i] += h * ty_[i] * ii;
+    p_.wz[i] += h * tz_[i] * ii;
   }
-  // Velocity Verlet: half kick, drift, forces, half kick.
-  // Per-particle loops are independent: threaded, and exact whatever the thread count.
-  const int nt = std::max(1, settings_.threads);
-  auto half_kick = [&] {
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double im = inv_mass_[i], ii = inv_inertia_[i];
-      p_.vx[i] += h * (fx_[i] * im + g_[0]);
-      p_.vy[i] += h * (fy_[i] * im + g_[1]);
-      p_.vz[i] += h * (fz_[i] * im + g_[2]);
-      p_.wx[i] += h * tx_[i] * ii;
-      p_.wy[i] += h * ty_[i] * ii;
-      p_.wz[i] += h * tz_[i] * ii;
-    }
-  };
-  half_kick();
-  // Drift, and find whether any particle has moved half the skin since the last build.
-  const double lim = 0.25 * skin_ * skin_;
-  bool rebuild = false;
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(|| : rebuild) if (nt > 1)
-  for (std::size_t i = 0; i < n; ++i) {
+}
+
+// Half kick and drift of particles [begin, end); true if one of them has moved
+// half the skin since the last build.
+bool DemSystem::kick_drift(std::size_t begin, std::size_t end) {
+  kick(begin, end);
+  const double dt = settings_.dt, lim = 0.25 * skin_ * skin_;
+  bool moved = false;
+  for (std::size_t i = begin; i < end; ++i) {
     p_.x[i] += dt * p_.vx[i];
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
     const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
-    rebuild = rebuild || dx * dx + dy * dy + dz * dz > lim;
+    moved = moved || dx * dx + dy * dy + dz * dz > lim;
   }
+  return moved;
+}
+
+// Between drift and forces, serial: walls move, time and gravity advance, the
+// neighbour list is rebuilt if needed.
+void DemSystem::advance_and_rebuild(bool moved) {
+  const double dt = settings_.dt, lim = 0.25 * skin_ * skin_;
+  bool rebuild = moved;
   for (auto& w : planes_)
     for (int a = 0; a < 3; ++a) w.point[a] += dt * w.velocity[a];
   time_ += dt;
@@ -810,8 +875,54 @@ void DemSystem::step() {
     rebuild = dx * dx + dy * dy + dz * dz > lim;  // a moving wall may not outrun its list either
   }
   if (rebuild) build_neighbours();
-  compute_forces();
-  half_kick();
+  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
+}
+
+// Velocity Verlet: half kick, drift, forces, half kick. Every per-particle
+// update is exact whatever the thread count; with threads, the whole step is
+// one parallel region in which each thread updates the particles it owns.
+void DemSystem::step() {
+  ++version_;
+  const std::size_t n = p_.size();
+  if (nbr_offset_.empty()) {
+    build_neighbours();
+    compute_forces();
+  }
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  if (nt == 1) {
+    advance_and_rebuild(kick_drift(0, n));
+    thread_forces(0);
+    finish_forces();
+    kick(0, n);
+  } else {
+    if (row_split_.size() != nt + 1) setup_threads();
+    moved_.assign(nt, 0);
+    std::exception_ptr error;
+#pragma omp parallel num_threads(static_cast<int>(nt))
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      moved_[t] = kick_drift(row_split_[t], row_split_[t + 1]) ? 1 : 0;
+#pragma omp barrier
+#pragma omp single
+      {
+        try {
+          advance_and_rebuild(std::find(moved_.begin(), moved_.end(), 1) != moved_.end());
+        } catch (...) {  // a blow-up found by the rebuild: rethrown outside the region
+          error = std::current_exception();
+        }
+      }
+      // (implicit barrier; a rebuild may have moved the split)
+      if (!error) {
+        thread_forces(t);
+#pragma omp barrier
+        add_ghosts(t);
+        kick(row_split_[t], row_split_[t + 1]);
+      }
+    }
+    if (error) std::rethrow_exception(error);
+    finish_forces();
+  }
   ++steps_;
   if (settings_.check_interval > 0 && steps_ % settings_.check_interval == 0) check_health();
 }

@@ -3,9 +3,12 @@
 // equilibrium, energy conservation, stability analysis and blow-up detection.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <memory>
 #include <random>
 
 #include "sinter/granular/dem_system.hpp"
@@ -509,4 +512,126 @@ TEST(DemContactForces, RecordedNormalForceOfAStackIsTheUpperWeight) {
   ASSERT_EQ(fn.size(), 1u);
   EXPECT_NEAR(fn[0] / (mass() * 9.81), 1.0, 1e-3);
   EXPECT_NEAR(-dem.plane_load(0)[2] / (2 * mass() * 9.81), 1.0, 1e-3);
+}
+
+namespace {
+// A poured bed in a box with moving spheres and all contact terms (history,
+// epsd2, SJKR), built from randomly ordered insertion, so the Morton reordering
+// really permutes the storage; skin small so that the neighbours are rebuilt often.
+std::unique_ptr<DemSystem> reorder_bed(int reorder_interval, int threads = 1) {
+  InsertionRequest r;
+  r.region = BoxRegion{{0, 0, 0}, {10e-3, 10e-3, 30e-3}};
+  r.radius = 1e-3;
+  r.radius_spread = 0.2;
+  r.count = 150;
+  r.seed = 9;
+  DemSettings set;
+  set.dt = 2e-6;
+  set.skin = 0.05e-3;
+  set.reorder_interval = reorder_interval;
+  set.threads = threads;
+  auto d = std::make_unique<DemSystem>(insert_random(r), std::vector<MaterialType>{MaterialType{kRho, 5e6, kNu}}, set);
+  PairParameters p = material(0.5, false, 0.3);
+  p.rolling = RollingModel::EPSD2;
+  p.rolling_friction = 0.1;
+  p.cohesion_energy_density = 1e3;
+  d->set_pair(1, 1, p);
+  add_box(*d, 10e-3, 10e-3, 30e-3);
+  d->set_gravity(0, 0, -9.81);
+  return d;
+}
+}  // namespace
+
+// A dense lattice bed (every sphere touching its neighbours, so each force is
+// a sum of several contacts and the summation order matters) stored in a
+// shuffled order, settling on a floor with all contact terms.
+std::unique_ptr<DemSystem> shuffled_lattice(int reorder_interval) {
+  std::vector<std::array<double, 3>> sites;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 8; ++k)
+        sites.push_back({1e-3 + 1.998e-3 * i + 1e-7 * u(rng), 1e-3 + 1.998e-3 * j, 1e-3 + 1.998e-3 * k});
+  std::shuffle(sites.begin(), sites.end(), rng);
+  ParticleStore s;
+  for (const auto& c : sites) s.push_back(c[0], c[1], c[2], 1e-3, 1);
+  DemSettings set;
+  set.dt = 2e-7;
+  set.skin = 0.02e-3;  // rebuilt every few hundred steps
+  set.reorder_interval = reorder_interval;
+  auto d = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+  PairParameters p = material(0.5, false, 0.5);
+  p.rolling = RollingModel::EPSD2;
+  p.rolling_friction = 0.1;
+  p.cohesion_energy_density = 1e3;
+  d->set_pair(1, 1, p);
+  d->add_plane(PlaneWall{});
+  d->set_gravity(0, 0, -9.81);
+  return d;
+}
+
+TEST(DemReorder, ReorderingEveryBuildChangesOnlyTheRoundOff) {
+  auto never = shuffled_lattice(0), every = shuffled_lattice(1);
+  const ParticleStore given = never->particles();
+  never->run(20000);
+  every->run(20000);
+  ASSERT_GE(every->neighbour_builds(), 10);
+  EXPECT_GT(every->reorders(), 0);
+  EXPECT_EQ(never->reorders(), 0);
+  // Storage is permuted, ids are preserved and outputs come back in id order.
+  const auto& ids = every->storage_ids();
+  std::vector<std::int32_t> sorted(ids.begin(), ids.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], static_cast<std::int32_t>(k));
+  EXPECT_FALSE(std::is_sorted(ids.begin(), ids.end()));
+  const ParticleStore& a = never->particles();
+  const ParticleStore& b = every->particles();
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(b.id[k], static_cast<std::int32_t>(k));
+    EXPECT_EQ(b.radius[k], given.radius[k]);
+    EXPECT_EQ(b.type[k], given.type[k]);
+  }
+  // The same physics: forces are summed in another order, so the runs differ
+  // by round-off (1e-16 relative per step) grown by the contact dynamics:
+  // observed 2e-17 m and 1e-14 m/s. The bound, 1e-12 m (1e-9 of the radius),
+  // leaves room for that growth on other compilers, and is far below what a
+  // lost history or a wrong partner does to this bed (it compacts by ~1e-6 m).
+  double dmax = 0.0, vmax = 0.0, fmax = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    dmax = std::max({dmax, std::abs(a.x[k] - b.x[k]), std::abs(a.y[k] - b.y[k]), std::abs(a.z[k] - b.z[k])});
+    vmax = std::max({vmax, std::abs(a.vx[k] - b.vx[k]), std::abs(a.vy[k] - b.vy[k]), std::abs(a.vz[k] - b.vz[k])});
+    fmax = std::max(fmax, std::abs(never->force_z()[k] - every->force_z()[k]));
+    EXPECT_EQ(never->contacts_per_particle()[k], every->contacts_per_particle()[k]);
+  }
+  std::printf("reorder every build vs never: max |dx| %.3g m, |dv| %.3g m/s, |dfz| %.3g N over %ld builds, %ld reorders\n",
+              dmax, vmax, fmax, every->neighbour_builds(), every->reorders());
+  EXPECT_LT(dmax, 1e-12);
+  EXPECT_LT(vmax, 1e-9);
+  EXPECT_EQ(never->contact_count(), every->contact_count());
+}
+
+TEST(DemReorder, SameThreadCountBitwiseAndResumeBitwiseWithReordering) {
+  for (int threads : {1, 2}) {
+    auto full = reorder_bed(2, threads), twin = reorder_bed(2, threads);
+    full->run(2000);
+    twin->run(2000);
+    EXPECT_EQ(full->particles().x, twin->particles().x);
+    EXPECT_EQ(full->particles().wy, twin->particles().wy);
+    auto first = reorder_bed(2, threads);
+    first->run(800);
+    const DemState saved = first->state();
+    auto second = reorder_bed(2, threads);
+    second->restore(saved);
+    EXPECT_EQ(second->particles().x, first->particles().x);  // id order survives the restore
+    const long reorders_before = second->reorders();
+    second->run(1200);
+    EXPECT_GT(second->reorders(), reorders_before) << "a reorder happened after the restore";
+    EXPECT_EQ(full->particles().x, second->particles().x) << threads;
+    EXPECT_EQ(full->particles().vz, second->particles().vz) << threads;
+    EXPECT_EQ(full->particles().wx, second->particles().wx) << threads;
+    EXPECT_EQ(full->storage_ids(), second->storage_ids()) << threads;
+    EXPECT_EQ(full->force_x(), second->force_x()) << threads;
+    EXPECT_EQ(full->time(), second->time());
+  }
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Contact physics of spheres, in one place: Hertz-Mindlin normal and
 // tangential forces with history, rolling friction (cdt, epsd2) and SJKR
-// cohesion. The hot loop (dem_system.cpp) calls evaluate() inline for every
-// touching pair and wall contact: no virtual call, no allocation.
+// cohesion. The hot loop (dem_system.cpp) gathers touching pairs and wall
+// contacts into batches and calls evaluate() inline on each: no virtual call,
+// no allocation.
 //
 // Three ways to give the normal/tangential stiffness and damping, per
 // material pair (docs/dem.md states each formula and its units):
@@ -80,29 +81,31 @@ double hertz_max_overlap(double m_eff, double r_eff, double y_eff, double v);
 double effective_youngs(double yi, double nui, double yj, double nuj);
 double effective_shear(double yi, double nui, double yj, double nuj);
 
-// Geometry and kinematics of one contact, from particle i's point of view:
-// en points from the partner (particle j or the wall) to i.
-struct ContactKinematics {
-  double en[3];
-  double overlap;       // > 0
-  double r_eff, m_eff;  // R*, m*
-  double cr_i, cr_j;    // lever arms from the centres to the contact point (cr_j = 0 for walls)
-  double vrel[3];       // v_i - v_j (or v_i - v_wall at the contact point)
-  double wi[3], wj[3];  // angular velocities (wj = wall's for walls)
-  double contact_area;  // for SJKR: pi a^2
-};
-
-struct ContactResult {
-  double force[3];      // on i (on j: -force)
-  double torque_i[3];
-  double torque_j[3];
-  double normal_force;  // scalar Fn along en, including cohesion
-};
-
-// History per contact: tangential spring (3) and rolling torque (3).
-struct ContactHistoryRef {
-  double* shear;
-  double* roll;
+// A batch of up to N contacts of one material pair, structure of arrays, from
+// particle i's point of view: en points from the partner (particle j or the
+// wall) to i. The caller fills the inputs and the history, evaluate() computes
+// the forces and updates the history. Each lane is one independent contact;
+// the physics is written once, as loops over the lanes, stage by stage, so the
+// compiler vectorises every loop and the CPU overlaps independent contacts.
+// Lane results do not depend on N or on the other lanes.
+template <int N>
+struct ContactBatch {
+  static constexpr int capacity = N;
+  int count = 0;
+  // Inputs
+  double enx[N], eny[N], enz[N];
+  double overlap[N];            // > 0
+  double r_eff[N], m_eff[N];    // R*, m*
+  double cr_i[N], cr_j[N];      // lever arms from the centres to the contact point (cr_j = 0 for walls)
+  double vx[N], vy[N], vz[N];   // v_i - v_j (or v_i - v_wall at the contact point)
+  double wix[N], wiy[N], wiz[N], wjx[N], wjy[N], wjz[N];  // angular velocities (wall's for walls)
+  double area[N];               // for SJKR: pi a^2
+  // History, in and out: tangential spring (m) and rolling torque (N m).
+  double sx[N], sy[N], sz[N], rx[N], ry[N], rz[N];
+  // Outputs: force on i (on j: -force), torques on i and j, scalar Fn along en (cohesion included).
+  double fx[N], fy[N], fz[N], tix[N], tiy[N], tiz[N], tjx[N], tjy[N], tjz[N], fn[N];
+  // Stage values
+  double kn[N], kt[N], gn[N], gt[N], load[N];
 };
 
 inline void cross(const double a[3], const double b[3], double c[3]) {
@@ -111,96 +114,166 @@ inline void cross(const double a[3], const double b[3], double c[3]) {
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-// The contact force model. Readable physics in one function; inlined into the loop.
-[[gnu::always_inline]] inline ContactResult evaluate(const PairCoefficients& c, const ContactKinematics& k, ContactHistoryRef h, double dt) {
-  ContactResult r{};
-  const double d = k.overlap;
-  const double sd = std::sqrt(d);
-  double kn, kt, gn, gt;
+// The contact force model, all of it.
+template <int N>
+inline void evaluate(const PairCoefficients& c, ContactBatch<N>& b, double dt) {
+  const int n = b.count;
+  // 1. Stiffness and damping at the current overlap d.
   if (c.normal == NormalModel::HertzPaper) {
-    const double qd = std::sqrt(sd);
-    kn = c.a_kn * sd;
-    kt = c.a_kt * sd;
-    gn = c.a_gn * qd;
-    gt = c.a_gt * qd;
-  } else {
-    const double p = std::sqrt(k.r_eff) * sd;  // sqrt(R* d)
-    kn = c.a_kn * p;
-    kt = c.a_kt * p;
-    if (c.normal == NormalModel::HertzMaterial) {
-      // g = -2 sqrt(5/6) beta sqrt(S m*), S proportional to sqrt(R* d): a_g holds -2 sqrt(5/6) beta sqrt(S/sqrt(R* d))
-      const double sp = std::sqrt(p * k.m_eff);
-      gn = c.a_gn * sp;
-      gt = c.a_gt * sp;
-    } else {
-      gn = c.a_gn * k.m_eff * p;
-      gt = c.a_gt * k.m_eff * p;
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      const double sd = std::sqrt(b.overlap[l]), qd = std::sqrt(sd);
+      b.kn[l] = c.a_kn * sd;
+      b.kt[l] = c.a_kt * sd;
+      b.gn[l] = c.a_gn * qd;
+      b.gt[l] = c.a_gt * qd;
+    }
+  } else if (c.normal == NormalModel::HertzMaterial) {
+    // g = -2 sqrt(5/6) beta sqrt(S m*), S proportional to sqrt(R* d): a_g holds -2 sqrt(5/6) beta sqrt(S/sqrt(R* d))
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      const double p = std::sqrt(b.r_eff[l] * b.overlap[l]);  // sqrt(R* d)
+      const double sp = std::sqrt(p * b.m_eff[l]);
+      b.kn[l] = c.a_kn * p;
+      b.kt[l] = c.a_kt * p;
+      b.gn[l] = c.a_gn * sp;
+      b.gt[l] = c.a_gt * sp;
+    }
+  } else {  // HertzStiffness
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      const double p = std::sqrt(b.r_eff[l] * b.overlap[l]);
+      b.kn[l] = c.a_kn * p;
+      b.kt[l] = c.a_kt * p;
+      b.gn[l] = c.a_gn * b.m_eff[l] * p;
+      b.gt[l] = c.a_gt * b.m_eff[l] * p;
     }
   }
-  const double* en = k.en;
-  const double vn = k.vrel[0] * en[0] + k.vrel[1] * en[1] + k.vrel[2] * en[2];
-  const double fn_contact = kn * d - gn * vn;  // elastic + viscous, along en
-  const double fn = fn_contact - c.cohesion * k.contact_area;  // SJKR: -kappa A
-  const double load = std::abs(c.cohesion_reduces_friction ? fn : fn_contact);  // for the friction caps
-  r.normal_force = fn;
-  double f[3] = {fn * en[0], fn * en[1], fn * en[2]};
-
-  if (c.tangential) {
-    // Relative velocity of the contact point, tangential part.
-    double wsum[3] = {k.cr_i * k.wi[0] + k.cr_j * k.wj[0], k.cr_i * k.wi[1] + k.cr_j * k.wj[1],
-                      k.cr_i * k.wi[2] + k.cr_j * k.wj[2]};
-    double wxn[3];
-    cross(wsum, en, wxn);
-    double vt[3];
-    for (int a = 0; a < 3; ++a) vt[a] = k.vrel[a] - vn * en[a] - wxn[a];
-    double* s = h.shear;
-    for (int a = 0; a < 3; ++a) s[a] += vt[a] * dt;
-    // Rotate the spring into the current tangent plane.
-    const double sn = s[0] * en[0] + s[1] * en[1] + s[2] * en[2];
-    for (int a = 0; a < 3; ++a) s[a] -= sn * en[a];
-    double ft[3] = {-kt * s[0], -kt * s[1], -kt * s[2]};
-    const double fshear = kt * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-    const double fmax = c.friction * load;
-    if (fshear > fmax) {  // sliding: cap at mu |Fn|, spring rescaled to the cap
-      const double ratio = fshear > 0.0 ? fmax / fshear : 0.0;
-      for (int a = 0; a < 3; ++a) { ft[a] *= ratio; s[a] = kt > 0.0 ? -ft[a] / kt : 0.0; }
-    } else {
-      for (int a = 0; a < 3; ++a) ft[a] -= gt * vt[a];
+  // 2. Normal force: elastic + viscous along en, SJKR cohesion -kappa A.
+  const double kappa = c.cohesion;
+  const bool cohesive_load = c.cohesion_reduces_friction;
+#pragma omp simd
+  for (int l = 0; l < n; ++l) {
+    const double vn = b.vx[l] * b.enx[l] + b.vy[l] * b.eny[l] + b.vz[l] * b.enz[l];
+    const double fn_contact = b.kn[l] * b.overlap[l] - b.gn[l] * vn;
+    const double fn = fn_contact - kappa * b.area[l];
+    b.load[l] = std::abs(cohesive_load ? fn : fn_contact);  // for the friction caps
+    b.fn[l] = fn;
+    b.fx[l] = fn * b.enx[l];
+    b.fy[l] = fn * b.eny[l];
+    b.fz[l] = fn * b.enz[l];
+    b.tix[l] = b.tiy[l] = b.tiz[l] = 0.0;
+    b.tjx[l] = b.tjy[l] = b.tjz[l] = 0.0;
+  }
+  if (!c.tangential) return;
+  // 3. Tangential spring with history, rotated into the current tangent plane,
+  //    capped at mu |Fn| (sliding: the spring is rescaled to the cap).
+  const double mu = c.friction;
+#pragma omp simd
+  for (int l = 0; l < n; ++l) {
+    const double ex = b.enx[l], ey = b.eny[l], ez = b.enz[l];
+    const double vn = b.vx[l] * ex + b.vy[l] * ey + b.vz[l] * ez;
+    // Relative velocity of the contact point, tangential part: v - vn n - (cr_i w_i + cr_j w_j) x n.
+    const double ox = b.cr_i[l] * b.wix[l] + b.cr_j[l] * b.wjx[l];
+    const double oy = b.cr_i[l] * b.wiy[l] + b.cr_j[l] * b.wjy[l];
+    const double oz = b.cr_i[l] * b.wiz[l] + b.cr_j[l] * b.wjz[l];
+    const double vtx = b.vx[l] - vn * ex - (oy * ez - oz * ey);
+    const double vty = b.vy[l] - vn * ey - (oz * ex - ox * ez);
+    const double vtz = b.vz[l] - vn * ez - (ox * ey - oy * ex);
+    double sx = b.sx[l] + vtx * dt, sy = b.sy[l] + vty * dt, sz = b.sz[l] + vtz * dt;
+    const double sn = sx * ex + sy * ey + sz * ez;
+    sx -= sn * ex;
+    sy -= sn * ey;
+    sz -= sn * ez;
+    const double kt = b.kt[l];
+    const double fshear = kt * std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double fmax = mu * b.load[l];
+    const double gtl = b.gt[l];
+    // Selects rather than branches, so the loop vectorises; the quotient is
+    // only used when sliding (then fshear > fmax >= 0 and kt > 0).
+    const bool slide = fshear > fmax;
+    const double q = fmax / fshear;
+    const double ratio = slide ? q : 1.0;
+    const double gt = slide ? 0.0 : gtl;  // sticking: viscous part
+    const double ftx = -kt * sx * ratio - gt * vtx;
+    const double fty = -kt * sy * ratio - gt * vty;
+    const double ftz = -kt * sz * ratio - gt * vtz;
+    b.sx[l] = sx * ratio;  // sliding: the spring that gives the capped force, -ft / kt
+    b.sy[l] = sy * ratio;
+    b.sz[l] = sz * ratio;
+    b.fx[l] += ftx;
+    b.fy[l] += fty;
+    b.fz[l] += ftz;
+    // Torques -cr (n x ft).
+    const double nx = ey * ftz - ez * fty, ny = ez * ftx - ex * ftz, nz = ex * fty - ey * ftx;
+    b.tix[l] = -b.cr_i[l] * nx;
+    b.tiy[l] = -b.cr_i[l] * ny;
+    b.tiz[l] = -b.cr_i[l] * nz;
+    b.tjx[l] = -b.cr_j[l] * nx;
+    b.tjy[l] = -b.cr_j[l] * ny;
+    b.tjz[l] = -b.cr_j[l] * nz;
+  }
+  if (c.rolling == RollingModel::None) return;
+  // 4. Rolling resistance on the relative rolling w_i - w_j (tangential part),
+  //    limit mu_r |Fn| R*.
+  const double mur = c.rolling_friction;
+  auto relative_rolling = [&](int l, double& wrx, double& wry, double& wrz) {
+    const double ex = b.enx[l], ey = b.eny[l], ez = b.enz[l];
+    wrx = b.wix[l] - b.wjx[l];
+    wry = b.wiy[l] - b.wjy[l];
+    wrz = b.wiz[l] - b.wjz[l];
+    const double wn = wrx * ex + wry * ey + wrz * ez;
+    wrx -= wn * ex;
+    wry -= wn * ey;
+    wrz -= wn * ez;
+  };
+  if (c.rolling == RollingModel::EPSD2) {
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      double wrx, wry, wrz;
+      relative_rolling(l, wrx, wry, wrz);
+      const double mmax = b.load[l] * b.r_eff[l] * mur;
+      // Elastic-plastic spring: k_r = k_t R*^2, capped at mu_r |Fn| R*.
+      const double kr = b.kt[l] * b.r_eff[l] * b.r_eff[l];
+      double mx = b.rx[l] + kr * wrx * dt;
+      double my = b.ry[l] + kr * wry * dt;
+      double mz = b.rz[l] + kr * wrz * dt;
+      const double mag = std::sqrt(mx * mx + my * my + mz * mz);
+      const bool cap = (mag > mmax) & (mag > 0.0);
+      const double q = mmax / mag;  // used only when capped
+      const double scale = cap ? q : 1.0;
+      mx *= scale;
+      my *= scale;
+      mz *= scale;
+      b.rx[l] = mx;
+      b.ry[l] = my;
+      b.rz[l] = mz;
+      b.tix[l] -= mx;
+      b.tiy[l] -= my;
+      b.tiz[l] -= mz;
+      b.tjx[l] += mx;
+      b.tjy[l] += my;
+      b.tjz[l] += mz;
     }
-    for (int a = 0; a < 3; ++a) f[a] += ft[a];
-    double nxf[3];
-    cross(en, ft, nxf);
-    for (int a = 0; a < 3; ++a) {
-      r.torque_i[a] = -k.cr_i * nxf[a];
-      r.torque_j[a] = -k.cr_j * nxf[a];
-    }
-
-    if (c.rolling != RollingModel::None) {
-      double wr[3] = {k.wi[0] - k.wj[0], k.wi[1] - k.wj[1], k.wi[2] - k.wj[2]};
-      const double wn = wr[0] * en[0] + wr[1] * en[1] + wr[2] * en[2];
-      for (int a = 0; a < 3; ++a) wr[a] -= wn * en[a];
-      const double mmax = load * k.r_eff * c.rolling_friction;
-      double m[3];
-      if (c.rolling == RollingModel::EPSD2) {
-        // Elastic-plastic spring: k_r = k_t R*^2, capped at mu_r |Fn| R*.
-        const double kr = kt * k.r_eff * k.r_eff;
-        for (int a = 0; a < 3; ++a) m[a] = h.roll[a] + kr * wr[a] * dt;
-        const double mag = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-        if (mag > mmax && mag > 0.0)
-          for (int a = 0; a < 3; ++a) m[a] *= mmax / mag;
-        for (int a = 0; a < 3; ++a) h.roll[a] = m[a];
-      } else {  // CDT: constant torque against the relative rolling
-        const double mag = std::sqrt(wr[0] * wr[0] + wr[1] * wr[1] + wr[2] * wr[2]);
-        for (int a = 0; a < 3; ++a) m[a] = mag > 0.0 ? mmax * wr[a] / mag : 0.0;
-      }
-      for (int a = 0; a < 3; ++a) {
-        r.torque_i[a] -= m[a];
-        r.torque_j[a] += m[a];
-      }
+  } else {  // CDT: constant torque mu_r |Fn| R* against the relative rolling
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      double wrx, wry, wrz;
+      relative_rolling(l, wrx, wry, wrz);
+      const double mmax = b.load[l] * b.r_eff[l] * mur;
+      const double mag = std::sqrt(wrx * wrx + wry * wry + wrz * wrz);
+      const double q = mmax / mag;  // used only when rolling
+      const double mx = mag > 0.0 ? q * wrx : 0.0;
+      const double my = mag > 0.0 ? q * wry : 0.0;
+      const double mz = mag > 0.0 ? q * wrz : 0.0;
+      b.tix[l] -= mx;
+      b.tiy[l] -= my;
+      b.tiz[l] -= mz;
+      b.tjx[l] += mx;
+      b.tjy[l] += my;
+      b.tjz[l] += mz;
     }
   }
-  for (int a = 0; a < 3; ++a) r.force[a] = f[a];
-  return r;
 }
 
 }  // namespace sinter::granular
