@@ -11,3 +11,11 @@ target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE sinter_w
 # (no reassociation, no contraction), but no branch to the
 # library per sqrt and selects may be speculated, so the batched contact loops vectorise.
 target_compile_options(sinter_granular PRIVATE -fno-math-errno -fno-trapping-math)
+# Opt-in: the DEM kernels compiled for the build machine's instruction set
+# (e.g. AVX-512), with floating-point contraction off so that the results stay
+# bitwise those of the default x86-64 build (checked on the throughput bench);
+# the binary is not portable to older CPUs.
+option(SINTER_NATIVE "Compile granular/ with -march=native (not portable; same results)" OFF)
+if(SINTER_NATIVE)
+  target_compile_options(sinter_granular PRIVATE -march=native -ffp-contract=off)
+endif()

@@ -579,6 +579,7 @@ void DemSystem::thread_forces(std::size_t t) {
     std::size_t ls[kB], li[kB], lj[kB];
     double d2[kB], rs[kB], ri[kB], rj[kB], mi[kB], mj[kB];
     const PairCoefficients* cur = nullptr;
+    const bool single_type = ntypes_ == 1;  // no type lookups
     auto flush = [&] {
       const int cnt = b.count;
 #pragma omp simd
@@ -618,7 +619,7 @@ void DemSystem::thread_forces(std::size_t t) {
       const auto s = static_cast<std::size_t>(ts[k]);
       const auto i = static_cast<std::size_t>(tr[k]);
       const auto j = static_cast<std::size_t>(nbr[s]);
-      const PairCoefficients* cc = &coeff(type[i], type[j]);
+      const PairCoefficients* cc = single_type ? &coeffs_[0] : &coeff(type[i], type[j]);
       if (cc != cur) {
         if (b.count > 0) flush();
         cur = cc;
@@ -828,13 +829,14 @@ void DemSystem::check_health() {
   last_ke_ = ke;
 }
 
-void DemSystem::kick(std::size_t begin, std::size_t end) {
+void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
   const double h = 0.5 * settings_.dt;
+  const double gx = g[0], gy = g[1], gz = g[2];
   for (std::size_t i = begin; i < end; ++i) {
     const double im = inv_mass_[i], ii = inv_inertia_[i];
-    p_.vx[i] += h * (fx_[i] * im + g_[0]);
-    p_.vy[i] += h * (fy_[i] * im + g_[1]);
-    p_.vz[i] += h * (fz_[i] * im + g_[2]);
+    p_.vx[i] += h * (fx_[i] * im + gx);
+    p_.vy[i] += h * (fy_[i] * im + gy);
+    p_.vz[i] += h * (fz_[i] * im + gz);
     p_.wx[i] += h * tx_[i] * ii;
     p_.wy[i] += h * ty_[i] * ii;
     p_.wz[i] += h * tz_[i] * ii;
@@ -843,8 +845,8 @@ void DemSystem::kick(std::size_t begin, std::size_t end) {
 
 // Half kick and drift of particles [begin, end); true if one of them has moved
 // half the skin since the last build.
-bool DemSystem::kick_drift(std::size_t begin, std::size_t end) {
-  kick(begin, end);
+bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
+  kick(begin, end, g);
   const double dt = settings_.dt, lim = 0.25 * skin_ * skin_;
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
@@ -857,11 +859,10 @@ bool DemSystem::kick_drift(std::size_t begin, std::size_t end) {
   return moved;
 }
 
-// Between drift and forces, serial: walls move, time and gravity advance, the
-// neighbour list is rebuilt if needed.
-void DemSystem::advance_and_rebuild(bool moved) {
+// Walls move, time and gravity advance (none of it depends on the particles);
+// true if a plane has moved half the skin since the last build.
+bool DemSystem::advance_walls_and_time() {
   const double dt = settings_.dt, lim = 0.25 * skin_ * skin_;
-  bool rebuild = moved;
   for (auto& w : planes_)
     for (int a = 0; a < 3; ++a) w.point[a] += dt * w.velocity[a];
   time_ += dt;
@@ -869,19 +870,20 @@ void DemSystem::advance_and_rebuild(bool moved) {
     set_gravity(gravity_schedule_.front().g[0], gravity_schedule_.front().g[1], gravity_schedule_.front().g[2]);
     gravity_schedule_.erase(gravity_schedule_.begin());
   }
-  for (std::size_t w = 0; w < planes_.size() && !rebuild && 3 * w + 2 < plane_points0_.size(); ++w) {
+  bool moved = false;
+  for (std::size_t w = 0; w < planes_.size() && !moved && 3 * w + 2 < plane_points0_.size(); ++w) {
     const double dx = planes_[w].point[0] - plane_points0_[3 * w], dy = planes_[w].point[1] - plane_points0_[3 * w + 1],
                  dz = planes_[w].point[2] - plane_points0_[3 * w + 2];
-    rebuild = dx * dx + dy * dy + dz * dz > lim;  // a moving wall may not outrun its list either
+    moved = dx * dx + dy * dy + dz * dz > lim;  // a moving wall may not outrun its list either
   }
-  if (rebuild) build_neighbours();
-  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
+  return moved;
 }
 
-// Velocity Verlet: half kick, drift, forces, half kick. Every per-particle
-// update is exact whatever the thread count; with threads, the whole step is
-// one parallel region in which each thread updates the particles it owns.
+// Velocity Verlet: half kick (gravity of the step's start), drift, forces,
+// half kick (gravity of its end). Every per-particle update is exact whatever
+// the thread count; with threads the step is one parallel region in which each
+// thread updates the particles it owns, with two barriers (after the drift,
+// after the forces) and a serial section only when the list is rebuilt.
 void DemSystem::step() {
   ++version_;
   const std::size_t n = p_.size();
@@ -889,12 +891,16 @@ void DemSystem::step() {
     build_neighbours();
     compute_forces();
   }
+  const double g0[3] = {g_[0], g_[1], g_[2]};
+  const bool wall_moved = advance_walls_and_time();
+  peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   if (nt == 1) {
-    advance_and_rebuild(kick_drift(0, n));
+    if (kick_drift(0, n, g0) || wall_moved) build_neighbours();
+    if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
     thread_forces(0);
     finish_forces();
-    kick(0, n);
+    kick(0, n, g_);
   } else {
     if (row_split_.size() != nt + 1) setup_threads();
     moved_.assign(nt, 0);
@@ -902,22 +908,26 @@ void DemSystem::step() {
 #pragma omp parallel num_threads(static_cast<int>(nt))
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      moved_[t] = kick_drift(row_split_[t], row_split_[t + 1]) ? 1 : 0;
+      moved_[t] = kick_drift(row_split_[t], row_split_[t + 1], g0) ? 1 : 0;
 #pragma omp barrier
+      // The same decision in every thread.
+      const bool rebuild = wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
+      if (rebuild || record_fn_) {
 #pragma omp single
-      {
-        try {
-          advance_and_rebuild(std::find(moved_.begin(), moved_.end(), 1) != moved_.end());
-        } catch (...) {  // a blow-up found by the rebuild: rethrown outside the region
-          error = std::current_exception();
+        {
+          try {
+            if (rebuild) build_neighbours();  // may move the split
+            if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+          } catch (...) {  // a blow-up found by the rebuild: rethrown outside the region
+            error = std::current_exception();
+          }
         }
       }
-      // (implicit barrier; a rebuild may have moved the split)
       if (!error) {
         thread_forces(t);
 #pragma omp barrier
         add_ghosts(t);
-        kick(row_split_[t], row_split_[t + 1]);
+        kick(row_split_[t], row_split_[t + 1], g_);
       }
     }
     if (error) std::rethrow_exception(error);

@@ -202,9 +202,9 @@ private:
   void thread_forces(std::size_t t);  // pairs and walls of thread t's own particles
   void add_ghosts(std::size_t t);     // the ghosts of thread t's particles, after all thread_forces
   void finish_forces();               // contact count, overlap and wall loads, in thread order
-  void kick(std::size_t begin, std::size_t end);
-  bool kick_drift(std::size_t begin, std::size_t end);
-  void advance_and_rebuild(bool moved);
+  void kick(std::size_t begin, std::size_t end, const double g[3]);
+  bool kick_drift(std::size_t begin, std::size_t end, const double g[3]);
+  bool advance_walls_and_time();
   std::vector<char> moved_;           // per thread, within a step
 
   std::vector<PlaneWall> planes_;
