@@ -158,7 +158,7 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
       k.wi[1] = p.wy[i];
       k.wi[2] = p.wz[i];
       k.contact_area = std::numbers::pi * (2.0 * r * k.overlap - k.overlap * k.overlap);
-      const ContactResult res = evaluate(co, k, {shear, roll}, dt);
+      const ContactResult res = evaluate_one(co, k, shear, roll, dt);
       fx[i] += res.force[0];
       fy[i] += res.force[1];
       fz[i] += res.force[2];

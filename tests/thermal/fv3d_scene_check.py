@@ -3,7 +3,7 @@
 1. cases/paper_ss_fv3d.toml (hot-zone lamp), 3 layers: the energy balance of every
    layer closes to 1e-5 relative (CVODE rtol = atol = 1e-6 on the scene).
 2. The same scene with a uniform lamp map of exactly column1d's irradiated area
-   (0.006 m^2) and adiabatic sides is column1d's problem on every column: the
+   (cases/paper_ss_ground.toml: 0.00308 m^2) and adiabatic sides is column1d's problem on every column: the
    peak temperature and every layer's density agree with paper_ss_ground.toml
    (column1d) to 0.01 K / 1e-6 (both integrate to rtol 1e-6 on ~400 K).
 Usage: fv3d_scene_check.py SINTER SOURCE_DIR WORK_DIR
@@ -37,9 +37,10 @@ if not (hot["layers_done"] == 3 and res < 1e-5):
     ok = False
     print("FAIL: energy residual or layer count")
 
-side = math.sqrt(0.006)
+side = math.sqrt(0.00308)  # column1d's calibrated thermal.lamp.irradiated_area (cases/paper_ss_ground.toml)
+# The lit square must cover the whole (adiabatic) grid for every column to be column1d's column.
 uni = run("paper_ss_fv3d.toml", "uniform", "thermal.lamp.map=uniform", f"thermal.lamp.map_width={side!r}",
-          f"thermal.lamp.map_height={side!r}")
+          f"thermal.lamp.map_height={side!r}", f"thermal.grid.width={side!r}", f"thermal.grid.depth={side!r}")
 col = run("paper_ss_ground.toml", "column1d")
 dT = abs(uni["max_temperature"] - col["max_temperature"])
 dphi = max(abs(a["density_mean"] - b["density_mean"]) for a, b in zip(uni["layers"], col["layers"]))

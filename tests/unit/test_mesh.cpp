@@ -308,7 +308,7 @@ TEST(MeshWall, FlatMeshPushesExactlyAsTheAnalyticPlane) {
     k.wi[0] = p.wx[0]; k.wi[1] = p.wy[0]; k.wi[2] = p.wz[0];
     k.contact_area = std::numbers::pi * (2e-3 * k.overlap - k.overlap * k.overlap);
     double shear[3] = {0, 0, 0}, roll[3] = {0, 0, 0};
-    const ContactResult r = evaluate(co, k, {shear, roll}, 1e-6);
+    const ContactResult r = evaluate_one(co, k, shear, roll, 1e-6);
     const double scale = std::hypot(r.force[0], r.force[1], r.force[2]);
     for (int a = 0; a < 3; ++a) {
       EXPECT_NEAR(f[a], r.force[a], 1e-12 * scale) << "trial " << trial;
