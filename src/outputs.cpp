@@ -62,6 +62,9 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                       {"absorbed_window", l.absorbed_window},
                       {"boundary_losses", l.boundary_losses},
                       {"stored_heat_change", l.stored_heat_change},
+                      {"lamp_incident", l.lamp_incident},
+                      {"lamp_reflected", l.lamp_reflected},
+                      {"lamp_transmitted", l.lamp_transmitted},
                       {"energy_residual", l.energy_residual},
                       {"solver_steps", l.solver_steps}});
   }
@@ -70,10 +73,29 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                  {"stored_heat_change_per_area", stored},
                  {"absorbed_over_printing_area", absorbed * info.printing_area},
                  {"max_relative_residual", worst}};
+  double incident = 0.0, reflected = 0.0, transmitted = 0.0, window = 0.0, powder = 0.0;
+  for (const auto& l : state.layers) {
+    incident += l.lamp_incident;
+    reflected += l.lamp_reflected;
+    transmitted += l.lamp_transmitted;
+    window += l.absorbed_window;
+    powder += l.absorbed_powder;
+  }
+  const auto frac = [&](double v) { return incident > 0.0 ? v / incident : 0.0; };
+  j["lamp"] = {{"incident_per_area", incident},
+               {"reflected_fraction", frac(reflected)},
+               {"absorbed_window_fraction", frac(window)},
+               {"absorbed_powder_fraction", frac(powder)},
+               {"transmitted_fraction", frac(transmitted)}};
   j["solver"] = {{"integrator", "CVODE BDF"},
                  {"steps", state.solver_steps},
                  {"rhs_evals", state.solver_rhs_evals},
                  {"newton_iters", state.solver_newton_iters},
+                 {"linear_iters", state.solver_linear_iters},
+                 {"linear_iters_per_newton", state.solver_newton_iters > 0
+                                                 ? static_cast<double>(state.solver_linear_iters) /
+                                                       static_cast<double>(state.solver_newton_iters)
+                                                 : 0.0},
                  {"failures", state.solver_failures}};
   j["layers"] = layers;
   return j.dump(2) + "\n";
@@ -187,8 +209,8 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.attribute("/", "max_temperature", s.max_temperature);
     f.attribute("/", "wall_seconds", wall_seconds);
     f.write("/solver", std::vector<std::int64_t>{s.solver_steps, s.solver_rhs_evals, s.solver_newton_iters,
-                                                 s.solver_failures},
-            "steps, rhs_evals, newton_iters, failures");
+                                                 s.solver_failures, s.solver_linear_iters},
+            "steps, rhs_evals, newton_iters, failures, linear_iters");
     f.create_group("/cells");
     const auto& c = s.cells;
     f.write("/cells/thickness", c.thickness, "m");
@@ -223,6 +245,9 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/layers/absorbed_window", col(&L::absorbed_window), "J/m^2");
     f.write("/layers/boundary_losses", col(&L::boundary_losses), "J/m^2");
     f.write("/layers/stored_heat_change", col(&L::stored_heat_change), "J/m^2");
+    f.write("/layers/lamp_incident", col(&L::lamp_incident), "J/m^2");
+    f.write("/layers/lamp_reflected", col(&L::lamp_reflected), "J/m^2");
+    f.write("/layers/lamp_transmitted", col(&L::lamp_transmitted), "J/m^2");
     f.write("/layers/energy_residual", col(&L::energy_residual), "1");
     f.write("/layers/part_height", col(&L::part_height), "m");
     f.write("/layers/solver_steps", col(&L::solver_steps), "1");
@@ -266,6 +291,7 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   s.solver_rhs_evals = solver.at(1);
   s.solver_newton_iters = solver.at(2);
   s.solver_failures = solver.at(3);
+  s.solver_linear_iters = solver.size() > 4 ? solver.at(4) : 0;
   auto& c = s.cells;
   c.thickness = f.read_doubles("/cells/thickness");
   c.body = f.read_int32("/cells/body");
@@ -302,6 +328,9 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   lcol("absorbed_window", &L::absorbed_window);
   lcol("boundary_losses", &L::boundary_losses);
   lcol("stored_heat_change", &L::stored_heat_change);
+  lcol("lamp_incident", &L::lamp_incident);
+  lcol("lamp_reflected", &L::lamp_reflected);
+  lcol("lamp_transmitted", &L::lamp_transmitted);
   lcol("energy_residual", &L::energy_residual);
   lcol("part_height", &L::part_height);
   lcol("solver_steps", &L::solver_steps);

@@ -6,6 +6,7 @@
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
+#include "sinter/thermal/petsc_session.hpp"
 #include "outputs.hpp"
 #include "progress.hpp"
 #include "scene_loader.hpp"
@@ -19,12 +20,12 @@ namespace {
 class RunObserver final : public coupling::BuildObserver {
 public:
   RunObserver(fs::path checkpoint, std::string hash, Progress& progress, double wall_before,
-              std::chrono::steady_clock::time_point start)
+              std::chrono::steady_clock::time_point start, bool writer)
       : checkpoint_(std::move(checkpoint)), hash_(std::move(hash)), progress_(progress), wall_before_(wall_before),
-        start_(start) {}
+        start_(start), writer_(writer) {}
   void on_stage(const coupling::BuildState&, int layer, const char* stage) override { progress_.stage(layer, stage); }
   void on_layer_done(const coupling::BuildState& s) override {
-    write_checkpoint(checkpoint_, s, hash_, wall());
+    if (writer_) write_checkpoint(checkpoint_, s, hash_, wall());
     progress_.layer_done(s.layers_done);
   }
   double wall() const {
@@ -37,6 +38,7 @@ private:
   Progress& progress_;
   double wall_before_;
   std::chrono::steady_clock::time_point start_;
+  bool writer_;
 };
 
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5"};
@@ -69,6 +71,8 @@ int run_command(const RunOptions& o) {
     throw InputError(scene.path.string() + ": " + e.what());
   }
 
+  // Under mpirun (fv3d) every rank runs the build; only rank 0 writes.
+  const bool writer = thermal::PetscSession::rank() == 0;
   coupling::BuildState state;
   double wall_before = 0.0;
   if (o.resume) {
@@ -79,20 +83,23 @@ int run_command(const RunOptions& o) {
       fmt::print("{}: run already complete\n", o.out.string());
       return 0;
     }
-  } else {
+  } else if (writer) {
     // Everything is validated before the output directory is touched.
     fs::create_directories(o.out);
     for (const char* f : kOutputs) fs::remove(o.out / f);
     write_text_atomic(o.out / "materials.resolved.toml", scene.resolved_materials_toml);
     write_text_atomic(o.out / "scene.resolved.toml", scene.resolved_scene_toml);
     state = build->initial_state();
+  } else {
+    state = build->initial_state();
   }
 
-  Progress progress(build->total_layers(), state.layers_done + 1, o.quiet);
-  RunObserver observer(o.out / "checkpoint.h5", scene.hash, progress, wall_before, start);
+  Progress progress(build->total_layers(), state.layers_done + 1, o.quiet || !writer);
+  RunObserver observer(o.out / "checkpoint.h5", scene.hash, progress, wall_before, start, writer);
   build->run(state, observer);
   progress.finish();
 
+  if (!writer) return 0;
   RunInfo info;
   info.scene_name = std::get<std::string>(*scene.scene.find("scene.name"));
   info.scene_hash = scene.hash;

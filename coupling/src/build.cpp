@@ -170,6 +170,9 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   res.absorbed_window = tr.absorbed_window;
   res.boundary_losses = tr.boundary_losses;
   res.stored_heat_change = tr.stored_heat_change;
+  res.lamp_incident = tr.lamp_incident;
+  res.lamp_reflected = tr.lamp_reflected;
+  res.lamp_transmitted = tr.lamp_transmitted;
   const double absorbed = tr.absorbed_powder + tr.absorbed_window;
   const double imbalance = absorbed - tr.stored_heat_change - tr.boundary_losses;
   const double scale = std::max({absorbed, std::abs(tr.stored_heat_change), std::abs(tr.boundary_losses), 1e-300});
@@ -178,6 +181,7 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   state.solver_steps += tr.steps;
   state.solver_rhs_evals += tr.rhs_evals;
   state.solver_newton_iters += tr.newton_iters;
+  state.solver_linear_iters += tr.linear_iters;
   state.solver_failures += tr.failures;
   state.max_temperature = std::max(state.max_temperature, res.max_temperature);
 

@@ -28,6 +28,16 @@ checks += 1
 expect(len(s["layers"]) == 3 and all("density_mean" in l and "density_std" in l for l in s["layers"]),
        "layers[] must have one entry per layer with density_mean and density_std")
 
+# The lamp's radiation is accounted for: the column integrates what the window (12 %) and the powder
+# (20 % of the 81 % that reaches it) absorb; reflection (window faces, powder) and transmission complete it.
+lamp = s["lamp"]
+checks += 1
+expect(abs(lamp["absorbed_window_fraction"] - 0.12) < 1e-5 and abs(lamp["absorbed_powder_fraction"] - 0.81 * 0.2) < 1e-5
+       and abs(sum(v for k, v in lamp.items() if k.endswith("_fraction")) - 1.0) < 1e-9,
+       f"lamp fractions: {lamp}")
+checks += 1
+expect(s["solver"]["newton_iters"] > 0 and "linear_iters" in s["solver"], f"solver statistics: {s['solver']}")
+
 with open(os.path.join(out, "timeseries.csv")) as f:
     rd = csv.reader(f)
     header = next(rd)

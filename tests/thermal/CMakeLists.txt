@@ -45,3 +45,8 @@ add_test(NAME fv3d.scene_pipeline
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fv3d_scene_check.py $<TARGET_FILE:sinter>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fv3d_scene)
 set_tests_properties(fv3d.scene_pipeline PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}" TIMEOUT 120)
+
+add_test(NAME fv3d.mpi_run
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fv3d_mpi_run.py $<TARGET_FILE:sinter>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fv3d_mpi_run)
+set_tests_properties(fv3d.mpi_run PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}" TIMEOUT 120)

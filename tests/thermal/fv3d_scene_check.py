@@ -37,6 +37,17 @@ if not (hot["layers_done"] == 3 and res < 1e-5):
     ok = False
     print("FAIL: energy residual or layer count")
 
+# Every fraction of the lamp's radiation is reported, and they account for all of it: the absorbed
+# parts are integrated by the solver, reflection and transmission come from the lamp budget.
+lamp = hot["lamp"]
+total = sum(lamp[k] for k in ("reflected_fraction", "absorbed_window_fraction", "absorbed_powder_fraction",
+                              "transmitted_fraction"))
+print(f"fv3d lamp fractions: {lamp}, sum {total:.9f}; linear iterations per Newton "
+      f"{hot['solver']['linear_iters_per_newton']:.2f}")
+if not (abs(total - 1.0) < 1e-6 and hot["solver"]["linear_iters"] > 0 and min(lamp.values()) >= 0.0):
+    ok = False
+    print("FAIL: lamp fractions or solver statistics")
+
 side = math.sqrt(0.00308)  # column1d's calibrated thermal.lamp.irradiated_area (cases/paper_ss_ground.toml)
 # The lit square must cover the whole (adiabatic) grid for every column to be column1d's column.
 uni = run("paper_ss_fv3d.toml", "uniform", "thermal.lamp.map=uniform", f"thermal.lamp.map_width={side!r}",

@@ -108,6 +108,13 @@ ThermalCycleResult Column1DThermal::run_cycle(BuildState& state, TemperatureHist
   r.steps = s.steps;
   r.rhs_evals = s.rhs_evals;
   r.newton_iters = s.newton_iters;
+  // The split of the incident radiation (the absorbed parts are integrated by the column itself).
+  r.lamp_incident = irradiance_ * on_time_;
+  // Reflected: at the window's faces, and by the powder (what reaches it and it does not absorb).
+  r.lamp_reflected = r.lamp_incident * (split_.window_reflectance + (1.0 - split_.window_reflectance -
+                                                                     split_.window_absorbed_fraction) *
+                                                                        (1.0 - split_.powder_absorptivity));
+  r.lamp_transmitted = std::max(0.0, r.lamp_incident - r.lamp_reflected - r.absorbed_window - r.absorbed_powder);
   r.failures = s.newton_failures + s.error_test_failures;
   return r;
 }

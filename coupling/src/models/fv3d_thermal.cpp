@@ -183,6 +183,10 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
   r.steps = stats_.steps;
   r.rhs_evals = stats_.rhs_evals;
   r.newton_iters = stats_.newton_iters;
+  r.linear_iters = stats_.linear_iters;
+  r.lamp_incident = budget_.incident * on_time_ / A;
+  r.lamp_reflected = budget_.reflected * on_time_ / A;
+  r.lamp_transmitted = budget_.transmitted * on_time_ / A;
   r.failures = stats_.newton_failures + stats_.error_test_failures + stats_.linear_failures;
   return r;
 }

@@ -46,6 +46,9 @@ struct LayerResult {
   double absorbed_window = 0.0;         // J/m^2
   double boundary_losses = 0.0;         // J/m^2
   double stored_heat_change = 0.0;      // J/m^2
+  double lamp_incident = 0.0;           // J/m^2 of lamp radiation reaching the window's outer face
+  double lamp_reflected = 0.0;          // J/m^2 reflected at the window's faces and by the powder
+  double lamp_transmitted = 0.0;        // J/m^2 passing the powder unabsorbed (to the part and platform)
   double energy_residual = 0.0;         // relative: (absorbed - stored - losses) / absorbed
   double part_height = 0.0;             // m, printed layers only, after this layer
   long solver_steps = 0;
@@ -72,6 +75,7 @@ struct BuildState {
   std::vector<TimeseriesRow> timeseries;
   double max_temperature = 0.0;
   long solver_steps = 0, solver_rhs_evals = 0, solver_newton_iters = 0, solver_failures = 0;
+  long solver_linear_iters = 0;  // Krylov iterations (fv3d); 0 for direct (banded) solves
 };
 
 // Thickness-weighted mean and standard deviation of packing over the cells

@@ -46,7 +46,9 @@ struct ThermalSample {
 
 struct ThermalCycleResult {
   double absorbed_powder = 0.0, absorbed_window = 0.0, boundary_losses = 0.0, stored_heat_change = 0.0;
-  long steps = 0, rhs_evals = 0, newton_iters = 0, failures = 0;
+  // Where the lamp's radiation went over the exposure, J/m^2 (absorbed_* above are the other two parts).
+  double lamp_incident = 0.0, lamp_reflected = 0.0, lamp_transmitted = 0.0;
+  long steps = 0, rhs_evals = 0, newton_iters = 0, linear_iters = 0, failures = 0;
 };
 
 class DepositionModel {
