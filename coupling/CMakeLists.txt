@@ -9,6 +9,7 @@ add_library(sinter_coupling STATIC
   src/dem_scene.cpp
   src/models/uniform_deposition.cpp
   src/models/platform_compression.cpp
+  src/models/thermal_common.cpp
   src/models/column1d_thermal.cpp
   src/models/oven_thermal.cpp
   src/models/fv3d_thermal.cpp
