@@ -5,11 +5,10 @@
 
 namespace sinter::sintering {
 
-NeckState FrenkelNeckGrowth::state(double tau, double initial_density) const {
+NeckState isotropic_centre_approach(double neck_ratio, double shrinkage, double initial_density) {
   NeckState s;
-  const double t = std::max(0.0, tau);
-  s.neck_ratio = std::sqrt(1.5 * t);
-  s.shrinkage = 0.75 * t;
+  s.neck_ratio = neck_ratio;
+  s.shrinkage = shrinkage;
   // Full density is reached when rho0/(1 - dL)^3 = 1; beyond it the early-stage
   // geometry no longer applies and the cell is dense.
   const double dense_shrinkage = 1.0 - std::cbrt(initial_density);
@@ -21,6 +20,11 @@ NeckState FrenkelNeckGrowth::state(double tau, double initial_density) const {
     s.density = std::min(1.0, initial_density / (f * f * f));
   }
   return s;
+}
+
+NeckState FrenkelNeckGrowth::state(double tau, double initial_density) const {
+  const double t = std::max(0.0, tau);
+  return isotropic_centre_approach(std::sqrt(1.5 * t), 0.75 * t, initial_density);
 }
 
 // rho = rho0 (1 - 3/4 tau)^-3, so d rho / d tau = 9/4 rho0 (1 - 3/4 tau)^-4 = 9/4 rho0 (rho/rho0)^(4/3).

@@ -173,18 +173,7 @@ constexpr double kFinalShrinkage = 1.0 - 1.0 / kSqrt2;  // one cylinder of radiu
 
 NeckState state_at(double v, double initial_density) {
   const Shape g = shape_of_v(v);
-  NeckState st;
-  st.neck_ratio = g.neck_ratio();
-  st.shrinkage = g.shrinkage();
-  const double dense_shrinkage = 1.0 - std::cbrt(initial_density);
-  if (st.shrinkage >= dense_shrinkage) {
-    st.shrinkage = dense_shrinkage;
-    st.density = 1.0;
-  } else {
-    const double f = 1.0 - st.shrinkage;
-    st.density = std::min(1.0, initial_density / (f * f * f));
-  }
-  return st;
+  return isotropic_centre_approach(g.neck_ratio(), g.shrinkage(), initial_density);
 }
 
 }  // namespace

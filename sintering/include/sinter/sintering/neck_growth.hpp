@@ -14,6 +14,10 @@ struct NeckState {
   double density = 0.0;     // relative density (solid fraction), <= 1
 };
 
+// The state of a cell of equal spheres whose centres approached by dL/L0 = shrinkage (isotropically):
+// rho = rho0 / (1 - dL/L0)^3, and once that reaches 1 the cell is dense (shrinkage capped there).
+NeckState isotropic_centre_approach(double neck_ratio, double shrinkage, double initial_density);
+
 class NeckGrowthModel {
 public:
   virtual ~NeckGrowthModel() = default;
