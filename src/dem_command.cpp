@@ -32,8 +32,10 @@ std::vector<double>& field(ParticleStore& p, int k) {
 std::vector<std::string> timeseries_header(const coupling::DemScene& s) {
   std::vector<std::string> h = {"time[s]", "step[-]", "kinetic_translational[J]", "kinetic_rotational[J]",
                                 "contacts[-]", "max_overlap[m]"};
-  for (const auto& w : s.walls)
+  for (const auto& w : s.walls) {
     for (const char* c : {"fx[N]", "fy[N]", "fz[N]", "tx[N m]", "ty[N m]", "tz[N m]"}) h.push_back(w.name + "_" + c);
+    if (w.kind == coupling::DemWallInfo::Kind::Mesh) h.push_back(w.name + "_torque_axis[N m]");
+  }
   return h;
 }
 
@@ -42,8 +44,11 @@ std::vector<double> timeseries_row(const coupling::DemScene& s) {
   std::vector<double> r = {d.time(), static_cast<double>(d.steps_done()), d.translational_energy(),
                            d.rotational_energy(), static_cast<double>(d.contact_count()), d.max_overlap()};
   for (const auto& w : s.walls) {
-    const auto l = w.plane ? d.plane_load(w.index) : d.cylinder_load(w.index);
+    using K = coupling::DemWallInfo::Kind;
+    const auto l = w.kind == K::Plane ? d.plane_load(w.index)
+                   : w.kind == K::Cylinder ? d.cylinder_load(w.index) : d.mesh(w.index).load();
     r.insert(r.end(), l.begin(), l.end());
+    if (w.kind == K::Mesh) r.push_back(d.mesh(w.index).axial_torque());
   }
   return r;
 }
@@ -92,7 +97,8 @@ std::string xdmf_series(const std::vector<std::pair<double, std::string>>& snaps
 
 void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::string& hash,
                           const std::vector<std::vector<double>>& rows,
-                          const std::vector<std::pair<double, std::string>>& snaps, double wall) {
+                          const std::vector<std::pair<double, std::string>>& snaps, double wall,
+                          const granular::MoveSchedule& schedule) {
   write_atomic(path, [&](const fs::path& tmp) {
     auto f = H5File::create(tmp);
     f.attribute("/", "format", std::string("sinter-dem-checkpoint-1"));
@@ -123,6 +129,15 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     f.write("/build_positions", s.build_positions, "m");
     f.write("/plane_points", s.plane_points, "m");
     f.write("/plane_points_build", s.plane_points_build, "m");
+    f.write("/mesh_features", s.mesh_features, "1");
+    f.write("/mesh_shear", s.mesh_shear, "m");
+    f.write("/mesh_roll", s.mesh_roll, "N m");
+    f.write("/mesh_normals", s.mesh_normals, "1");
+    f.write("/mesh_build_times", s.mesh_build_times, "s");
+    f.write("/moves", schedule.state(), "s, s, 1 (start, end, last measured value per move)");
+    std::string reasons;
+    for (const auto& r : schedule.reasons()) reasons += r + "\n";
+    f.attribute("/moves", "reasons", reasons);
     std::vector<double> flat;
     for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
     f.write("/timeseries", flat, "see timeseries.csv header");
@@ -134,7 +149,8 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
 }
 
 DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std::vector<std::vector<double>>& rows,
-                             std::vector<double>& snapshot_times, double& wall) {
+                             std::vector<double>& snapshot_times, double& wall, std::vector<double>& moves,
+                             std::vector<std::string>& reasons) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-dem-checkpoint-1")
     throw std::runtime_error(path.string() + ": not a sinter DEM checkpoint");
@@ -166,6 +182,15 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
   s.build_positions = f.read_doubles("/build_positions");
   s.plane_points = f.read_doubles("/plane_points");
   s.plane_points_build = f.read_doubles("/plane_points_build");
+  s.mesh_features = f.read_int32("/mesh_features");
+  s.mesh_shear = f.read_doubles("/mesh_shear");
+  s.mesh_roll = f.read_doubles("/mesh_roll");
+  s.mesh_normals = f.read_doubles("/mesh_normals");
+  s.mesh_build_times = f.read_doubles("/mesh_build_times");
+  moves = f.read_doubles("/moves");
+  reasons.clear();
+  const std::string joined = f.attribute_string("/moves", "reasons");
+  for (std::size_t a = 0, b; (b = joined.find('\n', a)) != std::string::npos; a = b + 1) reasons.push_back(joined.substr(a, b - a));
   const auto flat = f.read_doubles("/timeseries");
   const auto cols = static_cast<std::size_t>(f.attribute_int("/timeseries", "columns"));
   rows.clear();
@@ -197,7 +222,10 @@ int dem_command(const RunOptions& o) {
   if (o.resume) {
     std::vector<double> times;
     if (fs::exists(o.out / "checkpoint.h5")) {
-      dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before));
+      std::vector<double> moves;
+      std::vector<std::string> reasons;
+      dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves, reasons));
+      if (!scene.schedule.empty()) scene.schedule.restore(moves, reasons, dem);
       for (std::size_t k = 0; k < times.size(); ++k) snaps.emplace_back(times[k], snapshot_name(k));
     }
   } else {
@@ -227,6 +255,7 @@ int dem_command(const RunOptions& o) {
       dem.step();
       const long s = dem.steps_done();
       if (s % out_every == 0 || s == end_step) {
+        if (!scene.schedule.empty()) scene.schedule.update(dem);  // closed-loop moves are judged here
         rows.push_back(timeseries_row(scene));
         last_good = dem.particles();
         if (!o.quiet && s % (out_every * 10) == 0)
@@ -238,7 +267,8 @@ int dem_command(const RunOptions& o) {
         write_snapshot(o.out / snaps.back().second, dem);
         write_text_atomic(o.out / "particles.xdmf", xdmf_series(snaps, dem.particles().size()));
       }
-      if (cp_every && s % cp_every == 0) write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall());
+      if (cp_every && s % cp_every == 0) write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall(),
+                                                scene.schedule);
     }
   } catch (const granular::DemBlowUp& e) {
     granular::write_particles_csv((o.out / "particles_last_good.csv").string(), last_good);
@@ -309,6 +339,13 @@ int dem_command(const RunOptions& o) {
   j["stability"] = {{"safe_dt", st.safe_dt}, {"limiting", st.limiting}, {"hertz_time", st.hertz_time},
                     {"rayleigh_time", st.rayleigh_time}, {"damping_limit", st.damping_limit},
                     {"oscillation_limit", st.oscillation_limit}};
+  auto moves = nlohmann::ordered_json::array();
+  for (const auto& r : scene.schedule.records())
+    moves.push_back({{"name", r.name}, {"start", std::isfinite(r.start) ? nlohmann::ordered_json(r.start) : nullptr},
+                     {"end", std::isfinite(r.end) ? nlohmann::ordered_json(r.end) : nullptr},
+                     {"ended_by", r.reason.empty() ? std::string("still running") : r.reason},
+                     {"last_measured", r.measured}});
+  j["moves"] = moves;
   j["units"] = {{"time", "s"}, {"dt", "s"}, {"energy", "J"}, {"length", "m"}, {"force", "N"}};
   write_text_atomic(o.out / "summary.json", j.dump(2) + "\n");
   fmt::print("{} particles, {} steps in {:.2f} s ({:.3g} particle-steps/s); outputs in {}\n", dem.particles().size(),

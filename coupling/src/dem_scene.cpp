@@ -1,10 +1,12 @@
 #include "sinter/coupling/dem_scene.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
 
+#include "sinter/granular/apparatus_meshes.hpp"
 #include "sinter/granular/insertion.hpp"
 #include "sinter/granular/particle_csv.hpp"
 
@@ -59,8 +61,41 @@ std::vector<ModelDescription> dem_registry_models(const std::string& registry) {
     cyl.push_back(number("omega_z", 0.0, "rad/s", "rotation about +z"));
     cyl.push_back(number("z_min", -1e30, "m", "lower end"));
     cyl.push_back(number("z_max", 1e30, "m", "upper end"));
+    const granular::ApparatusGeometry g;
+    auto part = common;
+    part.push_back(text("part", std::nullopt, "which part of the printer").one_of(
+        {"inner_cylinder", "closing_disc", "outer_tube", "bottom_disc"}));
+    part.push_back(number("inner_radius", g.inner_radius, "m", "(A) inner cylinder radius (paper: 65 mm diameter)").above(0.0));
+    part.push_back(number("outer_radius", g.outer_radius, "m", "(C) outer tube radius (paper: 120 mm diameter)").above(0.0));
+    part.push_back(number("height", g.height, "m", "container height").above(0.0));
+    part.push_back(integer("segments", g.segments, "facets around a circle").range(8, 4096));
+    part.push_back(integer("inner_blades", g.inner_blades, "(A) radial blades at the platform").range(0, 64));
+    part.push_back(number("inner_blade_width", g.inner_blade_width, "m", "(A) radial extent of the blades").above(0.0));
+    part.push_back(number("inner_blade_height", g.inner_blade_height, "m", "(A) blade height above the platform").above(0.0));
+    part.push_back(number("platform_height", g.platform_height, "m", "(A) initial platform height above the bottom").at_least(0.0));
+    part.push_back(number("closing_disc_height", g.closing_disc_height, "m", "(B) initial height of the closing disc").above(0.0));
+    part.push_back(integer("closing_vanes", g.closing_vanes, "(B) vanes below the disc").range(0, 64));
+    part.push_back(number("closing_vane_depth", g.closing_vane_depth, "m", "(B) vane depth").above(0.0));
+    part.push_back(integer("screw_starts", g.screw_starts, "(C) helical blades").range(0, 16));
+    part.push_back(number("screw_width", g.screw_width, "m", "(C) radial extent of the screw blades").above(0.0));
+    part.push_back(number("screw_pitch", g.screw_pitch, "m", "(C) rise per turn").above(0.0));
+    part.push_back(number("screw_bottom", g.screw_bottom, "m", "(C) lowest point of the blades").at_least(0.0));
+    part.push_back(number("screw_top", g.screw_top, "m", "(C) highest point of the blades").above(0.0));
+    auto stl = common;
+    stl.push_back(text("file", std::nullopt, "ASCII or binary STL, relative to the scene"));
+    stl.push_back(number("scale", 1.0, "", "applied first (1e-3 for a CAD file in mm)").above(0.0));
+    for (const char* k : {"rotation_axis_x", "rotation_axis_y"}) stl.push_back(number(k, 0.0, "", "rotation axis"));
+    stl.push_back(number("rotation_axis_z", 1.0, "", "rotation axis, z"));
+    stl.push_back(number("rotation_angle", 0.0, "rad", "then a rotation about that axis"));
+    for (const char* k : {"offset_x", "offset_y", "offset_z"}) stl.push_back(number(k, 0.0, "m", "then a translation"));
+    for (const char* k : {"axis_point_x", "axis_point_y", "axis_point_z"})
+      stl.push_back(number(k, 0.0, "m", "a point of the axis the part's rotations turn about"));
+    for (const char* k : {"axis_x", "axis_y"}) stl.push_back(number(k, 0.0, "", "the part's rotation axis"));
+    stl.push_back(number("axis_z", 1.0, "", "the part's rotation axis, z"));
     return {{"plane", "An infinite plane, static or translating.", plane},
-            {"cylinder", "A z-aligned cylinder, static or rotating about its axis.", cyl}};
+            {"cylinder", "A z-aligned cylinder, static or rotating about its axis.", cyl},
+            {"apparatus", "A part of the printer as a procedural triangle mesh (docs/printer.md); moves in [granular.moves.*].", part},
+            {"stl", "A triangle-mesh wall from an STL file; moves in [granular.moves.*].", stl}};
   }
   throw std::invalid_argument("unknown registry '" + registry + "'");
 }
@@ -111,6 +146,29 @@ const FileSchema& dem_schema() {
          "", "", true},
         {"granular.pairs.*", "Contact model and parameters of a pair of types.", {}, "contact", "hertz", true},
         {"granular.walls.*", "A wall.", {}, "wall", "", true},
+        {"granular.moves.*", "A move of a mesh part in the process schedule (docs/printer.md).",
+         {text("part", std::nullopt, "the [granular.walls.*] mesh wall that moves"),
+          text("motion", std::nullopt, "what it does").one_of({"translate", "rotate", "oscillate", "shake"}),
+          number("velocity_x", 0.0, "m/s", "translate: velocity"), number("velocity_y", 0.0, "m/s", "translate: velocity"),
+          number("velocity_z", 0.0, "m/s", "translate: velocity"),
+          number("period", 0.0, "s", "rotate: period about the part's axis (negative: clockwise)"),
+          number("amplitude", 0.0, "rad or m", "oscillate: angle amplitude; shake: displacement amplitude").at_least(0.0),
+          number("frequency", 0.0, "Hz", "oscillate, shake: frequency").at_least(0.0),
+          number("direction_x", 1.0, "", "shake: direction"), number("direction_y", 0.0, "", "shake: direction"),
+          number("direction_z", 0.0, "", "shake: direction"),
+          number("start", 0.0, "s", "start time (when `after` is empty)").at_least(0.0),
+          text("after", "", "start when this move ends (plus delay)"),
+          number("delay", 0.0, "s", "after `after` ends").at_least(0.0),
+          number("duration", 1e30, "s", "how long it runs; with until = coverage or torque, its cap").above(0.0),
+          text("until", "time", "end after the duration, or earlier on a condition").one_of({"time", "coverage", "torque"}),
+          number("threshold", 0.0, "1 or N m", "coverage fraction, or |torque| about the watched part's axis").at_least(0.0),
+          text("torque_part", "", "part whose torque is watched (default: the moving part)"),
+          number("coverage_radius", 0.0325, "m", "printing disc seen by the camera").above(0.0),
+          number("coverage_x", 0.0, "m", "its centre"), number("coverage_y", 0.0, "m", "its centre"),
+          number("coverage_bottom", 0.0, "m", "height of the bottom (window)"),
+          integer("coverage_pixels", 256, "raster of the camera image").range(8, 8192),
+          number("coverage_tolerance", 0.1, "", "a particle touches the bottom within this fraction of its radius").at_least(0.0)},
+         "", "", true},
     };
     return f;
   }();
@@ -233,6 +291,45 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(w.prefix() + ": " + e.what());
       }
+    } else if (w.text("model") == "apparatus" || w.text("model") == "stl") {
+      granular::TriangleMesh mesh;
+      granular::PartKinematics kin({0, 0, 0}, {0, 0, 1});
+      try {
+        if (w.text("model") == "apparatus") {
+          granular::ApparatusGeometry ag;
+          ag.inner_radius = w.number("inner_radius"); ag.outer_radius = w.number("outer_radius");
+          ag.height = w.number("height"); ag.segments = static_cast<int>(w.integer("segments"));
+          ag.inner_blades = static_cast<int>(w.integer("inner_blades"));
+          ag.inner_blade_width = w.number("inner_blade_width"); ag.inner_blade_height = w.number("inner_blade_height");
+          ag.platform_height = w.number("platform_height"); ag.closing_disc_height = w.number("closing_disc_height");
+          ag.closing_vanes = static_cast<int>(w.integer("closing_vanes"));
+          ag.closing_vane_depth = w.number("closing_vane_depth");
+          ag.screw_starts = static_cast<int>(w.integer("screw_starts"));
+          ag.screw_width = w.number("screw_width"); ag.screw_pitch = w.number("screw_pitch");
+          ag.screw_bottom = w.number("screw_bottom"); ag.screw_top = w.number("screw_top");
+          const std::string part_name = w.text("part");
+          mesh = part_name == "inner_cylinder" ? granular::make_inner_cylinder(ag)
+                 : part_name == "closing_disc" ? granular::make_closing_disc(ag)
+                 : part_name == "outer_tube"   ? granular::make_outer_tube(ag)
+                                               : granular::make_bottom_disc(ag);
+        } else {
+          const std::string f = w.text("file");
+          const auto path = std::filesystem::path(f).is_absolute() ? std::filesystem::path(f) : scene_dir / f;
+          granular::MeshTransform tr;
+          tr.scale = w.number("scale");
+          tr.rotation_axis = {w.number("rotation_axis_x"), w.number("rotation_axis_y"), w.number("rotation_axis_z")};
+          tr.rotation_angle = w.number("rotation_angle");
+          tr.offset = {w.number("offset_x"), w.number("offset_y"), w.number("offset_z")};
+          mesh = granular::read_stl(path.string(), tr);
+          kin = granular::PartKinematics({w.number("axis_point_x"), w.number("axis_point_y"), w.number("axis_point_z")},
+                                         {w.number("axis_x"), w.number("axis_y"), w.number("axis_z")});
+        }
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(w.prefix() + ": " + e.what());
+      }
+      double rmax = 0.0;
+      for (double r : dem.particles().radius) rmax = std::max(rmax, r);
+      dem.add_mesh(granular::MeshWall(name, std::move(mesh), std::move(kin), t, 4.0 * rmax));
     } else {
       granular::CylinderWall cw;
       cw.centre[0] = w.number("centre_x"); cw.centre[1] = w.number("centre_y");
@@ -241,12 +338,62 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       dem.add_cylinder(cw);
     }
   }
-  // Planes come first in the engine's wall order, then cylinders.
-  std::size_t np = 0, nc = 0;
+  // The engine's wall order: planes, cylinders, meshes, each in scene order.
+  std::size_t np = 0, nc = 0, nm = 0;
+  std::map<std::string, std::size_t> mesh_of;
+  for (const auto& name : values.children("granular.walls")) {
+    const std::string model = ParameterView(values, "granular.walls." + name).text("model");
+    if (model == "plane") scene.walls.push_back({name, DemWallInfo::Kind::Plane, np++});
+  }
   for (const auto& name : values.children("granular.walls"))
-    if (ParameterView(values, "granular.walls." + name).text("model") == "plane") scene.walls.push_back({name, true, np++});
-  for (const auto& name : values.children("granular.walls"))
-    if (ParameterView(values, "granular.walls." + name).text("model") != "plane") scene.walls.push_back({name, false, nc++});
+    if (ParameterView(values, "granular.walls." + name).text("model") == "cylinder")
+      scene.walls.push_back({name, DemWallInfo::Kind::Cylinder, nc++});
+  for (const auto& name : values.children("granular.walls")) {
+    const std::string model = ParameterView(values, "granular.walls." + name).text("model");
+    if (model == "apparatus" || model == "stl") {
+      mesh_of[name] = nm;
+      scene.walls.push_back({name, DemWallInfo::Kind::Mesh, nm++});
+    }
+  }
+  // The process schedule.
+  std::vector<granular::MoveSpec> moves;
+  for (const auto& name : values.children("granular.moves")) {
+    const ParameterView m(values, "granular.moves." + name);
+    granular::MoveSpec s;
+    s.name = name;
+    const auto part = mesh_of.find(m.text("part"));
+    if (part == mesh_of.end())
+      throw std::invalid_argument(m.prefix() + ".part: '" + m.text("part") + "' is not a mesh wall (apparatus or stl)");
+    s.mesh = part->second;
+    const std::string motion = m.text("motion");
+    s.motion.kind = motion == "translate" ? granular::MotionKind::Translation
+                    : motion == "rotate"  ? granular::MotionKind::Rotation
+                    : motion == "oscillate" ? granular::MotionKind::OscillatingRotation
+                                            : granular::MotionKind::Shaking;
+    s.motion.velocity = {m.number("velocity_x"), m.number("velocity_y"), m.number("velocity_z")};
+    s.motion.period = m.number("period");
+    s.motion.amplitude = m.number("amplitude");
+    s.motion.frequency = m.number("frequency");
+    s.motion.direction = {m.number("direction_x"), m.number("direction_y"), m.number("direction_z")};
+    s.start = m.number("start");
+    s.after = m.text("after");
+    s.delay = m.number("delay");
+    s.duration = m.number("duration") >= 1e29 ? std::numeric_limits<double>::infinity() : m.number("duration");
+    const std::string until = m.text("until");
+    s.until = until == "time" ? granular::MoveEnd::Duration
+              : until == "coverage" ? granular::MoveEnd::Coverage : granular::MoveEnd::Torque;
+    s.threshold = m.number("threshold");
+    s.torque_mesh = s.mesh;
+    if (!m.text("torque_part").empty()) {
+      const auto tp = mesh_of.find(m.text("torque_part"));
+      if (tp == mesh_of.end()) throw std::invalid_argument(m.prefix() + ".torque_part: not a mesh wall");
+      s.torque_mesh = tp->second;
+    }
+    s.coverage = {m.number("coverage_x"), m.number("coverage_y"), m.number("coverage_radius"), m.number("coverage_bottom"),
+                  static_cast<int>(m.integer("coverage_pixels")), m.number("coverage_tolerance")};
+    moves.push_back(s);
+  }
+  if (!moves.empty()) scene.schedule = granular::MoveSchedule(std::move(moves), dem);
 
   // Every pair of types that can touch needs a contact model.
   std::set<int> ptypes;

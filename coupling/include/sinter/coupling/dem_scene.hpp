@@ -9,13 +9,15 @@
 #include "sinter/coupling/parameters.hpp"
 #include "sinter/coupling/schema.hpp"
 #include "sinter/granular/dem_system.hpp"
+#include "sinter/granular/move_schedule.hpp"
 
 namespace sinter::coupling {
 
 struct DemWallInfo {
+  enum class Kind { Plane, Cylinder, Mesh };
   std::string name;
-  bool plane = true;
-  std::size_t index = 0;  // among planes or among cylinders
+  Kind kind = Kind::Plane;
+  std::size_t index = 0;  // among planes, cylinders or mesh walls
 };
 
 struct DemScene {
@@ -25,6 +27,7 @@ struct DemScene {
   double snapshot_interval = 0.0;  // s, HDF5 snapshots (0: final only)
   double checkpoint_interval = 0.0;// s (0: none)
   std::vector<DemWallInfo> walls;
+  granular::MoveSchedule schedule;  // moves of the mesh parts ([granular.moves.*]); empty without
   std::vector<std::string> type_names;  // index = type id - 1
 };
 

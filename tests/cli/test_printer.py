@@ -1,0 +1,44 @@
+"""The printer's reduced deposition (cases/printer_reduced.toml): the four mesh parts and the schedule run
+without blow-up, the closed-loop shake ends on its coverage condition before its cap, the move after it
+starts then, every part's force and axial torque are in timeseries.csv, and the resting bed's weight is
+carried by the bottom disc mesh."""
+import csv
+import os
+
+from common import *  # noqa: F401,F403
+
+d = tmpdir("printer")
+out = os.path.join(d, "run")
+checks = 0
+p = run("dem", os.path.join(CASES, "printer_reduced.toml"), "--out", out, "-q",
+        "--set", "granular.moves.6.threshold=0.12", check=0)
+checks += 1
+s = load_summary(out)
+moves = {m["name"]: m for m in s["moves"]}
+checks += 1
+expect(set(moves) == {"1", "2a", "2b", "5", "6", "8"}, f"moves: {list(moves)}")
+m6, m8 = moves["6"], moves["8"]
+checks += 1
+expect(m6["ended_by"].startswith("coverage") and m6["last_measured"] >= 0.12, f"move 6: {m6}")
+checks += 1
+expect(m6["end"] < m6["start"] + 0.05 - 1e-9, f"move 6 did not end before its cap: {m6}")
+checks += 1
+expect(abs(m8["start"] - m6["end"]) < 1e-12 and m8["ended_by"] == "duration", f"move 8: {m8}")
+checks += 1
+expect(moves["2a"]["start"] == moves["2b"]["start"] == moves["1"]["end"], "2a and 2b run together after 1")
+checks += 1
+expect(s["max_overlap"] < 0.2e-3, f"max overlap {s['max_overlap']}")
+with open(os.path.join(out, "timeseries.csv")) as f:
+    rows = list(csv.DictReader(f))
+checks += 1
+for part in ("inner", "disc", "tube", "bottom"):
+    expect(f"{part}_torque_axis[N m]" in rows[0] and f"{part}_fz[N]" in rows[0], f"no load columns for {part}")
+# The powder ends spread over the bottom disc, which carries its weight (300 spheres of 2 mm PS:
+# 300 x 4.40e-6 kg x 9.81 m/s^2 = 0.01294 N). The monolayer still bounces a little (kinetic energy ~1e-6 J), so
+# the instantaneous load scatters; averaged over the last 0.06 s (31 samples) it is the weight within 10 %.
+weight = 300 * 1050.0 * 4.0 / 3.0 * 3.141592653589793 * 1e-9 * 9.81
+resting = [float(r["bottom_fz[N]"]) for r in rows if 0.1 < float(r["time[s]"]) <= 0.16]
+checks += 1
+expect(len(resting) > 20 and abs(-sum(resting) / len(resting) / weight - 1.0) < 0.10,
+       f"bottom disc load before the shake: {sum(resting) / max(1, len(resting))} N, weight {weight} N")
+finish("printer", checks)
