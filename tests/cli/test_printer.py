@@ -16,16 +16,20 @@ checks += 1
 s = load_summary(out)
 moves = {m["name"]: m for m in s["moves"]}
 checks += 1
-expect(set(moves) == {"1", "2a", "2b", "5", "6", "8"}, f"moves: {list(moves)}")
-m6, m8 = moves["6"], moves["8"]
+expect(set(moves) == {"1", "2a", "2b", "2c", "3", "4", "5", "6", "7", "8"}, f"moves: {list(moves)}")
+m6, m7, m8 = moves["6"], moves["7"], moves["8"]
 checks += 1
 expect(m6["ended_by"].startswith("coverage") and m6["last_measured"] >= 0.12, f"move 6: {m6}")
 checks += 1
 expect(m6["end"] < m6["start"] + 0.05 - 1e-9, f"move 6 did not end before its cap: {m6}")
 checks += 1
-expect(abs(m8["start"] - m6["end"]) < 1e-12 and m8["ended_by"] == "duration", f"move 8: {m8}")
+expect(abs(m7["start"] - m6["end"]) < 1e-12 and abs(m8["start"] - m7["end"]) < 1e-12 and
+       m8["ended_by"] == "duration", f"moves 7, 8: {m7} {m8}")
 checks += 1
-expect(moves["2a"]["start"] == moves["2b"]["start"] == moves["1"]["end"], "2a and 2b run together after 1")
+expect(all(m["ended_by"] != "still running" for m in moves.values()), "a move did not finish")
+checks += 1
+expect(moves["2a"]["start"] == moves["2b"]["start"] == moves["2c"]["start"] == moves["1"]["end"],
+       "2a, 2b and 2c run together after 1")
 checks += 1
 expect(s["max_overlap"] < 0.2e-3, f"max overlap {s['max_overlap']}")
 with open(os.path.join(out, "timeseries.csv")) as f:
@@ -35,9 +39,9 @@ for part in ("inner", "disc", "tube", "bottom"):
     expect(f"{part}_torque_axis[N m]" in rows[0] and f"{part}_fz[N]" in rows[0], f"no load columns for {part}")
 # The powder ends spread over the bottom disc, which carries its weight (300 spheres of 2 mm PS:
 # 300 x 4.40e-6 kg x 9.81 m/s^2 = 0.01294 N). The monolayer still bounces a little (kinetic energy ~1e-6 J), so
-# the instantaneous load scatters; averaged over the last 0.06 s (31 samples) it is the weight within 10 %.
+# the instantaneous load scatters; averaged over the last 0.06 s (30 samples) it is the weight within 10 %.
 weight = 300 * 1050.0 * 4.0 / 3.0 * 3.141592653589793 * 1e-9 * 9.81
-resting = [float(r["bottom_fz[N]"]) for r in rows if 0.1 < float(r["time[s]"]) <= 0.16]
+resting = [float(r["bottom_fz[N]"]) for r in rows if 0.14 < float(r["time[s]"]) <= 0.2]
 checks += 1
 expect(len(resting) > 20 and abs(-sum(resting) / len(resting) / weight - 1.0) < 0.10,
        f"bottom disc load before the shake: {sum(resting) / max(1, len(resting))} N, weight {weight} N")
