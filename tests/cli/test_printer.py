@@ -45,4 +45,21 @@ resting = [float(r["bottom_fz[N]"]) for r in rows if 0.14 < float(r["time[s]"]) 
 checks += 1
 expect(len(resting) > 20 and abs(-sum(resting) / len(resting) / weight - 1.0) < 0.10,
        f"bottom disc load before the shake: {sum(resting) / max(1, len(resting))} N, weight {weight} N")
+# An STL wall from a scene: the mesh-peer bench's floor (ASCII STL of 4,608 triangles) under its 3,456 spheres.
+import shutil
+import subprocess
+import sys
+bench = os.path.join(SOURCE, "bench", "mesh_peer")
+work = os.path.join(d, "stl")
+os.makedirs(work)
+subprocess.run([sys.executable, os.path.join(bench, "make_inputs.py"), work], check=True, capture_output=True)
+shutil.copy(os.path.join(bench, "scene.toml"), work)
+out2 = os.path.join(d, "stl_run")
+run("dem", os.path.join(work, "scene.toml"), "--out", out2, "-q", "--set", "granular.time=0.0006",
+    "--set", "granular.output_interval=0.0003", check=0)
+with open(os.path.join(out2, "timeseries.csv")) as f:
+    last = list(csv.DictReader(f))[-1]
+checks += 1
+# The bottom layer was placed 1 um into the floor: the floor pushes up on 576 spheres (load on it is downward).
+expect(float(last["floor_fz[N]"]) < 0.0 and int(float(last["contacts[-]"])) > 0, f"STL floor: {last}")
 finish("printer", checks)
