@@ -83,8 +83,8 @@ MeshContactFinder::MeshContactFinder(const TriangleMesh& mesh, double bin_size) 
   }
 }
 
-void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContact>& out) const {
-  out.clear();
+void MeshContactFinder::gather(const Vec3& c, double reach) const {
+  candidates_.clear();
   std::int64_t b0[3], b1[3];
   for (std::size_t a = 0; a < 3; ++a) {
     const double lo = (c[a] - reach - lo_[a]) / h_, hi = (c[a] + reach - lo_[a]) / h_;
@@ -92,7 +92,6 @@ void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContac
     b0[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(lo)), 0, n_[a] - 1);
     b1[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(hi)), 0, n_[a] - 1);
   }
-  candidates_.clear();
   for (std::int64_t i = b0[0]; i <= b1[0]; ++i)
     for (std::int64_t j = b0[1]; j <= b1[1]; ++j)
       for (std::int64_t k = b0[2]; k <= b1[2]; ++k) {
@@ -101,11 +100,35 @@ void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContac
       }
   std::sort(candidates_.begin(), candidates_.end());
   candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+}
 
+void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const {
+  gather(c, reach);
+  out.clear();
+  for (std::int32_t t : candidates_) {
+    const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
+    int region = 0;
+    const Vec3 q = closest_point_on_triangle(c, mesh_.vertex(static_cast<std::size_t>(tri[0])),
+                                             mesh_.vertex(static_cast<std::size_t>(tri[1])),
+                                             mesh_.vertex(static_cast<std::size_t>(tri[2])), region);
+    const Vec3 d = sub(c, q);
+    if (dot(d, d) < reach * reach) out.push_back(t);
+  }
+}
+
+void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContact>& out) const {
+  gather(c, reach);
+  find_among(c, reach, candidates_.data(), candidates_.size(), out);
+}
+
+void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
+                                   std::vector<MeshContact>& out) const {
+  out.clear();
   const auto T = static_cast<std::int32_t>(mesh_.triangle_count());
   const auto E = static_cast<std::int32_t>(mesh_.edge_count());
   raw_.clear();
-  for (std::int32_t t : candidates_) {
+  for (std::size_t ci = 0; ci < count; ++ci) {
+    const std::int32_t t = triangles[ci];
     const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
     int region = 0;
     const Vec3 q = closest_point_on_triangle(c, mesh_.vertex(static_cast<std::size_t>(tri[0])),

@@ -29,6 +29,8 @@ void MeshWall::resize(std::size_t n) {
   slot_normal_.assign(n * kSlots * 3, 0.0);
   touched_.assign(n * kSlots, 0);
   near_.clear();
+  near_off_.assign(1, 0);
+  near_tri_.clear();
 }
 
 void MeshWall::permute(const std::vector<std::int32_t>& order) {
@@ -47,17 +49,26 @@ void MeshWall::permute(const std::vector<std::int32_t>& order) {
   roll_.swap(r);
   slot_normal_.swap(nn);
   near_.clear();  // rebuilt with the neighbour list
+  near_off_.assign(1, 0);
+  near_tri_.clear();
 }
 
 void MeshWall::build_near(const ParticleStore& p, double skin, double time) {
   build_time_ = time;
   build_pose_ = kin_.pose(time);
   near_.clear();
+  near_off_.assign(1, 0);
+  near_tri_.clear();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 c = kin_.to_reference({p.x[i], p.y[i], p.z[i]}, build_pose_);
-    finder_->find(c, p.radius[i] + skin, contacts_);
-    if (!contacts_.empty()) near_.push_back(static_cast<std::int32_t>(i));
-    else std::fill_n(&feature_[i * kSlots], kSlots, -1);  // out of reach: any history ends
+    finder_->triangles_within(c, p.radius[i] + skin, scratch_tri_);
+    if (!scratch_tri_.empty()) {
+      near_.push_back(static_cast<std::int32_t>(i));
+      near_tri_.insert(near_tri_.end(), scratch_tri_.begin(), scratch_tri_.end());
+      near_off_.push_back(static_cast<std::int64_t>(near_tri_.size()));
+    } else {
+      std::fill_n(&feature_[i * kSlots], kSlots, -1);  // out of reach: any history ends
+    }
   }
 }
 
@@ -80,10 +91,12 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
   const Vec3 axis_at{kin_.axis_point()[0] + pose.offset[0], kin_.axis_point()[1] + pose.offset[1],
                      kin_.axis_point()[2] + pose.offset[2]};
   long count = 0;
-  for (const std::int32_t ii : near_) {
+  for (std::size_t nk = 0; nk < near_.size(); ++nk) {
+    const std::int32_t ii = near_[nk];
     const auto i = static_cast<std::size_t>(ii);
     const double r = p.radius[i];
-    finder_->find(kin_.to_reference({p.x[i], p.y[i], p.z[i]}, pose), r, contacts_);
+    const auto b = static_cast<std::size_t>(near_off_[nk]), e = static_cast<std::size_t>(near_off_[nk + 1]);
+    finder_->find_among(kin_.to_reference({p.x[i], p.y[i], p.z[i]}, pose), r, near_tri_.data() + b, e - b, contacts_);
     std::int32_t* feat = &feature_[i * kSlots];
     std::uint8_t* touched = &touched_[i * kSlots];
     std::fill_n(touched, kSlots, std::uint8_t{0});

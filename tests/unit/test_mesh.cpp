@@ -329,7 +329,7 @@ TEST(MeshWall, RotatingDiscDragsAParticleAlongItsSurfaceVelocity) {
   p.push_back(0.03, 0.01, 0.999e-3, 1e-3, 1);
   const std::vector<double> mass{4.4e-6};
   disc.resize(1);
-  disc.build_near(p, 1e-4, 0.0);
+  disc.build_near(p, 1e-4, 0.1);  // the Verlet list at the time of use (the disc turns 0.2 rev by then)
   double f[6] = {0, 0, 0, 0, 0, 0}, ov = 0.0;
   std::int32_t nc = 0;
   for (int s = 0; s < 5; ++s) {  // a few steps, so the tangential spring builds up

@@ -38,6 +38,11 @@ public:
   MeshContactFinder(const TriangleMesh& mesh, double bin_size);
   // Contacts of a sphere of centre c with every feature closer than `reach` (its radius).
   void find(const Vec3& c, double reach, std::vector<MeshContact>& out) const;
+  // The same among given triangles only (sorted ids, e.g. a particle's list kept between neighbour builds).
+  void find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
+                  std::vector<MeshContact>& out) const;
+  // Triangles closer than `reach` to c (sorted ids).
+  void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const;
   const TriangleMesh& mesh() const { return mesh_; }
 
 private:
@@ -49,6 +54,7 @@ private:
   std::vector<std::int32_t> bin_tri_;
   mutable std::vector<std::int32_t> candidates_;  // scratch (not thread-safe: one finder per thread)
   mutable std::vector<MeshContact> raw_;
+  void gather(const Vec3& c, double reach) const;  // candidates_ from the bins
 };
 
 }  // namespace sinter::granular

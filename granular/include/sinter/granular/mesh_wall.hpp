@@ -79,6 +79,10 @@ private:
   std::int32_t type_;
   double max_extent_ = 0.0;  // largest distance of a mesh vertex from the axis point (reference frame)
   std::vector<std::int32_t> near_;
+  // For each near particle, the triangles within its radius + skin at the build (CSR): only they can
+  // touch it before the next build, so the force pass tests them alone, without the bins.
+  std::vector<std::int64_t> near_off_;
+  std::vector<std::int32_t> near_tri_, scratch_tri_;
   Pose build_pose_{};
   std::vector<std::int32_t> feature_;  // kSlots per particle, -1 = free
   std::vector<double> shear_, roll_;   // 3 per slot
