@@ -59,7 +59,18 @@ run("dem", os.path.join(work, "scene.toml"), "--out", out2, "-q", "--set", "gran
     "--set", "granular.output_interval=0.0003", check=0)
 with open(os.path.join(out2, "timeseries.csv")) as f:
     last = list(csv.DictReader(f))[-1]
+# The same bed on an analytic plane instead of the STL floor: a flat mesh is that plane, so the floor's
+# load must be the plane's (to 1e-9 relative: only the summation order of the forces differs).
+scene = open(os.path.join(work, "scene.toml")).read()
+scene = scene.replace('model = "stl"\ntype = "PS"\nfile = "plate.stl"', 'model = "plane"\ntype = "PS"')
+with open(os.path.join(work, "plane.toml"), "w") as f:
+    f.write(scene)
+out3 = os.path.join(d, "plane_run")
+run("dem", os.path.join(work, "plane.toml"), "--out", out3, "-q", "--set", "granular.time=0.0006",
+    "--set", "granular.output_interval=0.0003", check=0)
+with open(os.path.join(out3, "timeseries.csv")) as f:
+    ref = list(csv.DictReader(f))[-1]
 checks += 1
-# The bottom layer was placed 1 um into the floor: the floor pushes up on 576 spheres (load on it is downward).
-expect(float(last["floor_fz[N]"]) < 0.0 and int(float(last["contacts[-]"])) > 0, f"STL floor: {last}")
+fm, fp = float(last["floor_fz[N]"]), float(ref["floor_fz[N]"])
+expect(fp < 0.0 and abs(fm / fp - 1.0) < 1e-9, f"STL floor load {fm} N vs analytic plane {fp} N")
 finish("printer", checks)
