@@ -17,7 +17,7 @@
 #include "hdf5_file.hpp"
 #include "scene_loader.hpp"
 #include "sinter/granular/particle_csv.hpp"
-#include "sinter/granular/voronoi_packing.hpp"
+#include "sinter/granular/packing_analysis.hpp"
 
 namespace sinter::app {
 namespace fs = std::filesystem;
@@ -103,15 +103,21 @@ int analyze_command(const AnalyzeOptions& o) {
   }
   if (o.cylinder > 0.0) c.cylinder = granular::VoronoiContainer::Cylinder{cx, cy, o.cylinder};
   c.keep_wall_cells = o.keep_wall_cells;
+  c.max_reach = o.max_reach;
   const double z_bottom = std::isnan(o.bottom) ? c.lo[2] : o.bottom;
 
-  const granular::LocalPacking lp = granular::local_packing_fractions(p, c);
-  const granular::PrintingRegion region{cx, cy, z_bottom, o.region_radius * d, o.region_height * d};
-  const granular::PackingStats rs = granular::region_stats(p, lp, region);
-  const auto rings = granular::ring_stats(p, lp, region, o.ring_width * d, o.ring_max * d);
+  granular::PackingAnalysisSpec spec;
+  spec.container = c;
+  spec.region = {cx, cy, z_bottom, o.region_radius * d, o.region_height * d};
+  spec.ring_width = o.ring_width * d;
+  spec.ring_max = o.ring_max * d;
+  granular::LocalPacking lp;
+  const granular::PackingReport rep = granular::analyse_packing(p, spec, &lp);
+  const granular::PrintingRegion& region = spec.region;
+  const granular::PackingStats& rs = rep.region;
 
-  fmt::print("{} particles, d = {:.6g} m; {} Voronoi cells discarded ({} on a wall, {} not computed)\n", p.size(), d,
-             lp.discarded, lp.discarded - lp.not_computed, lp.not_computed);
+  fmt::print("{} particles, d = {:.6g} m; {} Voronoi cells discarded ({} on a wall, {} open, {} not computed)\n",
+             p.size(), d, lp.discarded, lp.discarded - lp.not_computed - lp.open, lp.open, lp.not_computed);
   fmt::print("printing region (r <= {:g} d, {:g} d high): <phi> = {:.4f} +/- {:.4f} over {} of {} particles\n",
              o.region_radius, o.region_height, rs.mean, rs.std, rs.used, rs.particles);
 
@@ -126,17 +132,20 @@ int analyze_command(const AnalyzeOptions& o) {
                       {"cylinder_radius", o.cylinder}, {"center", {cx, cy}}};
     j["discarded"] = lp.discarded;
     j["not_computed"] = lp.not_computed;
+    j["open"] = lp.open;
+    j["max_reach_radii"] = o.max_reach;
     j["total_cell_volume"] = lp.total_cell_volume;
     j["region"] = {{"radius", region.radius}, {"height", region.height}, {"z_bottom", z_bottom},
-                   {"particles", rs.particles}, {"used", rs.used}, {"phi_mean", rs.mean}, {"phi_std", rs.std}};
+                   {"particles", rs.particles}, {"used", rs.used}, {"phi_mean", rs.mean}, {"phi_std", rs.std},
+                   {"solid_volume", rs.solid_volume}, {"solid_fraction", rep.solid_fraction}};
     auto ring_rows = nlohmann::ordered_json::array();
-    std::string csv = "r_inner[m],r_outer[m],particles,used,phi_mean[1],phi_std[1]\n";
-    for (std::size_t k = 0; k < rings.size(); ++k) {
-      const double r0 = static_cast<double>(k) * o.ring_width * d, r1 = std::min(r0 + o.ring_width * d, o.ring_max * d);
-      ring_rows.push_back({{"r_inner", r0}, {"r_outer", r1}, {"particles", rings[k].particles}, {"used", rings[k].used},
-                           {"phi_mean", rings[k].mean}, {"phi_std", rings[k].std}});
-      csv += fmt::format("{:.17g},{:.17g},{},{},{:.17g},{:.17g}\n", r0, r1, rings[k].particles, rings[k].used,
-                         rings[k].mean, rings[k].std);
+    std::string csv = "r_inner[m],r_outer[m],particles,used,phi_mean[1],phi_std[1],solid_fraction[1]\n";
+    for (const auto& q : rep.rings) {
+      ring_rows.push_back({{"r_inner", q.r_inner}, {"r_outer", q.r_outer}, {"particles", q.stats.particles},
+                           {"used", q.stats.used}, {"phi_mean", q.stats.mean}, {"phi_std", q.stats.std},
+                           {"solid_fraction", q.solid_fraction}});
+      csv += fmt::format("{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g}\n", q.r_inner, q.r_outer, q.stats.particles,
+                         q.stats.used, q.stats.mean, q.stats.std, q.solid_fraction);
     }
     j["rings"] = ring_rows;
     std::string per = "x[m],y[m],z[m],radius[m],phi[1],on_wall\n";

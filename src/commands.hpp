@@ -33,6 +33,7 @@ struct AnalyzeOptions {
   double bottom = std::numeric_limits<double>::quiet_NaN();  // m, region's bottom; NaN = box bottom
   double region_radius = 15.0, region_height = 5.0, ring_width = 2.0, ring_max = 20.0;  // in diameters
   bool keep_wall_cells = false;
+  double max_reach = 3.0;  // radii; 0 = keep open cells
 };
 
 // Each returns the process exit status: 0 success, 2 bad input, 1 failure.

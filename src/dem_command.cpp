@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
@@ -98,7 +100,7 @@ std::string xdmf_series(const std::vector<std::pair<double, std::string>>& snaps
 void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::string& hash,
                           const std::vector<std::vector<double>>& rows,
                           const std::vector<std::pair<double, std::string>>& snaps, double wall,
-                          const granular::MoveSchedule& schedule) {
+                          const granular::MoveSchedule& schedule, const nlohmann::ordered_json& analyses) {
   write_atomic(path, [&](const fs::path& tmp) {
     auto f = H5File::create(tmp);
     f.attribute("/", "format", std::string("sinter-dem-checkpoint-1"));
@@ -138,6 +140,7 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     std::string reasons;
     for (const auto& r : schedule.reasons()) reasons += r + "\n";
     f.attribute("/moves", "reasons", reasons);
+    f.attribute("/", "packing_analyses", analyses.dump());
     std::vector<double> flat;
     for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
     f.write("/timeseries", flat, "see timeseries.csv header");
@@ -150,7 +153,7 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
 
 DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std::vector<std::vector<double>>& rows,
                              std::vector<double>& snapshot_times, double& wall, std::vector<double>& moves,
-                             std::vector<std::string>& reasons) {
+                             std::vector<std::string>& reasons, nlohmann::ordered_json& analyses) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-dem-checkpoint-1")
     throw std::runtime_error(path.string() + ": not a sinter DEM checkpoint");
@@ -197,10 +200,68 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
   for (std::size_t k = 0; cols > 0 && k + cols <= flat.size(); k += cols)
     rows.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(k), flat.begin() + static_cast<std::ptrdiff_t>(k + cols));
   snapshot_times = f.read_doubles("/snapshot_times");
+  analyses = nlohmann::ordered_json::parse(f.attribute_string("/", "packing_analyses"));
   return s;
 }
 
 std::string snapshot_name(std::size_t k) { return fmt::format("snapshots/particles_{:06d}.h5", k); }
+
+// One packing analysis of the current configuration, as a JSON record
+// (kept in the checkpoint as text, so a resumed run carries them on).
+nlohmann::ordered_json packing_record(const coupling::DemAnalysis& a, const granular::DemSystem& d, const std::string& after,
+                                      double wall_seconds) {
+  const ParticleStore p = d.particles();
+  granular::PackingAnalysisSpec spec = a.spec;
+  double top = spec.container.lo[2];
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  spec.container.hi[2] = top + 1e-9;
+  if (a.platform_mesh) {
+    const auto& part = d.mesh(*a.platform_mesh);
+    spec.container.platform->z += part.kinematics().pose(d.time()).offset[2];
+    spec.container.platform->cx += part.kinematics().pose(d.time()).offset[0];
+    spec.container.platform->cy += part.kinematics().pose(d.time()).offset[1];
+  }
+  const granular::PackingReport r = granular::analyse_packing(p, spec);
+  nlohmann::ordered_json j;
+  j["time"] = d.time();
+  j["step"] = d.steps_done();
+  j["wall_seconds"] = wall_seconds;
+  j["after"] = after;
+  if (spec.container.platform) j["platform_z"] = spec.container.platform->z;
+  j["region"] = {{"particles", r.region.particles}, {"used", r.region.used}, {"phi_mean", r.region.mean},
+                 {"phi_std", r.region.std}, {"solid_volume", r.region.solid_volume}, {"solid_fraction", r.solid_fraction}};
+  j["cells"] = {{"particles", r.particles}, {"discarded", r.discarded}, {"on_wall", r.on_wall}, {"open", r.open},
+                {"not_computed", r.not_computed}};
+  auto rings = nlohmann::ordered_json::array();
+  for (const auto& q : r.rings)
+    rings.push_back({{"r_inner", q.r_inner}, {"r_outer", q.r_outer}, {"particles", q.stats.particles},
+                     {"used", q.stats.used}, {"phi_mean", q.stats.mean}, {"phi_std", q.stats.std},
+                     {"solid_fraction", q.solid_fraction}});
+  j["rings"] = rings;
+  return j;
+}
+
+void write_packing_tables(const fs::path& dir, const nlohmann::ordered_json& records) {
+  std::string region = "time[s],step[-],after,region_particles[-],region_used[-],phi_mean[1],phi_std[1],"
+                       "solid_fraction[1],cells_discarded[-],cells_open[-]\n";
+  std::string rings = "time[s],after,ring[-],r_inner[m],r_outer[m],particles[-],used[-],phi_mean[1],phi_std[1],solid_fraction[1]\n";
+  for (const auto& j : records) {
+    const auto& g = j["region"];
+    region += fmt::format("{:.10g},{},{},{},{},{:.10g},{:.10g},{:.10g},{},{}\n", j["time"].get<double>(),
+                          j["step"].get<long>(), j["after"].get<std::string>(), g["particles"].get<long>(),
+                          g["used"].get<long>(), g["phi_mean"].get<double>(), g["phi_std"].get<double>(),
+                          g["solid_fraction"].get<double>(), j["cells"]["discarded"].get<long>(),
+                          j["cells"]["open"].get<long>());
+    long k = 0;
+    for (const auto& q : j["rings"])
+      rings += fmt::format("{:.10g},{},{},{:.10g},{:.10g},{},{},{:.10g},{:.10g},{:.10g}\n", j["time"].get<double>(),
+                           j["after"].get<std::string>(), k++, q["r_inner"].get<double>(), q["r_outer"].get<double>(),
+                           q["particles"].get<long>(), q["used"].get<long>(), q["phi_mean"].get<double>(),
+                           q["phi_std"].get<double>(), q["solid_fraction"].get<double>());
+  }
+  write_text_atomic(dir / "packing.csv", region);
+  write_text_atomic(dir / "rings.csv", rings);
+}
 }  // namespace
 
 int dem_command(const RunOptions& o) {
@@ -218,20 +279,22 @@ int dem_command(const RunOptions& o) {
   auto& dem = *scene.system;
   std::vector<std::vector<double>> rows;
   std::vector<std::pair<double, std::string>> snaps;
+  auto analyses = nlohmann::ordered_json::array();  // packing analyses so far (move ends, intervals)
   double wall_before = 0.0;
   if (o.resume) {
     std::vector<double> times;
     if (fs::exists(o.out / "checkpoint.h5")) {
       std::vector<double> moves;
       std::vector<std::string> reasons;
-      dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves, reasons));
+      dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves, reasons,
+                                      analyses));
       if (!scene.schedule.empty()) scene.schedule.restore(moves, reasons, dem);
       for (std::size_t k = 0; k < times.size(); ++k) snaps.emplace_back(times[k], snapshot_name(k));
     }
   } else {
     fs::create_directories(o.out);
     for (const char* f : {"summary.json", "timeseries.csv", "particles_final.csv", "particles.xdmf", "checkpoint.h5",
-                          "particles_last_good.csv"})
+                          "particles_last_good.csv", "particles_failed.csv", "packing.csv", "rings.csv"})
       fs::remove(o.out / f);
     fs::remove_all(o.out / "snapshots");
     write_text_atomic(o.out / "scene.resolved.toml", loaded.resolved_toml);
@@ -249,6 +312,36 @@ int dem_command(const RunOptions& o) {
   ParticleStore last_good = dem.particles();
   const auto loop_start = std::chrono::steady_clock::now();
   auto wall = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  // Moves already analysed (from a resumed run's records), and the next interval analysis.
+  std::set<std::string> analysed;
+  double next_interval = std::numeric_limits<double>::infinity();
+  if (scene.analysis) {
+    for (const auto& j : analyses) {
+      const std::string after = j["after"].get<std::string>();
+      for (std::size_t a = 0, b; a <= after.size(); a = b + 1) {
+        b = after.find('+', a);
+        if (b == std::string::npos) b = after.size();
+        if (b > a) analysed.insert(after.substr(a, b - a));
+      }
+    }
+    if (scene.analysis->interval > 0.0)
+      next_interval = scene.analysis->interval * (std::floor(dem.time() / scene.analysis->interval + 1e-9) + 1.0);
+  }
+  auto analyse_if_due = [&](bool final_state) {
+    if (!scene.analysis) return;
+    std::string after;
+    for (const auto& r : scene.schedule.records())
+      if (!r.reason.empty() && !analysed.count(r.name)) {  // ended (a future end is known early)
+        after += (after.empty() ? "" : "+") + r.name;
+        analysed.insert(r.name);
+      }
+    const bool interval_due = dem.time() >= next_interval - 0.5 * dt;
+    if (interval_due)
+      next_interval = scene.analysis->interval * (std::floor(dem.time() / scene.analysis->interval + 1e-9) + 1.0);
+    if (final_state && after.empty()) after = "end";
+    if (after.empty() && !interval_due) return;
+    analyses.push_back(packing_record(*scene.analysis, dem, after, wall()));
+  };
   try {
     while (dem.steps_done() < end_step) {
       if (dem.steps_done() + 1 == end_step) dem.record_contact_forces(true);  // the final state's contact forces
@@ -256,6 +349,7 @@ int dem_command(const RunOptions& o) {
       const long s = dem.steps_done();
       if (s % out_every == 0 || s == end_step) {
         if (!scene.schedule.empty()) scene.schedule.update(dem);  // closed-loop moves are judged here
+        analyse_if_due(false);
         rows.push_back(timeseries_row(scene));
         last_good = dem.particles();
         if (!o.quiet && s % (out_every * 10) == 0)
@@ -268,14 +362,18 @@ int dem_command(const RunOptions& o) {
         write_text_atomic(o.out / "particles.xdmf", xdmf_series(snaps, dem.particles().size()));
       }
       if (cp_every && s % cp_every == 0) write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall(),
-                                                scene.schedule);
+                                                scene.schedule, analyses);
     }
   } catch (const granular::DemBlowUp& e) {
     granular::write_particles_csv((o.out / "particles_last_good.csv").string(), last_good);
+    // The state that failed, for diagnosis (where the overlap is, which part pinched it).
+    granular::write_particles_csv((o.out / "particles_failed.csv").string(), dem.particles());
     throw std::runtime_error(std::string(e.what()) + "; the last good state (t = " + fmt::format("{:.6g}", rows.back()[0]) +
                              " s) is in " + (o.out / "particles_last_good.csv").string());
   }
   const double loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  if (scene.analysis && (analyses.empty() || analyses.back()["step"].get<long>() != dem.steps_done())) analyse_if_due(true);
+  if (scene.analysis) write_packing_tables(o.out, analyses);
 
   snaps.emplace_back(dem.time(), snapshot_name(snaps.size()));
   write_snapshot(o.out / snaps.back().second, dem);
@@ -340,13 +438,36 @@ int dem_command(const RunOptions& o) {
                     {"rayleigh_time", st.rayleigh_time}, {"damping_limit", st.damping_limit},
                     {"oscillation_limit", st.oscillation_limit}};
   auto moves = nlohmann::ordered_json::array();
-  for (const auto& r : scene.schedule.records())
-    moves.push_back({{"name", r.name}, {"start", std::isfinite(r.start) ? nlohmann::ordered_json(r.start) : nullptr},
-                     {"end", std::isfinite(r.end) ? nlohmann::ordered_json(r.end) : nullptr},
-                     {"ended_by", r.reason.empty() ? std::string("still running") : r.reason},
-                     {"last_measured", r.measured}});
+  for (const auto& r : scene.schedule.records()) {
+    nlohmann::ordered_json m = {{"name", r.name}, {"start", std::isfinite(r.start) ? nlohmann::ordered_json(r.start) : nullptr},
+                                {"end", std::isfinite(r.end) ? nlohmann::ordered_json(r.end) : nullptr},
+                                {"ended_by", r.reason.empty() ? std::string("still running") : r.reason},
+                                {"last_measured", r.measured}};
+    // The analysis taken when this move ended: the packing "after move k", and the run's cost up to then.
+    for (const auto& a : analyses) {
+      const std::string after = "+" + a["after"].get<std::string>() + "+";
+      if (after.find("+" + r.name + "+") == std::string::npos) continue;
+      m["analysed_at"] = a["time"];
+      m["steps_at_end"] = a["step"];
+      m["wall_seconds_at_end"] = a["wall_seconds"];
+      m["packing"] = a["region"];
+    }
+    moves.push_back(m);
+  }
   j["moves"] = moves;
-  j["units"] = {{"time", "s"}, {"dt", "s"}, {"energy", "J"}, {"length", "m"}, {"force", "N"}};
+  if (scene.analysis) {
+    const auto& sp = scene.analysis->spec;
+    j["packing_analysis"] = {{"region", {{"center", {sp.region.cx, sp.region.cy}}, {"bottom", sp.region.z_bottom},
+                                         {"radius", sp.region.radius}, {"height", sp.region.height}}},
+                             {"container_radius", sp.container.cylinder->radius},
+                             {"ring_width", sp.ring_width}, {"ring_max", sp.ring_max},
+                             {"max_reach_radii", sp.container.max_reach},
+                             {"phi", "particle volume / Voronoi cell volume, mean over kept cells with centres in the region"},
+                             {"solid_fraction", "solid volume of the centres in the region / region volume"},
+                             {"records", analyses}};
+  }
+  j["units"] = {{"time", "s"}, {"dt", "s"}, {"energy", "J"}, {"length", "m"}, {"force", "N"}, {"volume", "m^3"},
+                {"phi", "1"}, {"solid_fraction", "1"}};
   write_text_atomic(o.out / "summary.json", j.dump(2) + "\n");
   fmt::print("{} particles, {} steps in {:.2f} s ({:.3g} particle-steps/s); outputs in {}\n", dem.particles().size(),
              dem.steps_done(), loop_seconds, j["particle_steps_per_second"].get<double>(), o.out.string());

@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
   an_cmd->add_option("--ring-width", an.ring_width, "ring width [d] (paper: 2)");
   an_cmd->add_option("--ring-max", an.ring_max, "outermost ring radius [d] (paper: 20)");
   an_cmd->add_flag("--keep-wall-cells", an.keep_wall_cells, "keep Voronoi cells cut by a wall (default: discard)");
+  an_cmd->add_option("--max-reach", an.max_reach,
+                     "discard cells reaching farther than this many radii from their centre (a free surface); 0 = keep")
+      ->check(CLI::NonNegativeNumber);
 
   app.add_subcommand("schema", "print the scene and material file reference (Markdown)");
 

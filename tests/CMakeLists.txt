@@ -13,6 +13,7 @@ add_executable(test_unit
   unit/test_sintering_models.cpp
   unit/test_hopper.cpp
   unit/test_voronoi.cpp
+  unit/test_insertion.cpp
   unit/test_mesh.cpp
   unit/test_mesh_dem.cpp
   unit/test_granular.cpp
@@ -38,6 +39,24 @@ foreach(n 01 05 15 20)
                    ${CMAKE_CURRENT_SOURCE_DIR}/regression/layers_${n}.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/layers_${n}.json
                    ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n})
 endforeach()
+
+# The deposition study's validation (issue 5) on the CI scene: four runs (g-levels, cohesion), then the
+# checks. Release only: under the sanitizers the runs take far longer than the suite's budget.
+if(NOT SINTER_SANITIZE)
+  set(dep_scene ${PROJECT_SOURCE_DIR}/cases/deposition_d6short.toml)
+  set(dep_out ${CMAKE_CURRENT_BINARY_DIR}/deposition_out)
+  foreach(v "+1;1e-4" "0;1e-4" "-1;1e-4" "+1;1e5")
+    list(GET v 0 g)
+    list(GET v 1 k)
+    add_test(NAME deposition.run_g${g}_k${k}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/run_variant.py ${SINTER_EXE}
+                     ${dep_scene} ${dep_out}/g${g}_k${k} ${g} ${k})
+    set_tests_properties(deposition.run_g${g}_k${k} PROPERTIES FIXTURES_SETUP deposition_runs TIMEOUT 900)
+  endforeach()
+  add_test(NAME deposition.validation
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/check_validation.py ${dep_out})
+  set_tests_properties(deposition.validation PROPERTIES FIXTURES_REQUIRED deposition_runs)
+endif()
 
 # docs/scenes.md is generated from the schema; it must not drift.
 add_test(NAME docs.scenes_reference_is_current

@@ -8,6 +8,7 @@
 
 #include "sinter/granular/apparatus_meshes.hpp"
 #include "sinter/granular/insertion.hpp"
+#include "sinter/granular/mesh_contact.hpp"
 #include "sinter/granular/particle_csv.hpp"
 
 namespace sinter::coupling {
@@ -76,6 +77,8 @@ std::vector<ModelDescription> dem_registry_models(const std::string& registry) {
     part.push_back(number("closing_disc_height", g.closing_disc_height, "m", "(B) initial height of the closing disc").above(0.0));
     part.push_back(integer("closing_vanes", g.closing_vanes, "(B) vanes below the disc").range(0, 64));
     part.push_back(number("closing_vane_depth", g.closing_vane_depth, "m", "(B) vane depth").above(0.0));
+    part.push_back(number("closing_vane_span", g.closing_vane_span, "", "(B) fraction of the gap between the cylinders "
+                          "the vanes cover (centred)").range(0.0, 1.0).above(0.0));
     part.push_back(integer("screw_starts", g.screw_starts, "(C) helical blades").range(0, 16));
     part.push_back(number("screw_width", g.screw_width, "m", "(C) radial extent of the screw blades").above(0.0));
     part.push_back(number("screw_pitch", g.screw_pitch, "m", "(C) rise per turn").above(0.0));
@@ -136,7 +139,31 @@ const FileSchema& dem_schema() {
           number("packing_fraction", 0.0, "", "target solid fraction of the box").range(0.0, 0.5),
           integer("seed", 1, "random seed").at_least(0),
           text("type", std::nullopt, "material type of the inserted spheres"),
-          number("velocity_z", 0.0, "m/s", "initial vertical velocity")},
+          number("velocity_z", 0.0, "m/s", "initial vertical velocity"),
+          number("r_min", 0.0, "m", "annulus: centres at least this far (+ radius) from the axis").at_least(0.0),
+          number("r_max", 0.0, "m", "annulus: centres at most this far (- radius) from the axis; 0 = the whole box").at_least(0.0),
+          number("axis_x", 0.0, "m", "annulus: axis position"), number("axis_y", 0.0, "m", "annulus: axis position")},
+         "", "", true},
+        {"granular.analysis",
+         "The paper's packing analysis (docs/deposition.md) at the end of every move and every `interval`: Voronoi "
+         "local packing fraction, <phi> in the printing region, per ring of the bottom layer.",
+         {boolean("enabled", true, "run the analysis (the table's presence asks for it)"),
+          number("interval", 0.0, "s", "also analyse at this interval (rings over time); 0 = at move ends only").at_least(0.0),
+          number("container_radius", 0.06, "m", "cylinder given to voro++ as the container wall (the outer tube)").above(0.0),
+          number("center_x", 0.0, "m", "axis of the container and the region"),
+          number("center_y", 0.0, "m", "axis of the container and the region"),
+          number("bottom", 0.0, "m", "height of the container bottom (the window), the region's base"),
+          number("region_radius", 0.030, "m", "printing region: disc radius (paper: 15 d)").above(0.0),
+          number("region_height", 0.010, "m", "printing region: height (paper: 5 d, the layer after compression)").above(0.0),
+          number("ring_width", 0.004, "m", "width of the concentric rings (paper: 2 d)").above(0.0),
+          number("ring_max", 0.040, "m", "rings out to this radius (paper: 20 d)").above(0.0),
+          number("max_reach", 3.0, "radii", "discard cells reaching farther than this from their centre (open cells at "
+                 "a free surface or under a raised part); 0 = keep").at_least(0.0),
+          boolean("keep_wall_cells", false, "keep cells cut by the container (the paper discards them)"),
+          boolean("keep_layer_boundary_cells", true, "keep cells bounded only by the window and the platform (the layer's "
+                  "own faces); cells on the tube, the inner cylinder's side or the free surface are still discarded"),
+          text("platform_part", "", "the apparatus inner_cylinder wall whose platform bounds the region (voro++ wall); "
+               "empty: none")},
          "", "", true},
         {"granular.types.*", "A particle material type.",
          {integer("id", std::nullopt, "type id used in particle files (1, 2, ...)").range(1, 64),
@@ -160,9 +187,9 @@ const FileSchema& dem_schema() {
           text("after", "", "start when this move ends (plus delay)"),
           number("delay", 0.0, "s", "after `after` ends").at_least(0.0),
           number("duration", 1e30, "s", "how long it runs; with until = coverage or torque, its cap").above(0.0),
-          text("until", "time", "end after the duration, or earlier on a condition").one_of({"time", "coverage", "torque"}),
-          number("threshold", 0.0, "1 or N m", "coverage fraction, or |torque| about the watched part's axis").at_least(0.0),
-          text("torque_part", "", "part whose torque is watched (default: the moving part)"),
+          text("until", "time", "end after the duration, or earlier on a condition").one_of({"time", "coverage", "torque", "force"}),
+          number("threshold", 0.0, "1, N m or N", "coverage fraction, |torque| about the watched part's axis, or |force| along it").at_least(0.0),
+          text("torque_part", "", "part whose torque or force is watched (default: the moving part)"),
           number("coverage_radius", 0.0325, "m", "printing disc seen by the camera").above(0.0),
           number("coverage_x", 0.0, "m", "its centre"), number("coverage_y", 0.0, "m", "its centre"),
           number("coverage_bottom", 0.0, "m", "height of the bottom (window)"),
@@ -204,6 +231,50 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     return it->second;
   };
 
+  // Mesh walls are built first: insertion must not place spheres inside a part (the screw blades).
+  std::map<std::string, std::pair<granular::TriangleMesh, granular::PartKinematics>> meshes;
+  for (const auto& name : values.children("granular.walls")) {
+    const ParameterView w(values, "granular.walls." + name);
+    if (w.text("model") != "apparatus" && w.text("model") != "stl") continue;
+    granular::TriangleMesh mesh;
+    granular::PartKinematics kin({0, 0, 0}, {0, 0, 1});
+    try {
+      if (w.text("model") == "apparatus") {
+        granular::ApparatusGeometry ag;
+        ag.inner_radius = w.number("inner_radius"); ag.outer_radius = w.number("outer_radius");
+        ag.height = w.number("height"); ag.segments = static_cast<int>(w.integer("segments"));
+        ag.inner_blades = static_cast<int>(w.integer("inner_blades"));
+        ag.inner_blade_width = w.number("inner_blade_width"); ag.inner_blade_height = w.number("inner_blade_height");
+        ag.platform_height = w.number("platform_height"); ag.closing_disc_height = w.number("closing_disc_height");
+        ag.closing_vanes = static_cast<int>(w.integer("closing_vanes"));
+        ag.closing_vane_depth = w.number("closing_vane_depth");
+        ag.closing_vane_span = w.number("closing_vane_span");
+        ag.screw_starts = static_cast<int>(w.integer("screw_starts"));
+        ag.screw_width = w.number("screw_width"); ag.screw_pitch = w.number("screw_pitch");
+        ag.screw_bottom = w.number("screw_bottom"); ag.screw_top = w.number("screw_top");
+        const std::string part_name = w.text("part");
+        mesh = part_name == "inner_cylinder" ? granular::make_inner_cylinder(ag)
+               : part_name == "closing_disc" ? granular::make_closing_disc(ag)
+               : part_name == "outer_tube"   ? granular::make_outer_tube(ag)
+                                             : granular::make_bottom_disc(ag);
+      } else {
+        const std::string f = w.text("file");
+        const auto path = std::filesystem::path(f).is_absolute() ? std::filesystem::path(f) : scene_dir / f;
+        granular::MeshTransform tr;
+        tr.scale = w.number("scale");
+        tr.rotation_axis = {w.number("rotation_axis_x"), w.number("rotation_axis_y"), w.number("rotation_axis_z")};
+        tr.rotation_angle = w.number("rotation_angle");
+        tr.offset = {w.number("offset_x"), w.number("offset_y"), w.number("offset_z")};
+        mesh = granular::read_stl(path.string(), tr);
+        kin = granular::PartKinematics({w.number("axis_point_x"), w.number("axis_point_y"), w.number("axis_point_z")},
+                                       {w.number("axis_x"), w.number("axis_y"), w.number("axis_z")});
+      }
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(w.prefix() + ": " + e.what());
+    }
+    meshes.emplace(name, std::make_pair(std::move(mesh), std::move(kin)));
+  }
+
   // Particles: file, then insertion (both may be given).
   granular::ParticleStore particles;
   const std::string file = g.text("particles_file");
@@ -232,6 +303,20 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     r.type = type_id("granular.insert.type", in.text("type"));
     if (r.count == 0 && r.packing_fraction == 0.0)
       throw std::invalid_argument("granular.insert: give count or packing_fraction");
+    if (in.number("r_max") > 0.0)
+      r.annulus = granular::AnnulusRegion{in.number("axis_x"), in.number("axis_y"), in.number("r_min"), in.number("r_max")};
+    else if (in.number("r_min") > 0.0)
+      throw std::invalid_argument("granular.insert.r_min: an annulus also needs r_max");
+    std::vector<granular::MeshContactFinder> finders;
+    for (const auto& [name, m] : meshes) finders.emplace_back(m.first, 4.0 * r.radius * (1.0 + r.radius_spread));
+    std::vector<std::int32_t> near;
+    r.blocked = [&](double x, double y, double z, double rad) {
+      for (const auto& f : finders) {
+        f.triangles_within({x, y, z}, rad, near);
+        if (!near.empty()) return true;
+      }
+      return false;
+    };
     granular::ParticleStore inserted = granular::insert_random(r);
     for (std::size_t i = 0; i < inserted.size(); ++i) {
       particles.push_back(inserted.x[i], inserted.y[i], inserted.z[i], inserted.radius[i], inserted.type[i]);
@@ -292,41 +377,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
         throw std::invalid_argument(w.prefix() + ": " + e.what());
       }
     } else if (w.text("model") == "apparatus" || w.text("model") == "stl") {
-      granular::TriangleMesh mesh;
-      granular::PartKinematics kin({0, 0, 0}, {0, 0, 1});
-      try {
-        if (w.text("model") == "apparatus") {
-          granular::ApparatusGeometry ag;
-          ag.inner_radius = w.number("inner_radius"); ag.outer_radius = w.number("outer_radius");
-          ag.height = w.number("height"); ag.segments = static_cast<int>(w.integer("segments"));
-          ag.inner_blades = static_cast<int>(w.integer("inner_blades"));
-          ag.inner_blade_width = w.number("inner_blade_width"); ag.inner_blade_height = w.number("inner_blade_height");
-          ag.platform_height = w.number("platform_height"); ag.closing_disc_height = w.number("closing_disc_height");
-          ag.closing_vanes = static_cast<int>(w.integer("closing_vanes"));
-          ag.closing_vane_depth = w.number("closing_vane_depth");
-          ag.screw_starts = static_cast<int>(w.integer("screw_starts"));
-          ag.screw_width = w.number("screw_width"); ag.screw_pitch = w.number("screw_pitch");
-          ag.screw_bottom = w.number("screw_bottom"); ag.screw_top = w.number("screw_top");
-          const std::string part_name = w.text("part");
-          mesh = part_name == "inner_cylinder" ? granular::make_inner_cylinder(ag)
-                 : part_name == "closing_disc" ? granular::make_closing_disc(ag)
-                 : part_name == "outer_tube"   ? granular::make_outer_tube(ag)
-                                               : granular::make_bottom_disc(ag);
-        } else {
-          const std::string f = w.text("file");
-          const auto path = std::filesystem::path(f).is_absolute() ? std::filesystem::path(f) : scene_dir / f;
-          granular::MeshTransform tr;
-          tr.scale = w.number("scale");
-          tr.rotation_axis = {w.number("rotation_axis_x"), w.number("rotation_axis_y"), w.number("rotation_axis_z")};
-          tr.rotation_angle = w.number("rotation_angle");
-          tr.offset = {w.number("offset_x"), w.number("offset_y"), w.number("offset_z")};
-          mesh = granular::read_stl(path.string(), tr);
-          kin = granular::PartKinematics({w.number("axis_point_x"), w.number("axis_point_y"), w.number("axis_point_z")},
-                                         {w.number("axis_x"), w.number("axis_y"), w.number("axis_z")});
-        }
-      } catch (const std::exception& e) {
-        throw std::invalid_argument(w.prefix() + ": " + e.what());
-      }
+      auto& [mesh, kin] = meshes.at(name);
       double rmax = 0.0;
       for (double r : dem.particles().radius) rmax = std::max(rmax, r);
       dem.add_mesh(granular::MeshWall(name, std::move(mesh), std::move(kin), t, 4.0 * rmax));
@@ -381,7 +432,8 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     s.duration = m.number("duration") >= 1e29 ? std::numeric_limits<double>::infinity() : m.number("duration");
     const std::string until = m.text("until");
     s.until = until == "time" ? granular::MoveEnd::Duration
-              : until == "coverage" ? granular::MoveEnd::Coverage : granular::MoveEnd::Torque;
+              : until == "coverage" ? granular::MoveEnd::Coverage
+              : until == "force"    ? granular::MoveEnd::Force : granular::MoveEnd::Torque;
     s.threshold = m.number("threshold");
     s.torque_mesh = s.mesh;
     if (!m.text("torque_part").empty()) {
@@ -418,6 +470,33 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   scene.output_interval = g.number("output_interval");
   scene.snapshot_interval = g.number("snapshot_interval");
   scene.checkpoint_interval = g.number("checkpoint_interval");
+  if (g.has("analysis.enabled") && ParameterView(values, "granular.analysis").boolean("enabled")) {
+    const ParameterView a(values, "granular.analysis");
+    DemAnalysis an;
+    an.interval = a.number("interval");
+    auto& c = an.spec.container;
+    const double cx = a.number("center_x"), cy = a.number("center_y"), R = a.number("container_radius");
+    c.cylinder = granular::VoronoiContainer::Cylinder{cx, cy, R};
+    c.lo[0] = cx - R; c.hi[0] = cx + R; c.lo[1] = cy - R; c.hi[1] = cy + R;
+    c.lo[2] = a.number("bottom"); c.hi[2] = c.lo[2];  // top: from the particles at each analysis
+    c.max_reach = a.number("max_reach");
+    c.keep_wall_cells = a.boolean("keep_wall_cells");
+    c.keep_layer_boundary_cells = a.boolean("keep_layer_boundary_cells");
+    if (const std::string part = a.text("platform_part"); !part.empty()) {
+      const auto m = mesh_of.find(part);
+      const ParameterView w(values, "granular.walls." + part);
+      if (m == mesh_of.end() || w.text("model") != "apparatus" || w.text("part") != "inner_cylinder")
+        throw std::invalid_argument("granular.analysis.platform_part: '" + part + "' is not an apparatus inner_cylinder wall");
+      an.platform_mesh = m->second;
+      c.platform = granular::VoronoiContainer::Platform{cx, cy, w.number("inner_radius"), w.number("platform_height")};
+    }
+    an.spec.region = {cx, cy, a.number("bottom"), a.number("region_radius"), a.number("region_height")};
+    an.spec.ring_width = a.number("ring_width");
+    an.spec.ring_max = a.number("ring_max");
+    if (an.spec.ring_width > an.spec.ring_max)
+      throw std::invalid_argument("granular.analysis.ring_width: wider than ring_max");
+    scene.analysis = an;
+  }
   return scene;
 }
 

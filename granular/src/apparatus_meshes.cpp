@@ -104,7 +104,8 @@ TriangleMesh make_closing_disc(const ApparatusGeometry& g) {
   b.annulus(g.inner_radius, g.outer_radius, z, g.segments, cells(w, 2 * seg));
   for (int k = 0; k < g.closing_vanes; ++k) {
     const double a = kTwoPi * (k + 0.5) / g.closing_vanes;
-    const double r0 = g.inner_radius + 0.1 * w, r1 = g.outer_radius - 0.1 * w;
+    const double gap = 0.5 * (1.0 - g.closing_vane_span) * w;  // clearance to each cylinder
+    const double r0 = g.inner_radius + gap, r1 = g.outer_radius - gap;
     const Vec3 o{r0 * std::cos(a), r0 * std::sin(a), z - g.closing_vane_depth};
     const Vec3 u{(r1 - r0) * std::cos(a), (r1 - r0) * std::sin(a), 0.0};
     b.plate(o, u, {0, 0, g.closing_vane_depth}, cells(r1 - r0, seg), cells(g.closing_vane_depth, seg));

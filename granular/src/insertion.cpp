@@ -18,7 +18,17 @@ ParticleStore insert_random(const InsertionRequest& r) {
   for (int a = 0; a < 3; ++a)
     if (r.region.hi[a] - r.region.lo[a] <= 2.0 * rmax)
       throw std::invalid_argument("insertion: region is thinner than a particle");
-  const double target_volume = r.packing_fraction * r.region.volume();
+  double region_volume = r.region.volume();
+  if (r.annulus) {
+    const AnnulusRegion& a = *r.annulus;
+    if (!(a.r_max > a.r_min) || a.r_min < 0.0) throw std::invalid_argument("insertion: annulus needs 0 <= r_min < r_max");
+    if (a.r_max - a.r_min <= 2.0 * rmax) throw std::invalid_argument("insertion: annulus is thinner than a particle");
+    if (a.cx - a.r_max < r.region.lo[0] || a.cx + a.r_max > r.region.hi[0] || a.cy - a.r_max < r.region.lo[1] ||
+        a.cy + a.r_max > r.region.hi[1])
+      throw std::invalid_argument("insertion: the box must contain the annulus' outer circle");
+    region_volume = std::numbers::pi * (a.r_max * a.r_max - a.r_min * a.r_min) * (r.region.hi[2] - r.region.lo[2]);
+  }
+  const double target_volume = r.packing_fraction * region_volume;
   std::mt19937_64 rng(r.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   // Hash grid of cell size 2 rmax: a new sphere can only overlap spheres in the 27 cells around it.
@@ -34,12 +44,17 @@ ParticleStore insert_random(const InsertionRequest& r) {
   while (!done()) {
     if (++attempts > r.max_attempts)
       throw std::runtime_error("insertion: placed " + std::to_string(p.size()) + " spheres (packing " +
-                               std::to_string(volume / r.region.volume()) + ") after " +
+                               std::to_string(volume / region_volume) + ") after " +
                                std::to_string(r.max_attempts) + " attempts; the target is beyond random sequential "
                                "addition (~0.38): insert fewer and let them settle");
     const double rad = r.radius * (1.0 + r.radius_spread * (2.0 * u01(rng) - 1.0));
     double c[3];
     for (int a = 0; a < 3; ++a) c[a] = r.region.lo[a] + rad + (r.region.hi[a] - r.region.lo[a] - 2.0 * rad) * u01(rng);
+    if (r.annulus) {
+      const double rr = std::hypot(c[0] - r.annulus->cx, c[1] - r.annulus->cy);
+      if (rr < r.annulus->r_min + rad || rr > r.annulus->r_max - rad) continue;
+    }
+    if (r.blocked && r.blocked(c[0], c[1], c[2], rad)) continue;
     const long ci = static_cast<long>(std::floor(c[0] / h)), cj = static_cast<long>(std::floor(c[1] / h)),
                ck = static_cast<long>(std::floor(c[2] / h));
     bool free = true;

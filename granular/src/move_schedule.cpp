@@ -50,7 +50,7 @@ MoveSchedule::MoveSchedule(std::vector<MoveSpec> moves, DemSystem& dem) : spec_(
     const MoveSpec& m = spec_[k];
     if (!index.emplace(m.name, k).second) throw std::invalid_argument("moves: '" + m.name + "' is defined twice");
     if (m.mesh >= dem.mesh_count()) throw std::invalid_argument("moves." + m.name + ": its part is not a mesh wall");
-    if (m.until == MoveEnd::Torque && m.torque_mesh >= dem.mesh_count())
+    if ((m.until == MoveEnd::Torque || m.until == MoveEnd::Force) && m.torque_mesh >= dem.mesh_count())
       throw std::invalid_argument("moves." + m.name + ": its torque part is not a mesh wall");
     if (!(m.duration > 0.0)) throw std::invalid_argument("moves." + m.name + ": duration must be > 0");
     if (m.until != MoveEnd::Duration && !std::isfinite(m.duration))
@@ -138,6 +138,13 @@ void MoveSchedule::update(DemSystem& dem) {
       r.measured = bottom_coverage(dem.particles(), m.coverage);
       met = r.measured >= m.threshold;
       what = "coverage ";
+    } else if (m.until == MoveEnd::Force) {
+      const auto& part = dem.mesh(m.torque_mesh);
+      const auto& f = part.load();
+      const Vec3& a = part.kinematics().axis();
+      r.measured = std::abs(f[0] * a[0] + f[1] * a[1] + f[2] * a[2]);
+      met = r.measured >= m.threshold;
+      what = "force ";
     } else {
       r.measured = std::abs(dem.mesh(m.torque_mesh).axial_torque());
       met = r.measured >= m.threshold;

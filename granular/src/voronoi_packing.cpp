@@ -13,8 +13,9 @@ namespace sinter::granular {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void accumulate(PackingStats& s, double& sum, double& sum2, double phi) {
+void accumulate(PackingStats& s, double& sum, double& sum2, double phi, double radius) {
   ++s.particles;
+  s.solid_volume += 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   if (std::isnan(phi)) return;
   ++s.used;
   sum += phi;
@@ -25,6 +26,48 @@ void finish(PackingStats& s, double sum, double sum2) {
   s.mean = sum / static_cast<double>(s.used);
   s.std = std::sqrt(std::max(0.0, sum2 / static_cast<double>(s.used) - s.mean * s.mean));
 }
+
+// voro++ wall ids: the platform face, the cylinder's side and its edge.
+constexpr int kPlatformFace = -20, kPlatformSide = -21, kPlatformEdge = -22;
+constexpr int kBoxBottom = -5;  // voro++ numbers box faces -1..-6 (x lo, x hi, y lo, y hi, z lo, z hi)
+
+// A solid cylinder {r < R, z > z0} as a voro++ wall: each cell is cut by the
+// plane through the point of the solid closest to its particle, perpendicular
+// to the direction to it (voro++'s own convention for curved walls).
+class PlatformWall : public voro::wall {
+public:
+  explicit PlatformWall(const VoronoiContainer::Platform& p) : p_(p) {}
+  bool point_inside(double x, double y, double z) override {
+    return !(std::hypot(x - p_.cx, y - p_.cy) < p_.radius && z > p_.z);
+  }
+  bool cut_cell(voro::voronoicell& c, double x, double y, double z) override { return cut(c, x, y, z); }
+  bool cut_cell(voro::voronoicell_neighbor& c, double x, double y, double z) override { return cut(c, x, y, z); }
+
+private:
+  template <class Cell>
+  bool cut(Cell& c, double x, double y, double z) const {
+    const double dx = x - p_.cx, dy = y - p_.cy, r = std::hypot(dx, dy);
+    double n[3], h;
+    int id;
+    if (r < p_.radius) {  // under the platform
+      n[0] = 0.0; n[1] = 0.0; n[2] = 1.0;
+      h = p_.z - z;
+      id = kPlatformFace;
+    } else if (z >= p_.z) {  // beside the cylinder
+      n[0] = -dx / r; n[1] = -dy / r; n[2] = 0.0;
+      h = r - p_.radius;
+      id = kPlatformSide;
+    } else {  // below and outside: the platform's rim is closest
+      const double a = r - p_.radius, b = p_.z - z;
+      h = std::hypot(a, b);
+      n[0] = -dx / r * a / h; n[1] = -dy / r * a / h; n[2] = b / h;
+      id = kPlatformEdge;
+    }
+    if (!(h > 0.0)) return false;
+    return c.nplane(n[0], n[1], n[2], 2.0 * h, id);  // keeps n . X <= h relative to the particle
+  }
+  VoronoiContainer::Platform p_;
+};
 }  // namespace
 
 LocalPacking local_packing_fractions(const ParticleStore& p, const VoronoiContainer& c) {
@@ -51,6 +94,11 @@ LocalPacking local_packing_fractions(const ParticleStore& p, const VoronoiContai
     wall.emplace(c.cylinder->cx, c.cylinder->cy, 0.5 * (c.lo[2] + c.hi[2]), 0.0, 0.0, 1.0, c.cylinder->radius);
     con.add_wall(*wall);
   }
+  std::optional<PlatformWall> platform;
+  if (c.platform) {
+    platform.emplace(*c.platform);
+    con.add_wall(*platform);
+  }
   for (std::size_t i = 0; i < n; ++i) con.put(static_cast<int>(i), p.x[i], p.y[i], p.z[i], p.radius[i]);
 
   voro::c_loop_all loop(con);
@@ -66,9 +114,14 @@ LocalPacking local_packing_fractions(const ParticleStore& p, const VoronoiContai
       lp.total_cell_volume += v;
       cell.neighbors(neighbours);
       // voro++ numbers box faces -1..-6 and added walls from -7 down.
-      lp.on_wall[i] = std::any_of(neighbours.begin(), neighbours.end(), [](int k) { return k < 0; }) ? 1 : 0;
+      const bool keep_layer = c.keep_layer_boundary_cells;
+      lp.on_wall[i] = std::any_of(neighbours.begin(), neighbours.end(), [keep_layer](int k) {
+                        return k < 0 && !(keep_layer && (k == kBoxBottom || k == kPlatformFace));
+                      }) ? 1 : 0;
       const double r = p.radius[i];
-      if (!lp.on_wall[i] || c.keep_wall_cells) lp.phi[i] = 4.0 / 3.0 * std::numbers::pi * r * r * r / v;
+      const bool open = c.max_reach > 0.0 && !lp.on_wall[i] && cell.max_radius_squared() > c.max_reach * c.max_reach * r * r;
+      if (open) ++lp.open;
+      else if (!lp.on_wall[i] || c.keep_wall_cells) lp.phi[i] = 4.0 / 3.0 * std::numbers::pi * r * r * r / v;
     } while (loop.inc());
   for (std::size_t i = 0; i < n; ++i) {
     if (!computed[i]) ++lp.not_computed;
@@ -83,7 +136,7 @@ PackingStats region_stats(const ParticleStore& p, const LocalPacking& lp, const 
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double dx = p.x[i] - r.cx, dy = p.y[i] - r.cy, dz = p.z[i] - r.z_bottom;
     if (dx * dx + dy * dy > r.radius * r.radius || dz < 0.0 || dz > r.height) continue;
-    accumulate(s, sum, sum2, lp.phi[i]);
+    accumulate(s, sum, sum2, lp.phi[i], p.radius[i]);
   }
   finish(s, sum, sum2);
   return s;
@@ -101,7 +154,7 @@ std::vector<PackingStats> ring_stats(const ParticleStore& p, const LocalPacking&
     const double rr = std::hypot(p.x[i] - slab.cx, p.y[i] - slab.cy);
     if (rr >= r_max) continue;
     const auto k = std::min(rings - 1, static_cast<std::size_t>(rr / ring_width));
-    accumulate(out[k], sum[k], sum2[k], lp.phi[i]);
+    accumulate(out[k], sum[k], sum2[k], lp.phi[i], p.radius[i]);
   }
   for (std::size_t k = 0; k < rings; ++k) finish(out[k], sum[k], sum2[k]);
   return out;

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "sinter/granular/packing_analysis.hpp"
 #include "sinter/granular/voronoi_packing.hpp"
 
 using namespace sinter::granular;
@@ -125,4 +126,84 @@ TEST(Voronoi, RegionAndRingsCountCentresAndAverageKeptCells) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.z[i] <= 3.2e-3 && std::hypot(p.x[i] - 5e-3, p.y[i] - 5e-3) < 5e-3) ++in_slab;
   EXPECT_EQ(total, in_slab);
+}
+
+TEST(Voronoi, MaxReachDiscardsExactlyTheCellsReachingFarther) {
+  // Interior cells of touching spheres on a cubic lattice are cubes of side 2r: their corners lie
+  // sqrt(3) r from the centre. A reach just above keeps them all, just below opens them all.
+  const int n = 5;
+  const double a = 1e-3, r = a / 2;
+  const ParticleStore p = cubic(n, a, r);
+  VoronoiContainer c = box(n * a);
+  c.max_reach = std::sqrt(3.0) * (1.0 + 1e-6);
+  LocalPacking lp = local_packing_fractions(p, c);
+  EXPECT_EQ(lp.open, 0u);
+  EXPECT_EQ(lp.discarded, p.size() - 27u);
+  c.max_reach = std::sqrt(3.0) * (1.0 - 1e-6);
+  lp = local_packing_fractions(p, c);
+  EXPECT_EQ(lp.open, 27u);
+  EXPECT_EQ(lp.discarded, p.size());
+}
+
+TEST(Voronoi, PlatformWallClosesTheLayerAndLayerBoundaryCellsAreKept) {
+  // Three layers of a cubic lattice (6 x 6 columns) in a box ten spacings tall, under a platform at
+  // the top of the third layer. With the platform as a voro++ wall every cell is the cube a^3; without
+  // it the top layer's cells reach up to the box's lid. With keep_layer_boundary_cells the cells on
+  // the bottom and under the platform count (phi = pi/6), those on the side faces do not.
+  const double a = 1e-3;
+  ParticleStore p;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 3; ++k) p.push_back((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a, a / 2, 1);
+  VoronoiContainer c;
+  c.hi[0] = c.hi[1] = 6 * a;
+  c.hi[2] = 10 * a;
+  LocalPacking open = local_packing_fractions(p, c);
+  double top_cell = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.z[i] > 2 * a) top_cell = std::max(top_cell, open.cell_volume[i]);
+  EXPECT_NEAR(top_cell / (a * a * a), 8.0, 1e-9);  // from z = 2a up to the lid at 10a
+
+  c.platform = VoronoiContainer::Platform{3 * a, 3 * a, 100 * a, 3 * a};
+  c.keep_layer_boundary_cells = true;
+  const LocalPacking lp = local_packing_fractions(p, c);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_NEAR(lp.cell_volume[i] / (a * a * a), 1.0, 1e-9);
+    if (!std::isnan(lp.phi[i])) {
+      ++kept;
+      EXPECT_NEAR(lp.phi[i], std::numbers::pi / 6.0, 1e-9);
+    }
+  }
+  EXPECT_EQ(kept, 16u * 3u);  // the 4 x 4 inner columns, all three layers
+  c.keep_layer_boundary_cells = false;
+  EXPECT_EQ(p.size() - local_packing_fractions(p, c).discarded, 16u);  // the middle layer only
+}
+
+TEST(Voronoi, RegionSolidFractionIsTheSolidVolumeOfTheCentresInside) {
+  // A 1 mm cubic lattice, region r <= 2.2 mm about (4, 4) mm, 3 mm high: 13 columns of 3 centres.
+  const double a = 1e-3, r = 0.4e-3;
+  const ParticleStore p = cubic(8, a, r);
+  PackingAnalysisSpec s;
+  s.container = box(8 * a);
+  s.region = {4e-3, 4e-3, 0.0, 2.2e-3, 3e-3};
+  s.ring_width = 1e-3;
+  s.ring_max = 3e-3;
+  const PackingReport rep = analyse_packing(p, s);
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    inside += std::hypot(p.x[i] - 4e-3, p.y[i] - 4e-3) <= 2.2e-3 && p.z[i] <= 3e-3;
+  EXPECT_EQ(rep.region.particles, inside);
+  const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  EXPECT_NEAR(rep.solid_fraction, inside * vp / (std::numbers::pi * 2.2e-3 * 2.2e-3 * 3e-3), 1e-12);
+  double ring_solid = 0.0;
+  for (const auto& q : rep.rings) ring_solid += q.stats.solid_volume;
+  std::size_t slab = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) slab += std::hypot(p.x[i] - 4e-3, p.y[i] - 4e-3) < 3e-3 && p.z[i] <= 3e-3;
+  EXPECT_NEAR(ring_solid, slab * vp, 1e-18);
+  // An empty region has no cells to average: <phi> 0 over 0 used, solid fraction 0.
+  s.region.z_bottom = 20e-3;
+  const PackingReport empty = analyse_packing(p, s);
+  EXPECT_EQ(empty.region.particles, 0u);
+  EXPECT_EQ(empty.solid_fraction, 0.0);
 }

@@ -3,6 +3,7 @@
 // models, walls, gravity and its schedule, built into a granular::DemSystem.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "sinter/coupling/schema.hpp"
 #include "sinter/granular/dem_system.hpp"
 #include "sinter/granular/move_schedule.hpp"
+#include "sinter/granular/packing_analysis.hpp"
 
 namespace sinter::coupling {
 
@@ -18,6 +20,15 @@ struct DemWallInfo {
   std::string name;
   Kind kind = Kind::Plane;
   std::size_t index = 0;  // among planes, cylinders or mesh walls
+};
+
+// [granular.analysis]: the packing analysis at move ends and at an interval.
+struct DemAnalysis {
+  granular::PackingAnalysisSpec spec;  // container z top: taken from the particles each time
+  double interval = 0.0;               // s, 0 = move ends only
+  // Mesh index of the inner cylinder whose platform is a voro++ wall; the
+  // platform's height in spec is its initial one, the part's offset is added.
+  std::optional<std::size_t> platform_mesh;
 };
 
 struct DemScene {
@@ -29,6 +40,7 @@ struct DemScene {
   std::vector<DemWallInfo> walls;
   granular::MoveSchedule schedule;  // moves of the mesh parts ([granular.moves.*]); empty without
   std::vector<std::string> type_names;  // index = type id - 1
+  std::optional<DemAnalysis> analysis;
 };
 
 const FileSchema& dem_schema();

@@ -22,6 +22,7 @@ struct ApparatusGeometry {
   double closing_disc_height = 0.050;// m, initial height of the disc
   int closing_vanes = 6;
   double closing_vane_depth = 0.010; // m, below the disc
+  double closing_vane_span = 0.8;    // fraction of the gap between the cylinders the vanes cover, centred
   // (C) helical screw-conveyor blades on the outer tube's inner wall
   int screw_starts = 2;
   double screw_width = 0.008;        // m, radial extent inwards from the tube wall

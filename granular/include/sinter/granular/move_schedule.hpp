@@ -26,7 +26,8 @@ struct CoverageView {
 };
 double bottom_coverage(const ParticleStore& p, const CoverageView& v);
 
-enum class MoveEnd { Duration, Coverage, Torque };
+// Force: the load on the watched part along its axis (a closing disc stopping on the bed's resistance).
+enum class MoveEnd { Duration, Coverage, Torque, Force };
 
 struct MoveSpec {
   std::string name;
@@ -37,8 +38,8 @@ struct MoveSpec {
   double delay = 0.0;            // s
   double duration = std::numeric_limits<double>::infinity();  // s, or the cap of a conditional move
   MoveEnd until = MoveEnd::Duration;
-  double threshold = 0.0;        // coverage fraction, or |axial torque| in N m
-  std::size_t torque_mesh = 0;   // part whose torque is watched
+  double threshold = 0.0;        // coverage fraction, |axial torque| in N m, or |axial force| in N
+  std::size_t torque_mesh = 0;   // part whose torque or force is watched
   CoverageView coverage;
 };
 

@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""The deposition study's validation (issue 5) on the CI scene, from the runs of run_variant.py:
+  - after move 1 the printing region is empty at 0 g and -1 g, not at +1 g (powder flows in under
+    gravity only);
+  - after homogenisation (moves 6-7) <phi> at +1 g and 0 g differ by less than 10 %;
+  - after compression (move 8) <phi> is higher than after homogenisation, for every g-level and for
+    kappa = 1e-4 and 1e5 J/m^3.
+check_validation.py DIR: DIR holds g+1_k1e-4, g0_k1e-4, g-1_k1e-4, g+1_k1e5."""
+import json
+import os
+import sys
+
+base = sys.argv[1]
+failures = []
+
+
+def expect(cond, msg):
+    print(("ok   " if cond else "FAIL ") + msg)
+    if not cond:
+        failures.append(msg)
+
+
+def after(run):
+    """The region's packing after each move, by move name."""
+    with open(os.path.join(base, run, "summary.json")) as f:
+        s = json.load(f)
+    return {m["name"]: m.get("packing") for m in s["moves"]}
+
+
+runs = {name: after(name) for name in ("g+1_k1e-4", "g0_k1e-4", "g-1_k1e-4", "g+1_k1e5")}
+for name, moves in runs.items():
+    missing = [m for m in ("1", "7", "8") if moves.get(m) is None]
+    expect(not missing, f"{name}: analysed after moves 1, 7 and 8 (missing {missing})")
+if failures:
+    sys.exit(1)
+
+# Move 1: the region fills only where gravity pulls powder down into the gap the platform opened.
+for name in ("g0_k1e-4", "g-1_k1e-4"):
+    n = runs[name]["1"]["particles"]
+    expect(n == 0, f"{name}: printing region empty after move 1 ({n} particles)")
+n1 = runs["g+1_k1e-4"]["1"]["particles"]
+sf1 = runs["g+1_k1e-4"]["1"]["solid_fraction"]
+expect(n1 >= 5, f"g+1_k1e-4: powder under the platform after move 1 ({n1} particles, solid fraction {sf1:.3f})")
+
+# Moves 6-7: homogenisation makes the layer independent of gravity.
+p1, p0 = runs["g+1_k1e-4"]["7"]["phi_mean"], runs["g0_k1e-4"]["7"]["phi_mean"]
+rel = abs(p1 - p0) / p0 if p0 > 0 else float("inf")
+expect(rel < 0.10, f"<phi> after move 7: +1 g {p1:.4f}, 0 g {p0:.4f}, relative difference {rel:.3f} < 0.10")
+
+# Move 8: compression raises <phi>.
+for name, moves in runs.items():
+    a7, a8 = moves["7"]["phi_mean"], moves["8"]["phi_mean"]
+    expect(a8 > a7, f"{name}: <phi> after compression {a8:.4f} > after homogenisation {a7:.4f}")
+
+print(f"deposition validation: {len(failures)} failed")
+sys.exit(1 if failures else 0)
