@@ -7,7 +7,10 @@ add_library(sinter_coupling STATIC
   src/builtin_models.cpp
   src/build.cpp
   src/dem_scene.cpp
+  src/dem_layer.cpp
   src/models/uniform_deposition.cpp
+  src/models/dem_deposition.cpp
+  src/models/library_deposition.cpp
   src/models/platform_compression.cpp
   src/models/thermal_common.cpp
   src/models/column1d_thermal.cpp

@@ -5,6 +5,7 @@ add_library(sinter_granular STATIC
   src/dem_system.cpp
   src/insertion.cpp
   src/voronoi_packing.cpp
+  src/packing_field.cpp
   src/triangle_mesh.cpp
   src/mesh_contact.cpp
   src/wall_motion.cpp

@@ -35,11 +35,18 @@ struct AnalyzeOptions {
   bool keep_wall_cells = false;
 };
 
+struct LibraryOptions {
+  std::filesystem::path scene;  // library scene (TOML, [library])
+  std::filesystem::path out;    // HDF5 file
+  bool quiet = false;
+};
+
 // Each returns the process exit status: 0 success, 2 bad input, 1 failure.
 int run_command(const RunOptions& o);
 int check_command(const std::filesystem::path& scene, const std::vector<std::string>& overrides);
 int sweep_command(const SweepOptions& o);
 int dem_command(const RunOptions& o);
 int analyze_command(const AnalyzeOptions& o);
+int deposition_library_command(const LibraryOptions& o);
 
 }  // namespace sinter::app

@@ -5,6 +5,7 @@
 //   sinter sweep SCENE --vary key=start:stop:count [...] --out DIR [--jobs N]
 //   sinter dem SCENE --out DIR [--set ...] | sinter dem --resume DIR
 //   sinter analyze SNAPSHOT [--out DIR] [--box ...] [--cylinder R] ...
+//   sinter deposition-library LIBRARY_SCENE --out lib.h5
 //   sinter schema            (prints the scene reference, docs/scenes.md)
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "deposition_library.hpp"
 #include "scene_loader.hpp"
 #include "sinter/coupling/schema.hpp"
 #include "version.hpp"
@@ -71,6 +73,13 @@ int main(int argc, char** argv) {
   an_cmd->add_option("--ring-max", an.ring_max, "outermost ring radius [d] (paper: 20)");
   an_cmd->add_flag("--keep-wall-cells", an.keep_wall_cells, "keep Voronoi cells cut by a wall (default: discard)");
 
+  LibraryOptions lib;
+  auto* lib_cmd = app.add_subcommand("deposition-library",
+                                     "run a DEM scene for every kappa and g-level of a library scene and store the layers (HDF5)");
+  lib_cmd->add_option("library_scene", lib.scene, "library scene (TOML, [library])")->required();
+  lib_cmd->add_option("--out,-o", lib.out, "library file to write (HDF5)")->required();
+  lib_cmd->add_flag("--quiet,-q", lib.quiet, "no progress output");
+
   app.add_subcommand("schema", "print the scene and material file reference (Markdown)");
 
   try {
@@ -81,6 +90,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    install_deposition_input();  // the dem and library deposition models read their files through the app
     if (*run_cmd) {
       if (!resume_dir.empty()) {
         run.resume = true;
@@ -89,9 +99,10 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "sinter run: give SCENE and --out DIR, or --resume DIR\n");
         return 2;
       }
+      if (!run.resume) run.overrides = with_absolute_deposition_paths(run.scene, run.overrides);
       return run_command(run);
     }
-    if (*check_cmd) return check_command(check_scene, check_overrides);
+    if (*check_cmd) return check_command(check_scene, with_absolute_deposition_paths(check_scene, check_overrides));
     if (*dem_cmd) {
       if (!dem_resume.empty()) {
         dem.resume = true;
@@ -102,7 +113,11 @@ int main(int argc, char** argv) {
       }
       return dem_command(dem);
     }
-    if (*sweep_cmd) return sweep_command(sweep);
+    if (*sweep_cmd) {
+      sweep.overrides = with_absolute_deposition_paths(sweep.scene, sweep.overrides);
+      return sweep_command(sweep);
+    }
+    if (*lib_cmd) return deposition_library_command(lib);
     if (*an_cmd) {
       for (double v : {an.region_radius, an.region_height, an.ring_width, an.ring_max})
         if (!(v > 0.0)) throw InputError("sinter analyze: region and ring sizes must be > 0 (in diameters)");

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "sinter/coupling/registry.hpp"
 
@@ -131,12 +132,17 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   observer.on_stage(state, k, "compression");
   const CompressedLayer layer = compression_->compress(fresh);
   const auto n = static_cast<std::size_t>(cells_per_layer_);
+  // A packing profile (DEM deposition) goes in cell by cell, its first entry next to the window.
+  const bool profiled = !layer.packing_profile.empty();
+  if (profiled && layer.packing_profile.size() != n)
+    throw std::logic_error("compressed layer profile has " + std::to_string(layer.packing_profile.size()) +
+                           " cells, the build has " + std::to_string(n) + " per layer");
   c.insert_cells(nw, n);
   for (std::size_t i = nw; i < nw + n; ++i) {
     c.thickness[i] = layer.thickness / static_cast<double>(n);
     c.body[i] = kLayer;
     c.layer[i] = k;
-    c.initial_packing[i] = c.packing[i] = layer.packing;
+    c.initial_packing[i] = c.packing[i] = profiled ? layer.packing_profile[i - nw] : layer.packing;
     c.temperature[i] = c.peak_temperature[i] = layer.temperature;
   }
   record(state, "compression", 0.0, k);

@@ -3,7 +3,9 @@
 #include "sinter/coupling/registry.hpp"
 
 #include "models/column1d_thermal.hpp"
+#include "models/dem_deposition.hpp"
 #include "models/fv3d_thermal.hpp"
+#include "models/library_deposition.hpp"
 #include "models/oven_thermal.hpp"
 #include "models/platform_compression.hpp"
 #include "models/platform_rise.hpp"
@@ -23,6 +25,8 @@ const Registry<DepositionModel>& deposition_registry() {
   static const auto r = [] {
     Registry<DepositionModel> reg;
     reg.add(UniformDeposition::description(), make<UniformDeposition, DepositionModel>);
+    reg.add(DemDeposition::description(), make<DemDeposition, DepositionModel>);
+    reg.add(LibraryDeposition::description(), make<LibraryDeposition, DepositionModel>);
     return reg;
   }();
   return r;

@@ -8,7 +8,8 @@ namespace sinter::coupling {
 // The platform descends onto the fresh layer. Solid volume is conserved:
 // phi_c h_c = phi_d h_d. Packing cannot exceed max_packing; the excess solid
 // escapes laterally (into the powder around the printing region) and is
-// reported as a fraction of the deposited solid.
+// reported as a fraction of the deposited solid. A layer with a packing
+// profile (a DEM deposition) is compressed affinely, cell by cell.
 class PlatformCompression final : public CompressionModel {
 public:
   PlatformCompression(const ParameterView& p, const BuildContext& ctx);
@@ -16,6 +17,7 @@ public:
   static ModelDescription description();
 
 private:
+  CompressedLayer compress_profile(const FreshLayer& layer, CompressedLayer c) const;
   double descent_, max_packing_;
 };
 

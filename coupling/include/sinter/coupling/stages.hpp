@@ -2,6 +2,7 @@
 // The five stages every layer passes through, each an interface whose
 // implementations are chosen by name in the scene (registry.hpp):
 //   Deposition -> Compression -> Heating -> Sintering -> Rise.
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -11,19 +12,34 @@
 
 namespace sinter::coupling {
 
+// What a particle deposition (deposition.model = "dem" or "library") knows
+// about one cell of the fresh layer: the DEM bin it was coarse-grained from.
+struct DepositedCellStats {
+  std::int64_t particles = 0;   // particle centres in the cell's DEM bin
+  std::int64_t used = 0;        // of those, with a Voronoi cell off the walls
+  double local_mean = 0.0;      // mean local packing V_i / vol(C_i) of the used particles
+  double local_std = 0.0;       // its standard deviation
+  double coverage = 0.0;        // tessellated volume / bin volume (1: the bin was fully inside the DEM container)
+};
+
 // A freshly deposited layer, before compression.
 struct FreshLayer {
   double thickness = 0.0;     // m
-  double packing = 0.0;       // solid fraction
+  double packing = 0.0;       // solid fraction (the mean over the layer's cells when a profile is given)
   double temperature = 0.0;   // K
   std::string powder_kind;    // "SS", "RS", ...
+  // Packing of each of the layer's cells (build.cells_per_layer, equal thickness), from the window side up;
+  // empty: every cell at `packing`. With a profile, `packing` is its mean, so packing * thickness is the solid.
+  std::vector<double> packing_profile;
+  std::vector<DepositedCellStats> cell_stats;  // per cell, beside a profile (may be empty)
 };
 
 struct CompressedLayer {
   double thickness = 0.0;
-  double packing = 0.0;
+  double packing = 0.0;                 // mean over the cells when a profile is given
   double escaped_solid_fraction = 0.0;  // of the deposited solid volume
   double temperature = 0.0;
+  std::vector<double> packing_profile;  // per cell, window side up; empty: uniform at `packing`
 };
 
 // Temperatures of all cells sampled during a layer's thermal cycle; the

@@ -1,0 +1,93 @@
+#pragma once
+// A DEM deposition turned into a layer: run a DEM scene (the same scenes
+// `sinter dem` runs) to its end and coarse-grain the packed bed in the
+// printing region (a disc about the axis) onto z-bins with the Voronoi volumes
+// (granular/packing_field.hpp). The bins map onto the fresh layer's cells by
+// relative height (docs/models.md, "DEM deposition").
+//
+// coupling/ reads no files: the DEM scene's TOML and the deposition library's
+// HDF5 come through a DepositionInput the application installs.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sinter/coupling/parameters.hpp"
+
+namespace sinter::coupling {
+
+struct DemLayerRegion {
+  double axis_x = 0.0, axis_y = 0.0;  // m
+  double z_bottom = 0.0;              // m
+  double radius = 0.03;               // m (the paper: 15 d, d = 2 mm)
+  double height = 0.01;               // m (the paper: 5 d)
+  double container_radius = 0.0;      // m, a z-cylinder wall about the axis given to voro++; 0 = none
+  std::size_t bins = 1;
+};
+
+// One coarse-grained DEM layer: what the `dem` model hands over and what a
+// library entry stores. Per-bin vectors run from the region's bottom up.
+struct DemLayer {
+  std::vector<double> packing;            // phi_b
+  std::vector<std::int64_t> particles;    // centres per bin
+  std::vector<std::int64_t> used;         // of those, cells off the walls
+  std::vector<double> local_mean;         // <V_i / vol(C_i)> per bin
+  std::vector<double> local_std;
+  std::vector<double> coverage;           // tessellated volume / bin volume
+  double solid_volume = 0.0;              // m^3 handed over: sum_b phi_b vol(B_b)
+  double region_volume = 0.0;             // m^3
+  std::int64_t region_particles = 0;      // centres in the region
+  double region_local_mean = 0.0, region_local_std = 0.0;
+  std::int64_t dem_particles = 0;         // in the whole DEM run
+  double dem_time = 0.0;                  // s simulated
+  double mean_diameter = 0.0;             // m
+  DemLayerRegion region;
+  double mean() const;                    // solid_volume / region_volume (bins of equal height: their mean)
+};
+
+// Runs the DEM scene (validated values; `scene_dir` for its relative files) to
+// its end as `sinter dem` does, then coarse-grains. Throws std::invalid_argument
+// for a scene make_dem_scene refuses (or whose insertion
+// cannot succeed), std::runtime_error when the DEM blows up.
+DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::path& scene_dir,
+                       const DemLayerRegion& region);
+
+// One stored layer of a deposition library, keyed by powder kind, SJKR
+// cohesion energy density kappa and g-level.
+struct DemLibraryEntry {
+  std::string powder_kind;
+  double kappa = 0.0;    // J/m^3
+  double g_level = 1.0;  // gravity in units of the DEM scene's own (+1 g)
+  int layer = 1;         // 1-based: layers of one key are DEM runs with the seed offset by layer - 1
+  DemLayer layer_data;
+};
+
+struct DemLibrary {
+  std::string source;    // the file it was read from
+  std::vector<DemLibraryEntry> entries;
+  // "SS kappa=0 J/m^3 g=1 (2 layers), ..." for error messages.
+  std::string describe() const;
+};
+
+class DepositionInput {
+public:
+  virtual ~DepositionInput() = default;
+  // A DEM scene file validated against dem_schema(), `overrides` applied as by
+  // `--set key=value`. Throws std::invalid_argument naming file, line and key.
+  virtual ParameterValues load_dem_scene(const std::filesystem::path& path,
+                                         const std::vector<std::string>& overrides) const = 0;
+  // A deposition library (HDF5). Throws std::invalid_argument naming the file.
+  virtual DemLibrary load_library(const std::filesystem::path& path) const = 0;
+};
+
+// The application installs its reader once, before building models that need
+// it; it must outlive them. Not thread-safe against concurrent installs.
+void set_deposition_input(const DepositionInput* input);
+// Throws std::logic_error when none was installed.
+const DepositionInput& deposition_input();
+
+// Scene keys that name files relative to the scene (the application makes them
+// absolute before the scene is resolved, so a resumed run finds them).
+const std::vector<std::string>& deposition_file_keys();
+
+}  // namespace sinter::coupling

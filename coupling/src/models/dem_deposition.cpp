@@ -1,0 +1,120 @@
+#include "dem_deposition.hpp"
+
+#include <stdexcept>
+
+namespace sinter::coupling {
+
+std::vector<ParameterSpec> dem_region_parameters() {
+  return {number("region_radius", 0.03, "m", "printing region: disc radius about the axis (the paper: 15 d, d = 2 mm)")
+              .above(0.0),
+          number("region_height", 0.01, "m", "printing region: height above region_bottom (the paper: 5 d)").above(0.0),
+          number("region_bottom", 0.0, "m", "printing region: z of its bottom (the container bottom in the cases' scenes)"),
+          number("axis_x", 0.0, "m", "printing region axis, x"),
+          number("axis_y", 0.0, "m", "printing region axis, y"),
+          number("container_radius", 0.0, "m",
+                 "radius of the container's z-cylinder wall about the axis, given to voro++; 0 = none (box from the particles)")
+              .at_least(0.0)};
+}
+
+DemLayerRegion dem_region(const ParameterView& p, std::size_t bins) {
+  DemLayerRegion r;
+  r.radius = p.number("region_radius");
+  r.height = p.number("region_height");
+  r.z_bottom = p.number("region_bottom");
+  r.axis_x = p.number("axis_x");
+  r.axis_y = p.number("axis_y");
+  r.container_radius = p.number("container_radius");
+  r.bins = bins;
+  return r;
+}
+
+ModelDescription DemDeposition::description() {
+  std::vector<ParameterSpec> ps = {
+      text("scene", std::nullopt, "DEM scene file (the format `sinter dem` runs), relative to this scene"),
+      text("rerun", "once", "once: one DEM run when the build starts, its layer reused; every_layer: a DEM run per layer, "
+                            "granular.insert.seed offset by layer - 1")
+          .one_of({"once", "every_layer"}),
+      number("thickness", 1000e-6, "m", "deposited layer thickness (= platform rise); the DEM profile is mapped onto it "
+                                        "by relative height").above(0.0),
+      number("temperature", 298.15, "K", "temperature of the deposited powder").above(0.0)};
+  for (auto& r : dem_region_parameters()) ps.push_back(std::move(r));
+  return {"dem",
+          "A DEM deposition (sinter dem scene) coarse-grained from the Voronoi volumes in the printing region onto the "
+          "layer's cells, solid volume conserved.",
+          ps};
+}
+
+DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
+  scene_ = std::filesystem::absolute(p.text("scene")).lexically_normal();
+  const std::string key = p.prefix() + ".scene";
+  if (!std::filesystem::is_regular_file(scene_))
+    throw std::invalid_argument(key + ": DEM scene file '" + scene_.string() + "' does not exist");
+  base_ = deposition_input().load_dem_scene(scene_, {});
+  every_layer_ = p.text("rerun") == "every_layer";
+  if (every_layer_) {
+    const Value* seed = base_.find("granular.insert.seed");
+    if (!seed || !base_.find("granular.insert.radius"))
+      throw std::invalid_argument(p.prefix() + ".rerun = \"every_layer\" offsets granular.insert.seed by the layer, but " +
+                                  scene_.string() + " has no [granular.insert]");
+    seed0_ = std::get<std::int64_t>(*seed);
+  }
+  region_ = dem_region(p, static_cast<std::size_t>(ParameterView(ctx.scene, "build").integer("cells_per_layer")));
+  proto_.thickness = p.number("thickness");
+  proto_.temperature = p.number("temperature");
+  proto_.powder_kind = ctx.powder.name;
+  if (!every_layer_) {
+    cached_ = run(1);
+    cached_layer_ = 1;
+    fresh_layer_from_dem(cached_, proto_, scene_.string());  // refuse an empty bin now
+  }
+}
+
+DemLayer DemDeposition::run(int layer_index) const {
+  ParameterValues v = base_;
+  if (every_layer_ && layer_index > 1)
+    v = deposition_input().load_dem_scene(
+        scene_, {"granular.insert.seed=" + std::to_string(seed0_ + static_cast<std::int64_t>(layer_index - 1))});
+  try {
+    return run_dem_layer(v, scene_.parent_path(), region_);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(scene_.string() + ": " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("DEM deposition " + scene_.string() + " (layer " + std::to_string(layer_index) +
+                             "): " + e.what());
+  }
+}
+
+FreshLayer DemDeposition::deposit(const BuildState&, int layer_index) {
+  if (every_layer_ && cached_layer_ != layer_index) {
+    cached_ = run(layer_index);
+    cached_layer_ = layer_index;
+  }
+  return fresh_layer_from_dem(cached_, proto_, scene_.string());
+}
+
+FreshLayer fresh_layer_from_dem(const DemLayer& dem, FreshLayer layer, const std::string& what) {
+  const std::size_t n = dem.packing.size();
+  double sum = 0.0;
+  for (std::size_t b = 0; b < n; ++b) {
+    const double phi = dem.packing[b];
+    if (!(phi > 0.0) || !(phi < 1.0))
+      throw std::invalid_argument(what + ": bin " + std::to_string(b + 1) + " of the printing region has packing " +
+                                  std::to_string(phi) +
+                                  (phi > 0.0 ? " (>= 1)" : " (empty: the region reaches above the bed; lower region_height)"));
+    sum += phi;
+  }
+  layer.packing_profile = dem.packing;
+  layer.packing = sum / static_cast<double>(n);
+  layer.cell_stats.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    auto& s = layer.cell_stats[b];
+    s.particles = dem.particles[b];
+    s.used = dem.used[b];
+    s.local_mean = dem.local_mean[b];
+    s.local_std = dem.local_std[b];
+    s.coverage = dem.coverage[b];
+  }
+  return layer;
+}
+
+}  // namespace sinter::coupling

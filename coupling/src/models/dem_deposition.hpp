@@ -1,0 +1,46 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sinter/coupling/context.hpp"
+#include "sinter/coupling/dem_layer.hpp"
+#include "sinter/coupling/schema.hpp"
+#include "sinter/coupling/stages.hpp"
+
+namespace sinter::coupling {
+
+// deposition.model = "dem": the layer is a DEM deposition (a `sinter dem`
+// scene) coarse-grained onto the layer's cells from the Voronoi volumes in the
+// printing region, mapped by relative height (region bottom -> the cell next
+// to the window). `rerun = "once"` runs the DEM when the build starts and
+// reuses the layer; "every_layer" reruns it for each layer with the insertion
+// seed offset by layer - 1.
+class DemDeposition final : public DepositionModel {
+public:
+  DemDeposition(const ParameterView& p, const BuildContext& ctx);
+  FreshLayer deposit(const BuildState& state, int layer_index) override;
+  static ModelDescription description();
+  const DemLayer& last_dem_layer() const { return cached_; }
+
+private:
+  DemLayer run(int layer_index) const;
+  std::filesystem::path scene_;
+  ParameterValues base_;          // the DEM scene as given
+  bool every_layer_ = false;
+  std::int64_t seed0_ = 0;
+  DemLayerRegion region_;
+  FreshLayer proto_;              // thickness, temperature, powder kind
+  int cached_layer_ = 0;          // the layer cached_ belongs to (every layer: 0 = none yet)
+  DemLayer cached_;
+};
+
+// Builds the FreshLayer of a coarse-grained DEM layer (shared with the library model).
+// Throws std::invalid_argument naming `what` for an empty bin or a packing >= 1.
+FreshLayer fresh_layer_from_dem(const DemLayer& dem, FreshLayer proto, const std::string& what);
+
+// Region keys shared by the dem model and the deposition library scene.
+std::vector<ParameterSpec> dem_region_parameters();
+DemLayerRegion dem_region(const ParameterView& p, std::size_t bins);
+
+}  // namespace sinter::coupling

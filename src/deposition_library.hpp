@@ -1,0 +1,35 @@
+#pragma once
+// The deposition library file (HDF5) and the application's DepositionInput:
+// coupling/ reads no files, the app reads DEM scenes (scene_loader) and
+// libraries (here) for the `dem` and `library` deposition models.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sinter/coupling/dem_layer.hpp"
+
+namespace sinter::app {
+
+// Writes every entry, units as HDF5 attributes, atomically (temporary name, renamed into place).
+void write_deposition_library(const std::filesystem::path& path, const coupling::DemLibrary& lib,
+                              const std::string& dem_scene, const std::string& library_scene);
+// Throws std::invalid_argument naming the file (not a library, unreadable).
+coupling::DemLibrary read_deposition_library(const std::filesystem::path& path);
+
+class AppDepositionInput final : public coupling::DepositionInput {
+public:
+  coupling::ParameterValues load_dem_scene(const std::filesystem::path& path,
+                                           const std::vector<std::string>& overrides) const override;
+  coupling::DemLibrary load_library(const std::filesystem::path& path) const override;
+};
+
+// Installs the app's DepositionInput (once, for the process).
+void install_deposition_input();
+
+// overrides + `key=<absolute path>` for every deposition file key the scene
+// sets to a relative path (relative to the scene file), so the resolved scene
+// (and a resumed run) names the file wherever it is read from.
+std::vector<std::string> with_absolute_deposition_paths(const std::filesystem::path& scene,
+                                                        std::vector<std::string> overrides);
+
+}  // namespace sinter::app
