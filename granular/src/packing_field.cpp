@@ -24,6 +24,42 @@ double volume_below(voro::voronoicell_neighbor& work, voro::voronoicell_neighbor
   return work.volume();
 }
 
+// A regular polygon of `sides` sides with the area of the circle of radius R about (cx, cy).
+struct Polygon {
+  double cx = 0.0, cy = 0.0, apothem = 0.0;
+  std::vector<double> nx, ny;  // outward unit normals of the sides
+  Polygon(double x, double y, double R, int sides) : cx(x), cy(y) {
+    const double circum = R * std::sqrt(2.0 * std::numbers::pi / (sides * std::sin(2.0 * std::numbers::pi / sides)));
+    apothem = circum * std::cos(std::numbers::pi / sides);
+    for (int j = 0; j < sides; ++j) {
+      const double t = 2.0 * std::numbers::pi * (j + 0.5) / sides;
+      nx.push_back(std::cos(t));
+      ny.push_back(std::sin(t));
+    }
+  }
+  // Clips the cell of the particle at (px, py, pz) to the polygon's prism: keep n.(q - C) < apothem for the sides
+  // some vertex crosses. `verts` holds the cell's absolute vertices and is refreshed when the cell is cut.
+  // Returns false when nothing is left.
+  bool clip(voro::voronoicell_neighbor& cell, double px, double py, double pz, std::vector<double>& verts) const {
+    double rmax2 = 0.0;
+    for (std::size_t v = 0; v + 2 < verts.size(); v += 3)
+      rmax2 = std::max(rmax2, (verts[v] - cx) * (verts[v] - cx) + (verts[v + 1] - cy) * (verts[v + 1] - cy));
+    if (rmax2 <= apothem * apothem) return true;
+    bool cut = false;
+    for (std::size_t j = 0; j < nx.size(); ++j) {
+      double proj = -std::numeric_limits<double>::infinity();
+      for (std::size_t v = 0; v + 2 < verts.size(); v += 3)
+        proj = std::max(proj, nx[j] * (verts[v] - cx) + ny[j] * (verts[v + 1] - cy));
+      if (proj <= apothem) continue;
+      const double s = apothem - nx[j] * (px - cx) - ny[j] * (py - cy);
+      if (!cell.plane(nx[j], ny[j], 0.0, 2.0 * s)) return false;
+      cut = true;
+    }
+    if (cut) cell.vertices(px, py, pz, verts);
+    return true;
+  }
+};
+
 }  // namespace
 
 PackingField packing_field(const ParticleStore& p, const VoronoiContainer& c, const PackingFieldRegion& r) {
@@ -52,16 +88,12 @@ PackingField packing_field(const ParticleStore& p, const VoronoiContainer& c, co
   }
   f.region_volume = area * r.height;
 
-  // The disc as a regular polygon of the same area: apothem a, sides with outward normals at theta_j.
-  const int ns = r.polygon_sides;
-  const double circum = r.radius * std::sqrt(2.0 * std::numbers::pi / (ns * std::sin(2.0 * std::numbers::pi / ns)));
-  const double apothem = circum * std::cos(std::numbers::pi / ns);
-  std::vector<double> nx(static_cast<std::size_t>(ns)), ny(static_cast<std::size_t>(ns));
-  for (int j = 0; j < ns; ++j) {
-    const double t = 2.0 * std::numbers::pi * (j + 0.5) / ns;
-    nx[static_cast<std::size_t>(j)] = std::cos(t);
-    ny[static_cast<std::size_t>(j)] = std::sin(t);
-  }
+  // The disc as a regular polygon of the same area. With a container cylinder, every cell is first clipped to
+  // its polygon too: voro++ bounds a cell at a cylinder wall by one tangent plane, so wall cells reach beyond
+  // the cylinder, and their solid would be lost outside a region as wide as the container.
+  const Polygon disc(r.cx, r.cy, r.radius, r.polygon_sides);
+  std::optional<Polygon> wall_polygon;
+  if (c.cylinder) wall_polygon.emplace(c.cylinder->cx, c.cylinder->cy, c.cylinder->radius, r.polygon_sides);
 
   std::vector<double> sum(nb, 0.0), sum2(nb, 0.0);
   double rsum = 0.0, rsum2 = 0.0;
@@ -89,10 +121,12 @@ PackingField packing_field(const ParticleStore& p, const VoronoiContainer& c, co
         const auto i = static_cast<std::size_t>(loop.pid());
         computed[i] = 1;
         const double px = p.x[i], py = p.y[i], pz = p.z[i];
-        const double vcell = cell.volume();
-        const double Vi = 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];
         cell.neighbors(neighbours);
         const bool on_wall = std::any_of(neighbours.begin(), neighbours.end(), [](int k) { return k < 0; });
+        cell.vertices(px, py, pz, verts);
+        if (wall_polygon && !wall_polygon->clip(cell, px, py, pz, verts)) continue;
+        const double vcell = cell.volume();
+        const double Vi = 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];
 
         // Statistics of the particles whose centre is in the region.
         const double rr2 = (px - r.cx) * (px - r.cx) + (py - r.cy) * (py - r.cy);
@@ -111,40 +145,22 @@ PackingField packing_field(const ParticleStore& p, const VoronoiContainer& c, co
           }
         }
 
-        // The cell's extent: skip cells that miss the region.
-        cell.vertices(px, py, pz, verts);
-        double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin, rmax2 = 0.0;
-        for (std::size_t v = 0; v + 2 < verts.size(); v += 3) {
-          zmin = std::min(zmin, verts[v + 2]);
-          zmax = std::max(zmax, verts[v + 2]);
-          const double ddx = verts[v] - r.cx, ddy = verts[v + 1] - r.cy;
-          rmax2 = std::max(rmax2, ddx * ddx + ddy * ddy);
-        }
-        if (zmax <= h.front() || zmin >= h.back()) continue;
-
-        // Clip by the polygon's sides that some vertex crosses: keep n.(q - C) < apothem.
-        voro::voronoicell_neighbor& g = cell;
-        bool alive = true;
-        if (rmax2 > apothem * apothem) {
-          for (int j = 0; j < ns && alive; ++j) {
-            const double ux = nx[static_cast<std::size_t>(j)], uy = ny[static_cast<std::size_t>(j)];
-            double proj = -std::numeric_limits<double>::infinity();
-            for (std::size_t v = 0; v + 2 < verts.size(); v += 3)
-              proj = std::max(proj, ux * (verts[v] - r.cx) + uy * (verts[v + 1] - r.cy));
-            if (proj <= apothem) continue;
-            const double s = apothem - ux * (px - r.cx) - uy * (py - r.cy);
-            alive = g.plane(ux, uy, 0.0, 2.0 * s);
-          }
-          if (!alive) continue;
-          g.vertices(px, py, pz, verts);
-          zmin = std::numeric_limits<double>::infinity();
-          zmax = -zmin;
+        // Cells that miss the region's slab are skipped; the others are clipped to the disc.
+        auto z_extent = [&](double& lo, double& hi) {
+          lo = std::numeric_limits<double>::infinity();
+          hi = -lo;
           for (std::size_t v = 0; v + 2 < verts.size(); v += 3) {
-            zmin = std::min(zmin, verts[v + 2]);
-            zmax = std::max(zmax, verts[v + 2]);
+            lo = std::min(lo, verts[v + 2]);
+            hi = std::max(hi, verts[v + 2]);
           }
-          if (zmax <= h.front() || zmin >= h.back()) continue;
-        }
+        };
+        double zmin = 0.0, zmax = 0.0;
+        z_extent(zmin, zmax);
+        if (zmax <= h.front() || zmin >= h.back()) continue;
+        voro::voronoicell_neighbor& g = cell;
+        if (!disc.clip(g, px, py, pz, verts)) continue;
+        z_extent(zmin, zmax);
+        if (zmax <= h.front() || zmin >= h.back()) continue;
         const double vg = g.volume();
         // vol(G ∩ B_k) = F(h_{k+1}) - F(h_k), F(z) = vol(G ∩ {below z}).
         const auto first = static_cast<std::size_t>(
