@@ -14,6 +14,7 @@ add_executable(test_unit
   unit/test_hopper.cpp
   unit/test_voronoi.cpp
   unit/test_packing_field.cpp
+  unit/test_dem_deposition.cpp
   unit/test_mesh.cpp
   unit/test_mesh_dem.cpp
   unit/test_granular.cpp

@@ -14,7 +14,7 @@ namespace sinter::coupling {
 double DemLayer::mean() const { return region_volume > 0.0 ? solid_volume / region_volume : 0.0; }
 
 DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::path& scene_dir,
-                       const DemLayerRegion& region) {
+                       const DemLayerRegion& region, granular::ParticleStore* final_particles) {
   DemScene scene;
   try {
     scene = make_dem_scene(values, scene_dir);
@@ -56,7 +56,11 @@ DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::pat
   box.hi[0] = std::max(box.hi[0], region.axis_x + reach);
   box.lo[1] = std::min(box.lo[1], region.axis_y - reach);
   box.hi[1] = std::max(box.hi[1], region.axis_y + reach);
-  box.lo[2] = std::min(box.lo[2], region.z_bottom);
+  // The region's bottom is the container's floor (its default): when every centre is above it, the box starts
+  // there, so the solid of the spheres pressed into the floor (soft contacts) stays in the region.
+  double zc_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) zc_min = std::min(zc_min, p.z[i]);
+  box.lo[2] = zc_min > region.z_bottom ? region.z_bottom : std::min(box.lo[2], region.z_bottom);
   box.hi[2] = std::max(box.hi[2], region.z_bottom + region.height);
   if (region.container_radius > 0.0)
     box.cylinder = granular::VoronoiContainer::Cylinder{region.axis_x, region.axis_y, region.container_radius};
@@ -88,6 +92,7 @@ DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::pat
   out.dem_particles = static_cast<std::int64_t>(p.size());
   out.dem_time = dem.time();
   out.mean_diameter = p.size() ? dsum / static_cast<double>(p.size()) : 0.0;
+  if (final_particles) *final_particles = p;
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sinter/coupling/parameters.hpp"
+#include "sinter/granular/particle_store.hpp"
 
 namespace sinter::coupling {
 
@@ -49,8 +50,9 @@ struct DemLayer {
 // its end as `sinter dem` does, then coarse-grains. Throws std::invalid_argument
 // for a scene make_dem_scene refuses (or whose insertion
 // cannot succeed), std::runtime_error when the DEM blows up.
+// `final_particles`, when given, receives the bed the layer was coarse-grained from.
 DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::path& scene_dir,
-                       const DemLayerRegion& region);
+                       const DemLayerRegion& region, granular::ParticleStore* final_particles = nullptr);
 
 // One stored layer of a deposition library, keyed by powder kind, SJKR
 // cohesion energy density kappa and g-level.

@@ -1,0 +1,211 @@
+// The hand-off of a DEM deposition to the layer pipeline (issue 5): deposition.model = "dem" and
+// "library", the per-cell packing profile through compression and into the column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "commands.hpp"
+#include "deposition_library.hpp"
+#include "scene_loader.hpp"
+#include "sinter/coupling/build.hpp"
+#include "sinter/coupling/dem_layer.hpp"
+#include "sinter/coupling/registry.hpp"
+
+using namespace sinter;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kCases = fs::path(SINTER_SOURCE_DIR) / "cases";
+const fs::path kDemScene = kCases / "dem_layer_small.toml";
+const fs::path kBuildScene = kCases / "paper_ss_dem_layer.toml";
+
+// The case's printing region: the container's whole cross-section, the bottom 6 mm, 10 bins.
+coupling::DemLayerRegion case_region() {
+  coupling::DemLayerRegion r;
+  r.radius = r.container_radius = 0.0085;
+  r.height = 0.006;
+  r.z_bottom = 0.0;
+  r.bins = 10;
+  return r;
+}
+
+// Volume of a sphere (centre z, radius r) between the planes z0 < z1, exactly.
+double sphere_slab_volume(double z, double r, double z0, double z1) {
+  const double lo = std::max(z0, z - r) - z, hi = std::min(z1, z + r) - z;
+  if (hi <= lo) return 0.0;
+  auto F = [r](double u) { return std::numbers::pi * (r * r * u - u * u * u / 3.0); };
+  return F(hi) - F(lo);
+}
+
+coupling::BuildContext context_of(const app::LoadedScene& s) {
+  coupling::BuildContext ctx;
+  ctx.scene = s.scene;
+  ctx.powder.name = std::get<std::string>(*s.scene.find("powder.kind"));
+  return ctx;
+}
+
+std::unique_ptr<coupling::DepositionModel> deposition_of(const coupling::BuildContext& ctx) {
+  const coupling::ParameterView p(ctx.scene, "deposition");
+  return coupling::deposition_registry().get(p.text("model")).make(p, ctx);
+}
+
+struct Installed {
+  Installed() { app::install_deposition_input(); }
+};
+const Installed installed;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sinter_dem_deposition_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST(DemDeposition, SolidVolumeHandedOverEqualsTheParticlesVolumeInTheRegion) {
+  // The issue's test: the solid handed to the layer (phi of each bin times the bin's volume) against the
+  // volume of the spheres inside the region (exact caps at the region's top plane; the region spans the
+  // container's cross-section and starts at the floor), within 1 %.
+  const auto dem = app::load_dem_scene(kDemScene);
+  granular::ParticleStore p;
+  const coupling::DemLayer layer = coupling::run_dem_layer(dem.values, kCases, case_region(), &p);
+  double exact = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) exact += sphere_slab_volume(p.z[i], p.radius[i], 0.0, 0.006);
+  double handed = 0.0;
+  for (std::size_t b = 0; b < layer.packing.size(); ++b) handed += layer.packing[b] * layer.region_volume / 10.0;
+  const double err = handed / exact - 1.0;
+  RecordProperty("solid_volume_relative_error", std::to_string(err));
+  std::printf("solid volume handed over %.6e m^3, spheres in the region %.6e m^3, relative error %.2e\n", handed,
+              exact, err);
+  EXPECT_NEAR(handed / exact, 1.0, 0.01);
+  EXPECT_NEAR(handed, layer.solid_volume, 1e-12 * handed);
+  // Every bin lies inside the container: the cells tile it.
+  for (double c : layer.coverage) EXPECT_NEAR(c, 1.0, 1e-5);
+  // A region holding the whole bed (up to the lid) hands over every particle's volume.
+  coupling::DemLayerRegion all = case_region();
+  all.height = 0.05;
+  const coupling::DemLayer whole = coupling::run_dem_layer(dem.values, kCases, all);
+  EXPECT_NEAR(whole.solid_volume / p.solid_volume(), 1.0, 1e-12);
+  EXPECT_EQ(whole.region_particles, static_cast<std::int64_t>(p.size()));
+}
+
+TEST(DemDeposition, LibraryRoundTripGivesBitwiseTheDirectDemProfile) {
+  const fs::path dir = temp_dir("library");
+  {
+    std::ofstream f(dir / "library.toml");
+    f << "[library]\ndem_scene = '" << kDemScene.string() << "'\npowder_kind = \"SS\"\nkappa = [0.0]\n"
+      << "g_levels = [1.0]\nbins = 10\nregion_radius = 0.0085\nregion_height = 0.006\ncontainer_radius = 0.0085\n";
+  }
+  app::LibraryOptions lo;
+  lo.scene = dir / "library.toml";
+  lo.out = dir / "lib.h5";
+  lo.quiet = true;
+  ASSERT_EQ(app::deposition_library_command(lo), 0);
+
+  // The direct dem deposition of the case.
+  const auto direct_scene = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(kBuildScene, {}));
+  const auto direct_ctx = context_of(direct_scene);
+  const coupling::FreshLayer direct = deposition_of(direct_ctx)->deposit(coupling::BuildState{}, 1);
+
+  // The library deposition of the same build.
+  {
+    std::ofstream f(dir / "build.toml");
+    f << "[scene]\nmaterials = '" << (kCases / "materials.toml").string() << "'\n[build]\nlayers = 1\n"
+      << "cells_per_layer = 10\n[powder]\nkind = \"SS\"\n[deposition]\nmodel = \"library\"\nfile = \"lib.h5\"\n"
+      << "kappa = 0.0\ng_level = 1.0\n";
+  }
+  const auto lib_scene = app::load_scene(dir / "build.toml", app::with_absolute_deposition_paths(dir / "build.toml", {}));
+  const auto lib_ctx = context_of(lib_scene);
+  const coupling::FreshLayer stored = deposition_of(lib_ctx)->deposit(coupling::BuildState{}, 1);
+
+  ASSERT_EQ(direct.packing_profile.size(), 10u);
+  ASSERT_EQ(stored.packing_profile.size(), 10u);
+  EXPECT_EQ(std::memcmp(direct.packing_profile.data(), stored.packing_profile.data(), 10 * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&direct.packing, &stored.packing, sizeof(double)), 0);
+  for (std::size_t b = 0; b < 10; ++b) {
+    EXPECT_EQ(direct.cell_stats[b].particles, stored.cell_stats[b].particles);
+    EXPECT_EQ(std::memcmp(&direct.cell_stats[b].local_std, &stored.cell_stats[b].local_std, sizeof(double)), 0);
+  }
+  EXPECT_EQ(stored.powder_kind, "SS");
+  EXPECT_DOUBLE_EQ(stored.thickness, 1000e-6);
+
+  // An entry the file does not hold is an input error naming the key and what the file holds.
+  app::LoadedScene missing = app::load_scene(dir / "build.toml", app::with_absolute_deposition_paths(
+                                                                     dir / "build.toml", {"deposition.kappa=5.0"}));
+  try {
+    deposition_of(context_of(missing));
+    FAIL() << "a missing library entry was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("deposition.file"), std::string::npos) << what;
+    EXPECT_NE(what.find("kappa=5"), std::string::npos) << what;
+    EXPECT_NE(what.find("SS kappa=0 J/m^3 g=1"), std::string::npos) << what;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(DemDeposition, CompressionOfAProfileIsAffineCappedPerCellAndConservesSolid) {
+  coupling::ParameterValues v;
+  v.set("compression.model", std::string("platform"));
+  v.set("compression.descent", 200e-6);
+  v.set("compression.max_packing", 0.64);
+  coupling::BuildContext ctx;
+  ctx.scene = v;
+  const coupling::ParameterView p(ctx.scene, "compression");
+  auto model = coupling::compression_registry().get("platform").make(p, ctx);
+  coupling::FreshLayer f;
+  f.thickness = 1000e-6;
+  f.packing_profile = {0.45, 0.50, 0.52, 0.55, 0.56};
+  f.packing = (0.45 + 0.50 + 0.52 + 0.55 + 0.56) / 5.0;
+  const coupling::CompressedLayer c = model->compress(f);
+  ASSERT_EQ(c.packing_profile.size(), 5u);
+  EXPECT_DOUBLE_EQ(c.thickness, 800e-6);
+  double deposited = 0.0, kept = 0.0;
+  for (std::size_t i = 0; i < 5; ++i) {
+    const double affine = f.packing_profile[i] * 1000.0 / 800.0;
+    EXPECT_DOUBLE_EQ(c.packing_profile[i], std::min(affine, 0.64));
+    deposited += f.packing_profile[i] * f.thickness / 5.0;
+    kept += c.packing_profile[i] * c.thickness / 5.0;
+  }
+  // 0.52, 0.55, 0.56 are capped (0.65, 0.6875, 0.70 > 0.64): their excess escapes.
+  EXPECT_NEAR(kept + c.escaped_solid_fraction * deposited, deposited, 1e-18);
+  EXPECT_NEAR(c.packing * c.thickness, kept, 1e-18);
+  EXPECT_GT(c.escaped_solid_fraction, 0.0);
+}
+
+TEST(DemDeposition, TheBuildInsertsTheProfileCellByCellFromTheWindowUp) {
+  // Without compression the column's fresh cells carry the DEM bins, bin 1 (the container bottom) next to
+  // the window; the layer's solid per unit area is the profile's mean times the build's thickness.
+  auto s = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(
+                                            kBuildScene, {"build.layers=1", "compression.descent=0.0"}));
+  coupling::Build build(s.scene, s.materials);
+  struct Probe : coupling::BuildObserver {
+    std::vector<double> packing, thickness;
+    void on_stage(const coupling::BuildState& st, int, const char* stage) override {
+      if (std::string(stage) != "heating") return;
+      for (std::size_t i = 0; i < st.cells.size(); ++i)
+        if (st.cells.body[i] == static_cast<std::int32_t>(coupling::CellBody::Layer)) {
+          packing.push_back(st.cells.packing[i]);
+          thickness.push_back(st.cells.thickness[i]);
+        }
+    }
+  } probe;
+  coupling::BuildState st = build.initial_state();
+  build.run(st, probe);
+  const coupling::DemLayer ref = coupling::run_dem_layer(app::load_dem_scene(kDemScene).values, kCases, case_region());
+  ASSERT_EQ(probe.packing.size(), 10u);
+  double solid = 0.0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(probe.packing[i], ref.packing[i]) << "cell " << i;
+    EXPECT_DOUBLE_EQ(probe.thickness[i], 100e-6);
+    solid += probe.packing[i] * probe.thickness[i];
+  }
+  EXPECT_NEAR(solid, ref.mean() * 1000e-6, 1e-15);
+  EXPECT_NEAR(st.layers.at(0).packing_deposited, ref.mean(), 1e-12);
+  // The profile is not flat: the floor loosens the bottom bins (wall effect).
+  EXPECT_LT(ref.packing.front(), ref.packing[5] - 0.01);
+}
