@@ -1,5 +1,6 @@
 #include "dem_deposition.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace sinter::coupling {
@@ -94,13 +95,21 @@ FreshLayer DemDeposition::deposit(const BuildState&, int layer_index) {
 
 FreshLayer fresh_layer_from_dem(const DemLayer& dem, FreshLayer layer, const std::string& what) {
   const std::size_t n = dem.packing.size();
+  if (dem.region_particles == 0) {
+    char where[200];
+    std::snprintf(where, sizeof where, " (z from %g to %g m, radius %g m about (%g, %g) m)", dem.region.z_bottom,
+                  dem.region.z_bottom + dem.region.height, dem.region.radius, dem.region.axis_x, dem.region.axis_y);
+    throw std::invalid_argument(what + ": the printing region" + where +
+                                " holds no particle centre: the bed lies elsewhere; check region_bottom, region_height "
+                                "and the axis");
+  }
   double sum = 0.0;
   for (std::size_t b = 0; b < n; ++b) {
     const double phi = dem.packing[b];
     if (!(phi > 0.0) || !(phi < 1.0))
       throw std::invalid_argument(what + ": bin " + std::to_string(b + 1) + " of the printing region has packing " +
                                   std::to_string(phi) +
-                                  (phi > 0.0 ? " (>= 1)" : " (empty: the region reaches above the bed; lower region_height)"));
+                                  (phi > 0.0 ? " (>= 1)" : " (empty: the region reaches beyond the bed; lower region_height)"));
     sum += phi;
   }
   layer.packing_profile = dem.packing;

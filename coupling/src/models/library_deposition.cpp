@@ -30,7 +30,12 @@ LibraryDeposition::LibraryDeposition(const ParameterView& p, const BuildContext&
   const auto path = std::filesystem::absolute(p.text("file")).lexically_normal();
   if (!std::filesystem::is_regular_file(path))
     throw std::invalid_argument(key + ": deposition library '" + path.string() + "' does not exist");
-  const DemLibrary lib = deposition_input().load_library(path);
+  DemLibrary lib;
+  try {
+    lib = deposition_input().load_library(path);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(key + ": " + e.what());
+  }
   const double kappa = p.number("kappa"), g = p.number("g_level");
   std::vector<const DemLibraryEntry*> found;
   for (const auto& e : lib.entries)

@@ -1,0 +1,146 @@
+"""The DEM hand-off from the command line: deposition.model = "dem" and "library", sinter deposition-library.
+Bad input (a missing DEM scene or library file, a missing library entry, a bad library scene) exits 2 naming
+the file and the key, and writes nothing."""
+import json
+import os
+import shutil
+import subprocess
+
+from common import *  # noqa: F401,F403
+
+import h5py
+import numpy as np
+
+d = scene_dir()
+shutil.copy(os.path.join(CASES, "dem_layer_small.toml"), d)
+checks = 0
+
+BUILD = ('[build]\nlayers = 1\ncells_per_layer = 10\n[powder]\nkind = "{kind}"\n[deposition]\n{dep}\n'
+         '[thermal]\nsintering_time = 2.0\ncooling_time = 2.0\n')
+DEM = ('model = "dem"\nscene = "{scene}"\nregion_radius = 0.0085\nregion_height = 0.006\n'
+       'container_radius = 0.0085\n{extra}')
+LIB = 'model = "library"\nfile = "{file}"\nkappa = {kappa}\ng_level = {g}\n'
+
+
+def scene(name, text):
+    path = os.path.join(d, name + ".toml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def refused(name, path, needles, commands=("run", "check")):
+    global checks
+    out = os.path.join(d, "out_" + name)
+    for c in commands:
+        checks += 1
+        args = ["run", path, "--out", out, "-q"] if c == "run" else ["check", path]
+        p = run(*args)
+        expect(p.returncode == 2, f"{name}: sinter {c} exit {p.returncode}, expected 2; stderr: {p.stderr}")
+        for n in needles:
+            expect(n in p.stderr, f"{name}: sinter {c} message lacks '{n}': {p.stderr.strip()}")
+        expect(not os.path.exists(out), f"{name}: output directory written for bad input")
+
+
+# A DEM scene file that does not exist: the key and the file (resolved next to the build scene).
+p = scene("no_dem", BUILD.format(kind="SS", dep=DEM.format(scene="nope.toml", extra="")))
+refused("no_dem", p, ["deposition.scene", os.path.join(d, "nope.toml"), p])
+
+# A DEM scene with a bad key: its file, line and key.
+with open(os.path.join(d, "bad_dem.toml"), "w") as f:
+    f.write(open(os.path.join(d, "dem_layer_small.toml")).read().replace("friction = 0.3", "fricton = 0.3"))
+p = scene("bad_dem_build", BUILD.format(kind="SS", dep=DEM.format(scene="bad_dem.toml", extra="")))
+refused("bad_dem", p, [os.path.join(d, "bad_dem.toml") + ":", "granular.pairs.PS_PS.fricton"], commands=("check",))
+
+# A printing region above the bed: its bins are empty, refused naming the bin and the DEM scene.
+p = scene("above", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml",
+                                                          extra="region_bottom = 0.03\n")))
+refused("above", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("check",))
+
+# every_layer (and a library of several layers) offset the insertion's seed: a scene listing its particles has none.
+listed = open(os.path.join(d, "dem_layer_small.toml")).read()
+listed = listed[:listed.index("[granular.insert]")] + listed[listed.index("[granular.types.PS]"):]
+listed = listed.replace("[granular]\n", "[granular]\nparticles = [[0.0, 0.0, 0.001, 0, 0, 0, 0, 0, 0, 0.001, 1]]\n")
+with open(os.path.join(d, "listed.toml"), "w") as f:
+    f.write(listed)
+p = scene("every_layer", BUILD.format(kind="SS", dep=DEM.format(scene="listed.toml", extra='rerun = "every_layer"\n')))
+refused("every_layer", p, ["deposition.rerun", "listed.toml", "[granular.insert]"], commands=("check",))
+
+# The library: one (kappa, g) entry.
+lib = os.path.join(d, "lib.h5")
+lib_scene = os.path.join(d, "library.toml")
+with open(lib_scene, "w") as f:
+    f.write('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\nkappa = [0.0]\ng_levels = [1.0]\n'
+            'bins = 10\nregion_radius = 0.0085\nregion_height = 0.006\ncontainer_radius = 0.0085\n')
+checks += 1
+p = run("deposition-library", lib_scene, "--out", lib, "-q", check=0)
+with h5py.File(lib) as f:
+    e = f["entries/0000"]
+    checks += 1
+    expect(e["packing"].attrs["units"] == b"1" or e["packing"].attrs["units"] == "1", "packing has no units")
+    expect(e.attrs["kappa_units"] in (b"J/m^3", "J/m^3"), "kappa has no units")
+    expect(e.attrs["region_radius_units"] in (b"m", "m"), "region radius has no units")
+    stored = e["packing"][:]
+    expect(len(stored) == 10 and np.all(stored > 0.4) and np.all(stored < 0.65), f"library profile {stored}")
+    expect(int(e["particles"][:].sum()) == int(e.attrs["region_particles"]), "per-bin particle counts do not add up")
+
+# A build from the library, run from another directory (paths are relative to the build scene), equals the
+# direct dem deposition's deposited packing exactly.
+p_lib = scene("from_lib", BUILD.format(kind="SS", dep=LIB.format(file="lib.h5", kappa=0.0, g=1.0)))
+p_dem = scene("from_dem", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml", extra="")))
+outs = {}
+for name, path in (("lib", p_lib), ("dem", p_dem)):
+    checks += 1
+    outs[name] = os.path.join(d, "run_" + name)
+    r = subprocess.run([SINTER, "run", os.path.relpath(path, "/"), "--out", outs[name], "-q"], cwd="/",
+                       capture_output=True, text=True)
+    expect(r.returncode == 0, f"{name}: exit {r.returncode}: {r.stderr}")
+s_lib, s_dem = load_summary(outs["lib"]), load_summary(outs["dem"])
+checks += 1
+expect(s_lib["layers"][0]["packing_deposited"] == s_dem["layers"][0]["packing_deposited"],
+       f"library {s_lib['layers'][0]['packing_deposited']} != dem {s_dem['layers'][0]['packing_deposited']}")
+expect(abs(s_lib["layers"][0]["packing_deposited"] - stored.mean()) < 1e-15, "deposited packing is not the profile mean")
+# The resolved scene names the library by its absolute path: a resumed run finds it.
+checks += 1
+with open(os.path.join(outs["lib"], "scene.resolved.toml")) as f:
+    expect(lib in f.read(), "scene.resolved.toml does not name the library by its absolute path")
+r = run("run", "--resume", outs["lib"])
+expect(r.returncode == 0, f"resume of a library build: exit {r.returncode}: {r.stderr}")
+
+# Entries the file does not hold: the key, the file and what it holds.
+holds = "SS kappa=0 J/m^3 g=1 (1 layer)"
+p = scene("no_kappa", BUILD.format(kind="SS", dep=LIB.format(file="lib.h5", kappa=7.0, g=1.0)))
+refused("no_kappa", p, ["deposition.file", lib, "kappa=7", "deposition.kappa", holds])
+p = scene("no_g", BUILD.format(kind="SS", dep=LIB.format(file="lib.h5", kappa=0.0, g=-1.0)))
+refused("no_g", p, ["g=-1", holds])
+p = scene("no_kind", BUILD.format(kind="RS", dep=LIB.format(file="lib.h5", kappa=0.0, g=1.0)))
+refused("no_kind", p, ["powder.kind RS", holds])
+p = scene("no_file", BUILD.format(kind="SS", dep=LIB.format(file="absent.h5", kappa=0.0, g=1.0)))
+refused("no_file", p, ["deposition.file", os.path.join(d, "absent.h5")])
+p = scene("not_lib", BUILD.format(kind="SS", dep=LIB.format(file="library.toml", kappa=0.0, g=1.0)))
+refused("not_lib", p, ["deposition.file", lib_scene])
+
+# Bad library scenes: exit 2, file and key named, no library written.
+bad = {
+    "missing_dem": ('[library]\ndem_scene = "gone.toml"\npowder_kind = "SS"\n', ["library.dem_scene", "gone.toml"]),
+    "unknown_key": ('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\nkapa = [1.0]\n',
+                    [":4:", "library.kapa", "unknown key"]),
+    "bad_pair": ('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\nkappa_pairs = ["PS_Al"]\n',
+                 ["library.kappa_pairs", "PS_Al", "PS_PS"]),
+    "no_kind": ('[library]\ndem_scene = "dem_layer_small.toml"\n', ["library.powder_kind", "required"]),
+    "layers_without_insert": ('[library]\ndem_scene = "listed.toml"\npowder_kind = "SS"\nlayers = 2\n',
+                              ["library.layers", "[granular.insert]"]),
+}
+for name, (text, needles) in bad.items():
+    checks += 1
+    path = os.path.join(d, f"lib_{name}.toml")
+    with open(path, "w") as f:
+        f.write(text)
+    out = os.path.join(d, f"lib_{name}.h5")
+    r = run("deposition-library", path, "--out", out, "-q")
+    expect(r.returncode == 2, f"library {name}: exit {r.returncode}, expected 2; stderr: {r.stderr}")
+    for n in needles + [path]:
+        expect(n in r.stderr, f"library {name}: message lacks '{n}': {r.stderr.strip()}")
+    expect(not os.path.exists(out), f"library {name}: a library file was written for bad input")
+
+finish("deposition", checks)
