@@ -143,4 +143,20 @@ for name, (text, needles) in bad.items():
         expect(n in r.stderr, f"library {name}: message lacks '{n}': {r.stderr.strip()}")
     expect(not os.path.exists(out), f"library {name}: a library file was written for bad input")
 
+# The shipped case runs (one DEM run, three layers): every layer deposits the same DEM profile, which the
+# paper's 1/2 compression caps at max_packing in every cell.
+checks += 1
+out = os.path.join(d, "case")
+r = run("run", os.path.join(CASES, "paper_ss_dem_layer.toml"), "--out", out, "-q")
+expect(r.returncode == 0, f"cases/paper_ss_dem_layer.toml: exit {r.returncode}: {r.stderr}")
+if r.returncode == 0:
+    layers = load_summary(out)["layers"]
+    expect(len(layers) == 3, "the case did not print 3 layers")
+    dep = [l["packing_deposited"] for l in layers]
+    expect(dep[0] == dep[1] == dep[2] and 0.5 < dep[0] < 0.6, f"deposited packing per layer {dep}")
+    expect(all(abs(l["packing_compressed"] - 0.64) < 1e-12 for l in layers), "compression did not reach max_packing")
+    esc = 1.0 - 0.64 * 0.5 / dep[0]
+    expect(all(abs(l["escaped_solid_fraction"] - esc) < 1e-12 for l in layers),
+           f"escaped fraction {[l['escaped_solid_fraction'] for l in layers]} != {esc}")
+
 finish("deposition", checks)

@@ -209,3 +209,32 @@ TEST(DemDeposition, TheBuildInsertsTheProfileCellByCellFromTheWindowUp) {
   // The profile is not flat: the floor loosens the bottom bins (wall effect).
   EXPECT_LT(ref.packing.front(), ref.packing[5] - 0.01);
 }
+
+TEST(DemDeposition, EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer) {
+  auto s = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(
+                                            kBuildScene, {"build.layers=2", "compression.descent=0.0",
+                                                          "deposition.rerun=\"every_layer\""}));
+  coupling::Build build(s.scene, s.materials);
+  struct Probe : coupling::BuildObserver {
+    std::vector<std::vector<double>> fresh;  // per layer, the fresh layer's cells from the window up
+    void on_stage(const coupling::BuildState& st, int k, const char* stage) override {
+      if (std::string(stage) != "heating") return;
+      std::vector<double> v;
+      for (std::size_t i = 0; i < st.cells.size(); ++i)
+        if (st.cells.body[i] == static_cast<std::int32_t>(coupling::CellBody::Layer) && st.cells.layer[i] == k)
+          v.push_back(st.cells.initial_packing[i]);
+      fresh.push_back(v);
+    }
+  } probe;
+  coupling::BuildState st = build.initial_state();
+  build.run(st, probe);
+  ASSERT_EQ(probe.fresh.size(), 2u);
+  // Layer 2 is the scene run with granular.insert.seed = 3 + 1, bitwise; it differs from layer 1.
+  const coupling::DemLayer seed4 = coupling::run_dem_layer(
+      app::load_dem_scene(kDemScene, {"granular.insert.seed=4"}).values, kCases, case_region());
+  ASSERT_EQ(probe.fresh[1].size(), 10u);
+  for (std::size_t b = 0; b < 10; ++b) EXPECT_EQ(probe.fresh[1][b], seed4.packing[b]) << "bin " << b;
+  double diff = 0.0;
+  for (std::size_t b = 0; b < 10; ++b) diff = std::max(diff, std::abs(probe.fresh[1][b] - probe.fresh[0][b]));
+  EXPECT_GT(diff, 1e-4);
+}
