@@ -161,6 +161,9 @@ std::string number_text(double v) { return fmt::format("{:.17g}", v); }
 int deposition_library_command(const LibraryOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const LibraryScene ls = read_library_scene(o.scene);
+  const fs::path out_dir = fs::absolute(o.out).parent_path();
+  if (!fs::is_directory(out_dir))
+    throw InputError(fmt::format("--out {}: the directory {} does not exist", o.out.string(), out_dir.string()));
   const LoadedDemScene base = load_dem_scene(ls.dem_scene);
   const auto& v = base.values;
 

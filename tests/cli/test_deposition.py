@@ -143,6 +143,11 @@ for name, (text, needles) in bad.items():
         expect(n in r.stderr, f"library {name}: message lacks '{n}': {r.stderr.strip()}")
     expect(not os.path.exists(out), f"library {name}: a library file was written for bad input")
 
+# An output directory that does not exist is refused before any DEM run.
+checks += 1
+r = run("deposition-library", lib_scene, "--out", os.path.join(d, "no_such_dir", "lib.h5"), "-q")
+expect(r.returncode == 2 and "no_such_dir" in r.stderr, f"library into a missing directory: exit {r.returncode}: {r.stderr}")
+
 # The shipped case runs (one DEM run, three layers): every layer deposits the same DEM profile, which the
 # paper's 1/2 compression caps at max_packing in every cell.
 checks += 1

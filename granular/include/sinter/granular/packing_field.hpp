@@ -11,7 +11,10 @@
 // exact for a uniform packing: if every V_i/vol(C_i) = phi, phi_b = phi for any
 // bin shape. The disc is clipped as a regular polygon of the same area
 // (`polygon_sides` planes), the bins by z planes, each with voro++'s
-// voronoicell::plane().
+// voronoicell::plane(). With a container cylinder every cell is first clipped
+// to that cylinder's polygon as well (voro++ bounds a cell at a cylinder wall by
+// one tangent plane, so wall cells reach beyond it), so the cells tile the
+// container and a region as wide as it holds all the solid.
 #include <cstddef>
 #include <vector>
 
