@@ -6,6 +6,7 @@ add_library(sinter_granular STATIC
   src/insertion.cpp
   src/voronoi_packing.cpp
   src/packing_analysis.cpp
+  src/packing_field.cpp
   src/triangle_mesh.cpp
   src/mesh_contact.cpp
   src/wall_motion.cpp

@@ -14,6 +14,8 @@ add_executable(test_unit
   unit/test_hopper.cpp
   unit/test_voronoi.cpp
   unit/test_insertion.cpp
+  unit/test_packing_field.cpp
+  unit/test_dem_deposition.cpp
   unit/test_mesh.cpp
   unit/test_mesh_dem.cpp
   unit/test_granular.cpp
@@ -26,7 +28,7 @@ gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60)
 
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
-foreach(t bad_scenes resume sweep outputs dem analyze printer)
+foreach(t bad_scenes resume sweep outputs dem analyze printer deposition)
   add_test(NAME cli.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})

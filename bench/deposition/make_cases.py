@@ -63,7 +63,7 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
            "# cohesion: --set granular.pairs.PS_PS.cohesion_energy_density=K (J/m^3).",
            "[scene]", f'name = "{name}"', "",
            "[granular]", f"dt = {dt:g}", f"time = {end:.6g}", f"output_interval = {t(0.002):.6g}",
-           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", f"threads = {threads}", "",
+           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", "max_overlap_fraction = 0.35   # vane impacts at 7 m/s (docs/deposition.md)", f"threads = {threads}", "",
            "[granular.gravity]", "z = -9.81", f"z_changes = [[{t_g:.6g}, -9.81]]   # the settled bed gets its g-level here", "",
            "[granular.insert]              # the annulus between the cylinders, above the inner cylinder's blades",
            f"x_min = {-R_OUT}", f"x_max = {R_OUT}", f"y_min = {-R_OUT}", f"y_max = {R_OUT}",
