@@ -104,6 +104,12 @@ int analyze_command(const AnalyzeOptions& o) {
   if (o.cylinder > 0.0) c.cylinder = granular::VoronoiContainer::Cylinder{cx, cy, o.cylinder};
   c.keep_wall_cells = o.keep_wall_cells;
   c.max_reach = o.max_reach;
+  c.keep_layer_boundary_cells = o.keep_layer_cells;
+  if (!o.platform.empty()) {
+    const auto v = numbers(o.platform, 2, "--platform");
+    if (!(v[0] > 0.0)) throw InputError(fmt::format("--platform {}: the radius must be > 0", o.platform));
+    c.platform = granular::VoronoiContainer::Platform{cx, cy, v[0], v[1]};
+  }
   const double z_bottom = std::isnan(o.bottom) ? c.lo[2] : o.bottom;
 
   granular::PackingAnalysisSpec spec;

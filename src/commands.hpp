@@ -34,6 +34,8 @@ struct AnalyzeOptions {
   double region_radius = 15.0, region_height = 5.0, ring_width = 2.0, ring_max = 20.0;  // in diameters
   bool keep_wall_cells = false;
   double max_reach = 3.0;  // radii; 0 = keep open cells
+  bool keep_layer_cells = false;  // keep cells bounded only by the bottom and the platform
+  std::string platform;    // radius,z of the inner cylinder's platform (a voro++ wall about the centre); empty = none
 };
 
 struct LibraryOptions {

@@ -140,7 +140,7 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     std::string reasons;
     for (const auto& r : schedule.reasons()) reasons += r + "\n";
     f.attribute("/moves", "reasons", reasons);
-    f.attribute("/", "packing_analyses", analyses.dump());
+    f.write_text("/packing_analyses", analyses.dump(), "JSON records of the packing analyses (SI)");
     std::vector<double> flat;
     for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
     f.write("/timeseries", flat, "see timeseries.csv header");
@@ -200,7 +200,7 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
   for (std::size_t k = 0; cols > 0 && k + cols <= flat.size(); k += cols)
     rows.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(k), flat.begin() + static_cast<std::ptrdiff_t>(k + cols));
   snapshot_times = f.read_doubles("/snapshot_times");
-  analyses = nlohmann::ordered_json::parse(f.attribute_string("/", "packing_analyses"));
+  analyses = nlohmann::ordered_json::parse(f.read_text("/packing_analyses"));
   return s;
 }
 

@@ -67,6 +67,9 @@ void H5File::write(const std::string& name, const std::vector<std::int32_t>& v, 
 void H5File::write(const std::string& name, const std::vector<std::int64_t>& v, const std::string& units) {
   write_impl(name, v, H5T_NATIVE_INT64, units);
 }
+void H5File::write_text(const std::string& name, const std::string& text, const std::string& units) {
+  write_impl(name, std::vector<unsigned char>(text.begin(), text.end()), H5T_NATIVE_UCHAR, units);
+}
 
 template <class T>
 std::vector<T> H5File::read_impl(const std::string& name, hid_t type) const {
@@ -86,6 +89,10 @@ std::vector<std::int32_t> H5File::read_int32(const std::string& name) const {
 }
 std::vector<std::int64_t> H5File::read_int64(const std::string& name) const {
   return read_impl<std::int64_t>(name, H5T_NATIVE_INT64);
+}
+std::string H5File::read_text(const std::string& name) const {
+  const auto bytes = read_impl<unsigned char>(name, H5T_NATIVE_UCHAR);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 namespace {

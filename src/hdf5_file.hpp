@@ -35,6 +35,9 @@ public:
   void write(const std::string& name, const std::vector<double>& v, const std::string& units);
   void write(const std::string& name, const std::vector<std::int32_t>& v, const std::string& units);
   void write(const std::string& name, const std::vector<std::int64_t>& v, const std::string& units);
+  // Text of any length (JSON records) as a byte dataset; attributes are limited to 64 KiB.
+  void write_text(const std::string& name, const std::string& text, const std::string& units);
+  std::string read_text(const std::string& name) const;
   std::vector<double> read_doubles(const std::string& name) const;
   std::vector<std::int32_t> read_int32(const std::string& name) const;
   std::vector<std::int64_t> read_int64(const std::string& name) const;

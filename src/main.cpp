@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
   an_cmd->add_option("--ring-width", an.ring_width, "ring width [d] (paper: 2)");
   an_cmd->add_option("--ring-max", an.ring_max, "outermost ring radius [d] (paper: 20)");
   an_cmd->add_flag("--keep-wall-cells", an.keep_wall_cells, "keep Voronoi cells cut by a wall (default: discard)");
+  an_cmd->add_flag("--keep-layer-cells", an.keep_layer_cells,
+                   "keep cells bounded only by the bottom and the platform (the layer's own faces), as sinter dem does");
+  an_cmd->add_option("--platform", an.platform,
+                     "the inner cylinder's platform as a wall: radius,z [m] about the centre (as sinter dem's platform_part)");
   an_cmd->add_option("--max-reach", an.max_reach,
                      "discard cells reaching farther than this many radii from their centre (a free surface); 0 = keep")
       ->check(CLI::NonNegativeNumber);

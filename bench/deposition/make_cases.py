@@ -4,11 +4,12 @@
 The paper's deposition (paper-data.toml [dem], [dem.schedule]) at three resolutions:
   full     76,000 spheres of d = 2 mm, the paper's timings (a benchmark, not run in CI)
   d4       spheres coarse-grained to d = 4 mm in the same container, the paper's timings
+  d6       d = 6 mm, the paper's timings
   d6short  d = 6 mm and every phase twice as fast (same displacements), the CI scene
 Every scene fills the annulus between the inner cylinder and the outer tube by sequential
 generation, closes the bed with the closing disc (move 0), settles under +1 g, sets the
 g-level (granular.gravity.z_changes; +1 g by default, --set for 0 g and -1 g) and runs
-moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the three files).
+moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the four files).
 """
 import math
 import os
@@ -105,6 +106,8 @@ if __name__ == "__main__":
          "The paper's deposition at full scale: 76,000 PS spheres, d = 2 mm, dt = 5e-7 s, all moves (a benchmark)."),
         ("deposition_d4", "paper deposition, d = 4 mm", 0.004, None, 0.030, 1, 1.9e-6,
          "The paper's deposition coarse-grained: d = 4 mm in the same container, a 30 mm bed, the paper's timings."),
+        ("deposition_d6", "paper deposition, d = 6 mm", 0.006, None, 0.030, 1, 2.8e-6,
+         "The paper's deposition coarse-grained: d = 6 mm in the same container, a 30 mm bed, the paper's timings."),
         ("deposition_d6short", "paper deposition, d = 6 mm, 2x faster", 0.006, None, 0.030, 2, 2.8e-6,
          "The CI scene: d = 6 mm, a 30 mm bed, every phase twice as fast with the same displacements."),
     ]

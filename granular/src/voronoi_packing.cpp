@@ -119,7 +119,8 @@ LocalPacking local_packing_fractions(const ParticleStore& p, const VoronoiContai
                         return k < 0 && !(keep_layer && (k == kBoxBottom || k == kPlatformFace));
                       }) ? 1 : 0;
       const double r = p.radius[i];
-      const bool open = c.max_reach > 0.0 && !lp.on_wall[i] && cell.max_radius_squared() > c.max_reach * c.max_reach * r * r;
+      // voro++ keeps vertices in doubled coordinates: max_radius_squared() is 4 x the squared distance.
+      const bool open = c.max_reach > 0.0 && !lp.on_wall[i] && 0.25 * cell.max_radius_squared() > c.max_reach * c.max_reach * r * r;
       if (open) ++lp.open;
       else if (!lp.on_wall[i] || c.keep_wall_cells) lp.phi[i] = 4.0 / 3.0 * std::numbers::pi * r * r * r / v;
     } while (loop.inc());

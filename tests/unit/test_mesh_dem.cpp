@@ -316,3 +316,41 @@ TEST(MoveSchedule, MovesChainOverlapAndAClosedLoopShakeEndsOnCoverageBeforeItsCa
   again.restore(sched.state(), sched.reasons(), d);
   EXPECT_EQ(again.records()[0].end, r[0].end);
 }
+
+TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
+  // 16 spheres resting on the floor (tops at 2 mm); a plate 2 mm above them descends at 0.05 m/s and
+  // must stop when the bed pushes back with 7e-3 N along its axis, which needs contact: after 0.04 s,
+  // and before its 0.2 s cap.
+  ParticleStore s;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) s.push_back(0.002 + 0.003 * i, 0.002 + 0.003 * j, kR, kR, 1);
+  DemSystem d = system(s, 1e-6, pair(0.3));
+  PlaneWall floor;
+  floor.type = 2;
+  d.add_plane(floor);
+  d.add_mesh(MeshWall("plate", grid(4, 0.004, 0.004), still(), 2, 4e-3));
+  d.set_gravity(0, 0, -9.81);
+  MoveSpec down;
+  down.name = "0";
+  down.mesh = 0;
+  down.motion.kind = MotionKind::Translation;
+  down.motion.velocity = {0, 0, -0.05};
+  down.duration = 0.2;
+  down.until = MoveEnd::Force;
+  down.threshold = 7e-3;
+  MoveSchedule sched({down}, d);
+  for (int k = 0; k < 200000 && sched.records()[0].reason.empty(); ++k) {
+    d.step();
+    if (d.steps_done() % 100 == 0) sched.update(d);
+  }
+  const auto& r = sched.records()[0];
+  EXPECT_EQ(r.reason.rfind("force", 0), 0u) << r.reason;
+  EXPECT_GT(r.end, 0.04);
+  EXPECT_LT(r.end, 0.045);
+  EXPECT_GE(std::abs(d.mesh(0).load()[2]), 7e-3);
+  EXPECT_DOUBLE_EQ(r.measured, std::abs(d.mesh(0).load()[2]));
+  // It stopped: the plate stays where the move ended.
+  const double z_end = d.mesh(0).kinematics().pose(d.time()).offset[2];
+  for (int k = 0; k < 1000; ++k) d.step();
+  EXPECT_DOUBLE_EQ(d.mesh(0).kinematics().pose(d.time()).offset[2], z_end);
+}
