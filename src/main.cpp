@@ -102,10 +102,9 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "sinter run: give SCENE and --out DIR, or --resume DIR\n");
         return 2;
       }
-      if (!run.resume) run.overrides = with_absolute_deposition_paths(run.scene, run.overrides);
       return run_command(run);
     }
-    if (*check_cmd) return check_command(check_scene, with_absolute_deposition_paths(check_scene, check_overrides));
+    if (*check_cmd) return check_command(check_scene, check_overrides);
     if (*dem_cmd) {
       if (!dem_resume.empty()) {
         dem.resume = true;
@@ -116,10 +115,7 @@ int main(int argc, char** argv) {
       }
       return dem_command(dem);
     }
-    if (*sweep_cmd) {
-      sweep.overrides = with_absolute_deposition_paths(sweep.scene, sweep.overrides);
-      return sweep_command(sweep);
-    }
+    if (*sweep_cmd) return sweep_command(sweep);
     if (*lib_cmd) return deposition_library_command(lib);
     if (*an_cmd) {
       for (double v : {an.region_radius, an.region_height, an.ring_width, an.ring_max})

@@ -13,6 +13,36 @@ namespace sinter::app {
 using coupling::BuildState;
 using coupling::CellBody;
 
+namespace {
+// Units of layers[].deposited (the fresh layer before compression, per cell from the window side up).
+nlohmann::ordered_json deposited_units() {
+  return {{"cells", "1 (count, build.cells_per_layer)"},
+          {"cell_thickness", "m (as deposited, before compression)"},
+          {"packing", "1 (solid volume fraction per cell, window side up)"},
+          {"particles", "1 (count: particle centres in the cell's DEM bin)"},
+          {"used", "1 (count: of those, with a Voronoi cell off the walls)"},
+          {"local_mean", "1 (mean local packing V_i / vol(C_i) of the used particles)"},
+          {"local_std", "1 (standard deviation of the local packing)"},
+          {"coverage", "1 (tessellated volume / bin volume)"}};
+}
+
+// The deposited profile of one layer; `stats` is null for a deposition without particles (uniform).
+nlohmann::ordered_json deposited_json(const coupling::LayerResult& l) {
+  const auto& d = l.deposited;
+  const std::size_t n = d.packing.size();
+  nlohmann::ordered_json j;
+  j["cells"] = n;
+  j["cell_thickness"] = n ? l.thickness_deposited / static_cast<double>(n) : 0.0;
+  j["packing"] = d.packing;
+  if (d.has_stats())
+    j["stats"] = {{"particles", d.particles}, {"used", d.used}, {"local_mean", d.local_mean},
+                  {"local_std", d.local_std}, {"coverage", d.coverage}};
+  else
+    j["stats"] = nullptr;
+  return j;
+}
+}  // namespace
+
 std::string summary_json(const BuildState& state, const RunInfo& info) {
   nlohmann::ordered_json j;
   j["program"] = "sinter";
@@ -22,7 +52,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
   j["resumed"] = info.resumed;
   j["wall_seconds"] = info.wall_seconds;
   j["units"] = {{"density", "1 (solid volume fraction)"}, {"temperature", "K"}, {"length", "m"},
-                {"energy_per_area", "J/m^2"}, {"energy", "J"}, {"time", "s"}, {"pressure", "Pa"}};
+                {"energy_per_area", "J/m^2"}, {"energy", "J"}, {"time", "s"}, {"pressure", "Pa"},
+                {"deposited", deposited_units()}};
   const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
   j["layers_done"] = state.layers_done;
   j["density_mean"] = part.mean;
@@ -50,6 +81,7 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                       {"density_std", l.density_std},
                       {"packing_deposited", l.packing_deposited},
                       {"packing_compressed", l.packing_compressed},
+                      {"thickness_deposited", l.thickness_deposited},
                       {"escaped_solid_fraction", l.escaped_solid_fraction},
                       {"max_temperature", l.max_temperature},
                       {"max_window_temperature", l.max_window_temperature},
@@ -66,7 +98,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                       {"lamp_reflected", l.lamp_reflected},
                       {"lamp_transmitted", l.lamp_transmitted},
                       {"energy_residual", l.energy_residual},
-                      {"solver_steps", l.solver_steps}});
+                      {"solver_steps", l.solver_steps},
+                      {"deposited", deposited_json(l)}});
   }
   j["energy"] = {{"absorbed_per_area", absorbed},
                  {"boundary_losses_per_area", losses},
@@ -152,6 +185,49 @@ std::string xdmf(const std::string& h5name, std::size_t n, double width) {
 }
 }  // namespace
 
+namespace {
+// /deposition: every layer's fresh layer as deposited (before compression), one entry per (layer, cell),
+// layer by layer, cells from the window side up. The statistics only when every layer has them (dem, library).
+void write_deposited(H5File& f, const BuildState& state) {
+  std::vector<std::int32_t> layer, cell;
+  std::vector<double> thickness, packing, local_mean, local_std, coverage;
+  std::vector<std::int64_t> particles, used;
+  bool stats = !state.layers.empty();
+  for (const auto& l : state.layers) stats = stats && l.deposited.has_stats();
+  for (const auto& l : state.layers) {
+    const auto& d = l.deposited;
+    const std::size_t n = d.packing.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      layer.push_back(l.index);
+      cell.push_back(static_cast<std::int32_t>(i + 1));
+      thickness.push_back(l.thickness_deposited / static_cast<double>(n));
+      packing.push_back(d.packing[i]);
+    }
+    if (stats) {
+      particles.insert(particles.end(), d.particles.begin(), d.particles.end());
+      used.insert(used.end(), d.used.begin(), d.used.end());
+      local_mean.insert(local_mean.end(), d.local_mean.begin(), d.local_mean.end());
+      local_std.insert(local_std.end(), d.local_std.begin(), d.local_std.end());
+      coverage.insert(coverage.end(), d.coverage.begin(), d.coverage.end());
+    }
+  }
+  f.create_group("/deposition");
+  f.attribute("/deposition", "description",
+              std::string("each layer as deposited, before compression: one entry per (layer, cell), layer by layer, "
+                          "cells from the window side up; statistics of the DEM bins when the deposition has particles"));
+  f.write("/deposition/layer", layer, "1 (layer index)");
+  f.write("/deposition/cell", cell, "1 (cell within the layer, 1 = next to the window)");
+  f.write("/deposition/thickness", thickness, "m");
+  f.write("/deposition/packing", packing, "1");
+  if (!stats) return;
+  f.write("/deposition/particles", particles, "1 (count: particle centres in the cell's DEM bin)");
+  f.write("/deposition/used", used, "1 (count: of those, with a Voronoi cell off the walls)");
+  f.write("/deposition/local_mean", local_mean, "1");
+  f.write("/deposition/local_std", local_std, "1");
+  f.write("/deposition/coverage", coverage, "1 (tessellated volume / bin volume)");
+}
+}  // namespace
+
 void write_fields(const std::filesystem::path& dir, const BuildState& state, double degradation_temperature) {
   const auto& c = state.cells;
   std::vector<double> porosity(c.size()), shrinkage(c.size());
@@ -183,6 +259,7 @@ void write_fields(const std::filesystem::path& dir, const BuildState& state, dou
     f.write("/fields/overheated", overheated, "1 if the peak temperature exceeded the degradation limit");
     f.write("/fields/layer", c.layer, "1");
     f.write("/fields/body", c.body, "0 window, 1 substrate, 2 printed layer");
+    write_deposited(f, state);
   });
   // The column is drawn as a 1 mm wide prism so ParaView shows it as a solid.
   write_text_atomic(dir / "fields.xdmf", xdmf("fields.h5", c.size(), 1e-3));
@@ -198,7 +275,7 @@ std::int32_t stage_code(const std::string& s) {
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const BuildState& s, const std::string& hash,
-                      double wall_seconds) {
+                      double wall_seconds, const std::vector<InputFile>& files) {
   write_atomic(path, [&](const std::filesystem::path& tmp) {
     auto f = H5File::create(tmp);
     f.attribute("/", "format", std::string("sinter-checkpoint-1"));
@@ -208,6 +285,15 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.attribute("/", "platform_position", s.platform_position);
     f.attribute("/", "max_temperature", s.max_temperature);
     f.attribute("/", "wall_seconds", wall_seconds);
+    f.create_group("/input_files");
+    f.attribute("/input_files", "description",
+                std::string("files the scene names whose bytes are in scene_hash: key_i, path_i, hash_i (FNV-1a 64)"));
+    f.attribute("/input_files", "count", static_cast<std::int64_t>(files.size()));
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      f.attribute("/input_files", fmt::format("key_{}", i), files[i].key);
+      f.attribute("/input_files", fmt::format("path_{}", i), files[i].path);
+      f.attribute("/input_files", fmt::format("hash_{}", i), files[i].hash);
+    }
     f.write("/solver", std::vector<std::int64_t>{s.solver_steps, s.solver_rhs_evals, s.solver_newton_iters,
                                                  s.solver_failures, s.solver_linear_iters},
             "steps, rhs_evals, newton_iters, failures, linear_iters");
@@ -251,6 +337,29 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/layers/energy_residual", col(&L::energy_residual), "1");
     f.write("/layers/part_height", col(&L::part_height), "m");
     f.write("/layers/solver_steps", col(&L::solver_steps), "1");
+    f.write("/layers/thickness_deposited", col(&L::thickness_deposited), "m");
+    // The deposited profiles, concatenated layer by layer; *_cells holds each layer's count.
+    std::vector<std::int64_t> cells, stat_cells, particles, used;
+    std::vector<double> packing, local_mean, local_std, coverage;
+    for (const auto& l : s.layers) {
+      const auto& d = l.deposited;
+      cells.push_back(static_cast<std::int64_t>(d.packing.size()));
+      stat_cells.push_back(static_cast<std::int64_t>(d.particles.size()));
+      packing.insert(packing.end(), d.packing.begin(), d.packing.end());
+      particles.insert(particles.end(), d.particles.begin(), d.particles.end());
+      used.insert(used.end(), d.used.begin(), d.used.end());
+      local_mean.insert(local_mean.end(), d.local_mean.begin(), d.local_mean.end());
+      local_std.insert(local_std.end(), d.local_std.begin(), d.local_std.end());
+      coverage.insert(coverage.end(), d.coverage.begin(), d.coverage.end());
+    }
+    f.write("/layers/deposited_cells", cells, "1");
+    f.write("/layers/deposited_packing", packing, "1");
+    f.write("/layers/deposited_stat_cells", stat_cells, "1");
+    f.write("/layers/deposited_particles", particles, "1");
+    f.write("/layers/deposited_used", used, "1");
+    f.write("/layers/deposited_local_mean", local_mean, "1");
+    f.write("/layers/deposited_local_std", local_std, "1");
+    f.write("/layers/deposited_coverage", coverage, "1");
     f.create_group("/timeseries");
     auto tcol = [&](auto member) {
       std::vector<double> v;
@@ -272,14 +381,31 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
   });
 }
 
-BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash, double* wall_seconds) {
+BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash, double* wall_seconds,
+                           const std::vector<InputFile>& files) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-checkpoint-1")
     throw std::runtime_error(path.string() + ": not a sinter checkpoint");
   const std::string hash = f.attribute_string("/", "scene_hash");
-  if (hash != expected_hash)
-    throw std::runtime_error(fmt::format("{}: checkpoint is of scene {} but the resolved scene is {}", path.string(),
-                                         hash, expected_hash));
+  if (hash != expected_hash) {
+    // Name the input file whose bytes changed, when that is what differs.
+    if (f.exists("/input_files")) {
+      const auto n = f.attribute_int("/input_files", "count");
+      for (std::int64_t i = 0; i < n; ++i) {
+        const std::string key = f.attribute_string("/input_files", fmt::format("key_{}", i));
+        const std::string file = f.attribute_string("/input_files", fmt::format("path_{}", i));
+        const std::string was = f.attribute_string("/input_files", fmt::format("hash_{}", i));
+        for (const auto& now : files)
+          if (now.key == key && now.path == file && now.hash != was)
+            throw InputError(fmt::format(
+                "{}: cannot resume: {} names {}, whose content changed since the run started (hash {}, now {}); "
+                "the layers already built used the old file: start a new run",
+                path.string(), key, file, was, now.hash));
+      }
+    }
+    throw InputError(fmt::format("{}: cannot resume: checkpoint is of scene {} but the resolved scene is {}",
+                                 path.string(), hash, expected_hash));
+  }
   BuildState s;
   s.layers_done = static_cast<int>(f.attribute_int("/", "layers_done"));
   s.time = f.attribute_double("/", "time");
@@ -334,6 +460,40 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   lcol("energy_residual", &L::energy_residual);
   lcol("part_height", &L::part_height);
   lcol("solver_steps", &L::solver_steps);
+  if (f.exists("/layers/thickness_deposited")) lcol("thickness_deposited", &L::thickness_deposited);
+  if (f.exists("/layers/deposited_cells")) {
+    const auto cells = f.read_int64("/layers/deposited_cells");
+    const auto stat_cells = f.read_int64("/layers/deposited_stat_cells");
+    const auto packing = f.read_doubles("/layers/deposited_packing");
+    const auto particles = f.read_int64("/layers/deposited_particles");
+    const auto used = f.read_int64("/layers/deposited_used");
+    const auto local_mean = f.read_doubles("/layers/deposited_local_mean");
+    const auto local_std = f.read_doubles("/layers/deposited_local_std");
+    const auto coverage = f.read_doubles("/layers/deposited_coverage");
+    if (cells.size() != s.layers.size() || stat_cells.size() != s.layers.size())
+      throw std::runtime_error(path.string() + ": deposited profiles for " + std::to_string(cells.size()) +
+                               " layers, the checkpoint has " + std::to_string(s.layers.size()));
+    std::size_t a = 0, b = 0;
+    for (std::size_t k = 0; k < s.layers.size(); ++k) {
+      auto& d = s.layers[k].deposited;
+      const auto n = static_cast<std::size_t>(cells[k]), m = static_cast<std::size_t>(stat_cells[k]);
+      if (a + n > packing.size() || b + m > particles.size() || b + m > used.size() || b + m > local_mean.size() ||
+          b + m > local_std.size() || b + m > coverage.size())
+        throw std::runtime_error(path.string() + ": deposited profiles are truncated");
+      const auto sub = [](const auto& v, std::size_t from, std::size_t len) {
+        using V = std::decay_t<decltype(v)>;
+        return V(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(from + len));
+      };
+      d.packing = sub(packing, a, n);
+      d.particles = sub(particles, b, m);
+      d.used = sub(used, b, m);
+      d.local_mean = sub(local_mean, b, m);
+      d.local_std = sub(local_std, b, m);
+      d.coverage = sub(coverage, b, m);
+      a += n;
+      b += m;
+    }
+  }
   const auto t = f.read_doubles("/timeseries/time");
   s.timeseries.resize(t.size());
   auto tcol = [&](const char* name, auto member) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "scene_loader.hpp"
 #include "sinter/coupling/build.hpp"
 #include "sinter/coupling/build_state.hpp"
 
@@ -23,10 +24,13 @@ std::string summary_json(const coupling::BuildState& state, const RunInfo& info)
 std::string timeseries_csv(const coupling::BuildState& state);
 void write_fields(const std::filesystem::path& dir, const coupling::BuildState& state,
                   double degradation_temperature);
+// `files`: the scene's input files (LoadedScene::input_files), stored with their hashes so that
+// read_checkpoint can name the one that changed.
 void write_checkpoint(const std::filesystem::path& path, const coupling::BuildState& state, const std::string& hash,
-                      double wall_seconds);
-// Throws std::runtime_error if the checkpoint belongs to another scene.
+                      double wall_seconds, const std::vector<InputFile>& files = {});
+// Throws InputError if the checkpoint belongs to another scene, naming the input file whose
+// content changed when that is the difference.
 coupling::BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash,
-                                     double* wall_seconds);
+                                     double* wall_seconds, const std::vector<InputFile>& files = {});
 
 }  // namespace sinter::app

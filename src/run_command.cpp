@@ -19,13 +19,13 @@ namespace {
 // Writes a checkpoint after every layer and feeds the progress line.
 class RunObserver final : public coupling::BuildObserver {
 public:
-  RunObserver(fs::path checkpoint, std::string hash, Progress& progress, double wall_before,
-              std::chrono::steady_clock::time_point start, bool writer)
-      : checkpoint_(std::move(checkpoint)), hash_(std::move(hash)), progress_(progress), wall_before_(wall_before),
-        start_(start), writer_(writer) {}
+  RunObserver(fs::path checkpoint, std::string hash, std::vector<InputFile> files, Progress& progress,
+              double wall_before, std::chrono::steady_clock::time_point start, bool writer)
+      : checkpoint_(std::move(checkpoint)), hash_(std::move(hash)), files_(std::move(files)), progress_(progress),
+        wall_before_(wall_before), start_(start), writer_(writer) {}
   void on_stage(const coupling::BuildState&, int layer, const char* stage) override { progress_.stage(layer, stage); }
   void on_layer_done(const coupling::BuildState& s) override {
-    if (writer_) write_checkpoint(checkpoint_, s, hash_, wall());
+    if (writer_) write_checkpoint(checkpoint_, s, hash_, wall(), files_);
     progress_.layer_done(s.layers_done);
   }
   double wall() const {
@@ -35,6 +35,7 @@ public:
 private:
   fs::path checkpoint_;
   std::string hash_;
+  std::vector<InputFile> files_;
   Progress& progress_;
   double wall_before_;
   std::chrono::steady_clock::time_point start_;
@@ -64,6 +65,15 @@ int run_command(const RunOptions& o) {
   } else {
     scene = load_scene(o.scene, o.overrides);
   }
+  // On resume the checkpoint is checked against the scene (and its input files) first: a changed DEM
+  // scene is refused before the Build runs it.
+  coupling::BuildState state;
+  double wall_before = 0.0;
+  bool have_checkpoint = false;
+  if (o.resume && fs::exists(o.out / "checkpoint.h5")) {
+    state = read_checkpoint(o.out / "checkpoint.h5", scene.hash, &wall_before, scene.input_files);
+    have_checkpoint = true;
+  }
   std::unique_ptr<coupling::Build> build;
   try {
     build = std::make_unique<coupling::Build>(scene.scene, scene.materials);
@@ -73,12 +83,8 @@ int run_command(const RunOptions& o) {
 
   // Under mpirun (fv3d) every rank runs the build; only rank 0 writes.
   const bool writer = thermal::PetscSession::rank() == 0;
-  coupling::BuildState state;
-  double wall_before = 0.0;
   if (o.resume) {
-    const fs::path cp = o.out / "checkpoint.h5";
-    if (fs::exists(cp)) state = read_checkpoint(cp, scene.hash, &wall_before);
-    else state = build->initial_state();  // killed before the first layer finished
+    if (!have_checkpoint) state = build->initial_state();  // killed before the first layer finished
     if (fs::exists(o.out / "summary.json") && state.layers_done >= build->total_layers()) {
       fmt::print("{}: run already complete\n", o.out.string());
       return 0;
@@ -95,7 +101,7 @@ int run_command(const RunOptions& o) {
   }
 
   Progress progress(build->total_layers(), state.layers_done + 1, o.quiet || !writer);
-  RunObserver observer(o.out / "checkpoint.h5", scene.hash, progress, wall_before, start, writer);
+  RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer);
   build->run(state, observer);
   progress.finish();
 

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "sinter/coupling/dem_layer.hpp"
 #include "sinter/coupling/dem_scene.hpp"
 #include "sinter/coupling/registry.hpp"
 #include "sinter/coupling/schema.hpp"
@@ -385,6 +386,21 @@ std::string fnv1a64(const std::string& s) {
   return fmt::format("{:016x}", h);
 }
 
+// Hash of a file's bytes; "missing" when it cannot be read (the model that reads it reports that, naming the key).
+std::string file_hash(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "missing";
+  std::uint64_t h = 1469598103934665603ULL;
+  char buf[1 << 16];
+  while (in) {
+    in.read(buf, sizeof buf);
+    const std::streamsize got = in.gcount();
+    for (std::streamsize i = 0; i < got; ++i) { h ^= static_cast<unsigned char>(buf[i]); h *= 1099511628211ULL; }
+  }
+  if (in.bad()) return "missing";
+  return fmt::format("{:016x}", h);
+}
+
 std::set<std::string> group_names(const ParameterValues& v, const std::string& group) {
   std::set<std::string> names;
   for (const auto& [key, value] : v.all())
@@ -420,6 +436,19 @@ LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std:
   for (const auto& o : overrides) apply_override(doc, o, set_keys);
   Validator scene_check(coupling::scene_schema(), doc, path.string(), set_keys);
   out.scene = scene_check.run();
+  // Files the deposition models read, relative to the scene file (as granular.particles_file is to a DEM scene):
+  // absolute in the resolved scene, so scene.resolved.toml and a resumed run find them from any directory.
+  for (const auto& key : coupling::deposition_file_keys()) {
+    const auto* v = out.scene.find(key);
+    if (!v) continue;
+    std::string name = std::get<std::string>(*v);
+    if (name.empty()) continue;
+    if (std::filesystem::path(name).is_relative()) {
+      name = std::filesystem::absolute(path.parent_path() / name).lexically_normal().string();
+      out.scene.set(key, name);
+    }
+    out.input_files.push_back({key, name, file_hash(name)});
+  }
 
   const auto& mat_name = std::get<std::string>(*out.scene.find("scene.materials"));
   out.materials_path = std::filesystem::path(mat_name).is_absolute() ? std::filesystem::path(mat_name)
@@ -457,6 +486,8 @@ LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std:
   hashed.set("scene.materials", std::string());
   std::ostringstream h;
   h << to_toml(hashed) << "\n" << to_toml(out.materials);
+  // And the bytes of the files the deposition reads (a scene without them keeps the hash it had).
+  for (const auto& f : out.input_files) h << "\n# " << f.key << " " << f.path << " " << f.hash;
   out.hash = fnv1a64(h.str());
   return out;
 }

@@ -18,6 +18,15 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+// A file the scene names whose bytes determine the computation (the DEM scene of
+// deposition.scene, the library of deposition.file): hashed into the scene hash,
+// and kept per file in the checkpoint so a resume names the file that changed.
+struct InputFile {
+  std::string key;   // the scene key naming it
+  std::string path;  // absolute
+  std::string hash;  // FNV-1a 64 of the file's bytes, "missing" when it cannot be read
+};
+
 struct LoadedScene {
   std::filesystem::path path;
   std::filesystem::path materials_path;
@@ -25,10 +34,13 @@ struct LoadedScene {
   coupling::ParameterValues materials;
   std::string resolved_scene_toml;      // every key, defaults filled in
   std::string resolved_materials_toml;
-  std::string hash;                     // of the two resolved texts: identifies the computation
+  std::vector<InputFile> input_files;   // deposition.scene / deposition.file, when the model has them
+  std::string hash;                     // of the two resolved texts and the input files' bytes: identifies the computation
 };
 
 // overrides: "a.b.c=value", value parsed as TOML (bare words become strings).
+// The deposition file keys (coupling::deposition_file_keys()) are made absolute,
+// relative to the scene file, so the resolved scene names them from anywhere.
 LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
 // A DEM scene (no material file): validated against coupling::dem_schema().

@@ -164,6 +164,20 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   res.packing_deposited = fresh.packing;
   res.packing_compressed = layer.packing;
   res.escaped_solid_fraction = layer.escaped_solid_fraction;
+  res.thickness_deposited = fresh.thickness;
+  res.deposited.packing = fresh.packing_profile.empty() ? std::vector<double>(n, fresh.packing) : fresh.packing_profile;
+  if (!fresh.cell_stats.empty()) {
+    if (fresh.cell_stats.size() != res.deposited.packing.size())
+      throw std::logic_error("deposited layer has " + std::to_string(fresh.cell_stats.size()) + " cell statistics for " +
+                             std::to_string(res.deposited.packing.size()) + " cells");
+    for (const auto& st : fresh.cell_stats) {
+      res.deposited.particles.push_back(st.particles);
+      res.deposited.used.push_back(st.used);
+      res.deposited.local_mean.push_back(st.local_mean);
+      res.deposited.local_std.push_back(st.local_std);
+      res.deposited.coverage.push_back(st.coverage);
+    }
+  }
   for (std::size_t row = 0; row < history_.times.size(); ++row) {
     const auto T = history_.row(row);
     for (std::size_t i = 0; i < c.size(); ++i) {

@@ -100,7 +100,22 @@ checks += 1
 expect(s_lib["layers"][0]["packing_deposited"] == s_dem["layers"][0]["packing_deposited"],
        f"library {s_lib['layers'][0]['packing_deposited']} != dem {s_dem['layers'][0]['packing_deposited']}")
 expect(abs(s_lib["layers"][0]["packing_deposited"] - stored.mean()) < 1e-15, "deposited packing is not the profile mean")
-# The resolved scene names the library by its absolute path: a resumed run finds it.
+# The deposited profile and its statistics, as the library stored them, in both runs' outputs.
+checks += 1
+expect(s_lib["layers"][0]["deposited"] == s_dem["layers"][0]["deposited"],
+       "library and dem builds' deposited profiles or statistics differ")
+dep0 = s_lib["layers"][0]["deposited"]
+expect(dep0["packing"] == [float(x) for x in stored], f"library build's deposited profile {dep0['packing']} != stored {stored}")
+with h5py.File(lib) as f:
+    e = f["entries/0000"]
+    for name in ("particles", "used", "local_mean", "local_std", "coverage"):
+        checks += 1
+        expect(dep0["stats"][name] == e[name][:].tolist(), f"library build's stats.{name} != the library entry's")
+# The resolved scene names the DEM scene and the library by their absolute paths: a resumed run finds them.
+checks += 1
+with open(os.path.join(outs["dem"], "scene.resolved.toml")) as f:
+    expect(os.path.join(d, "dem_layer_small.toml") in f.read(),
+           "scene.resolved.toml does not name the DEM scene by its absolute path")
 checks += 1
 with open(os.path.join(outs["lib"], "scene.resolved.toml")) as f:
     expect(lib in f.read(), "scene.resolved.toml does not name the library by its absolute path")
@@ -163,5 +178,53 @@ if r.returncode == 0:
     esc = 1.0 - 0.64 * 0.5 / dep[0]
     expect(all(abs(l["escaped_solid_fraction"] - esc) < 1e-12 for l in layers),
            f"escaped fraction {[l['escaped_solid_fraction'] for l in layers]} != {esc}")
+    # The deposited profile (before the compression erased it) and its statistics, per layer, with units.
+    summary = load_summary(out)
+    checks += 1
+    units = summary["units"]["deposited"]
+    expect(units["cell_thickness"].startswith("m") and units["packing"].startswith("1")
+           and all(k in units for k in ("cells", "particles", "used", "local_mean", "local_std", "coverage")),
+           f"summary.json units of the deposited profile: {units}")
+    for l in layers:
+        checks += 1
+        dl = l["deposited"]
+        expect(dl["cells"] == 10 and len(dl["packing"]) == 10 and abs(dl["cell_thickness"] - 1e-4) < 1e-18
+               and l["thickness_deposited"] == 1000e-6,
+               f"layer {l['index']}: deposited profile shape {dl['cells']}, {dl['cell_thickness']}")
+        expect(abs(sum(dl["packing"]) / 10 - l["packing_deposited"]) < 1e-15,
+               f"layer {l['index']}: profile mean {sum(dl['packing']) / 10} != packing_deposited {l['packing_deposited']}")
+        expect(min(dl["packing"]) < max(dl["packing"]), f"layer {l['index']}: the DEM profile is flat: {dl['packing']}")
+        st = dl["stats"]
+        expect(st is not None and all(len(st[k]) == 10 for k in st), f"layer {l['index']}: statistics {st}")
+        if st is not None:
+            expect(all(0 <= u <= n for u, n in zip(st["used"], st["particles"])) and sum(st["particles"]) > 0,
+                   f"layer {l['index']}: used {st['used']} / particles {st['particles']}")
+            # The region is the container's cross-section: every bin is tessellated but for the 256-gon's
+            # approximation of the disc (measured 1 - 1.1e-6).
+            expect(all(abs(c - 1.0) < 1e-5 for c in st["coverage"]), f"coverage {st['coverage']}")
+    checks += 1
+    expect(layers[0]["deposited"] == layers[1]["deposited"] == layers[2]["deposited"],
+           "rerun = once: the layers' deposited profiles differ")
+    with h5py.File(os.path.join(out, "fields.h5")) as f:
+        g = f["deposition"]
+        for name in ("layer", "cell", "thickness", "packing", "particles", "used", "local_mean", "local_std", "coverage"):
+            checks += 1
+            expect(name in g and len(g[name]) == 30 and "units" in g[name].attrs,
+                   f"fields.h5 deposition/{name} missing, not 3 x 10 or without units")
+        checks += 1
+        expect(g["layer"][:].tolist() == [k for k in (1, 2, 3) for _ in range(10)]
+               and g["cell"][:].tolist() == list(range(1, 11)) * 3, "fields.h5 deposition/layer, cell indices")
+        expect(g["packing"][:].tolist() == [x for l in layers for x in l["deposited"]["packing"]]
+               and g["particles"][:].tolist() == [x for l in layers for x in l["deposited"]["stats"]["particles"]],
+               "fields.h5 deposition/ differs from summary.json")
+        expect(g["thickness"].attrs["units"] in (b"m", "m"), "deposition/thickness is not in m")
+
+# The library's bytes are in the scene hash: once the file changes, --resume refuses naming it.
+with h5py.File(lib, "a") as f:
+    f.attrs["edited"] = "yes"
+checks += 1
+r = run("run", "--resume", outs["lib"])
+expect(r.returncode == 2 and lib in r.stderr and "deposition.file" in r.stderr,
+       f"resume after the library changed: exit {r.returncode}: {r.stderr}")
 
 finish("deposition", checks)

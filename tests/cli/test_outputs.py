@@ -38,6 +38,26 @@ expect(abs(lamp["absorbed_window_fraction"] - 0.12) < 1e-5 and abs(lamp["absorbe
 checks += 1
 expect(s["solver"]["newton_iters"] > 0 and "linear_iters" in s["solver"], f"solver statistics: {s['solver']}")
 
+# Uniform deposition: every layer's deposited profile is its cells at packing_deposited, no statistics.
+for l in s["layers"]:
+    checks += 1
+    dl = l.get("deposited", {})
+    expect(dl.get("packing") == [l["packing_deposited"]] * 6 and dl.get("cells") == 6 and dl.get("stats", 0) is None
+           and abs(dl.get("cell_thickness", 0) - l["thickness_deposited"] / 6) < 1e-18,
+           f"layer {l['index']}: uniform deposited profile {dl}")
+checks += 1
+expect("deposited" in s["units"] and s["units"]["deposited"]["cell_thickness"].startswith("m"),
+       f"summary.json units lack the deposited profile's: {s['units']}")
+with h5py.File(os.path.join(out, "fields.h5"), "r") as h:
+    checks += 1
+    expect(h["deposition/packing"][:].tolist() == [l["packing_deposited"] for l in s["layers"] for _ in range(6)],
+           "fields.h5 deposition/packing is not the uniform profile")
+    for name in ("layer", "cell", "thickness", "packing"):
+        checks += 1
+        expect("units" in h["deposition"][name].attrs, f"deposition/{name} has no units attribute")
+    checks += 1
+    expect("particles" not in h["deposition"], "uniform deposition wrote particle statistics")
+
 with open(os.path.join(out, "timeseries.csv")) as f:
     rd = csv.reader(f)
     header = next(rd)

@@ -47,4 +47,74 @@ with h5py.File(os.path.join(ref, "fields.h5"), "r") as f1, h5py.File(os.path.joi
     for name in ("density", "temperature", "neck_ratio", "peak_temperature"):
         checks += 1
         expect(np.array_equal(f1["fields"][name][:], f2["fields"][name][:]), f"fields/{name} differs after resume")
+
+# A DEM-deposited build (deposition.model = "dem") resumes bit for bit, deposited profiles included; once its
+# DEM scene is edited, --resume refuses (exit 2) naming the file, and writes nothing.
+import shutil  # noqa: E402
+
+dem_dir = scene_dir()
+for name in ("dem_layer_small.toml", "paper_ss_dem_layer.toml"):
+    shutil.copy(os.path.join(CASES, name), dem_dir)
+dem_build = os.path.join(dem_dir, "paper_ss_dem_layer.toml")
+dem_scene = os.path.join(dem_dir, "dem_layer_small.toml")
+dem_args = ["--set", "build.layers=5"]
+dem_ref = tmpdir("resume_dem_ref")
+run("run", dem_build, "--out", dem_ref, "-q", *dem_args, check=0)
+dem_out = tmpdir("resume_dem_killed")
+p = subprocess.Popen([SINTER, "run", dem_build, "--out", dem_out, *dem_args], stderr=subprocess.PIPE, text=True)
+for line in p.stderr:
+    if " done " in line and line.startswith("layer 1/"):
+        p.send_signal(signal.SIGKILL)
+        break
+p.wait()
+checks += 1
+expect(p.returncode == -signal.SIGKILL, f"DEM build was not killed after layer 1 (rc {p.returncode})")
+with h5py.File(os.path.join(dem_out, "checkpoint.h5"), "r") as f:
+    done = int(f.attrs["layers_done"])
+    checks += 1
+    expect(1 <= done < 5, f"DEM build checkpoint has {done} layers")
+    checks += 1
+    expect(f["input_files"].attrs["key_0"] in (b"deposition.scene", "deposition.scene")
+           and f["input_files"].attrs["path_0"] in (dem_scene.encode(), dem_scene),
+           f"checkpoint does not record the DEM scene: {dict(f['input_files'].attrs)}")
+edited = tmpdir("resume_dem_edited")
+shutil.rmtree(edited)
+shutil.copytree(dem_out, edited)
+
+run("run", "--resume", dem_out, "-q", check=0)
+a, b = load_summary(dem_ref), load_summary(dem_out)
+checks += 1
+expect(a["layers"] == b["layers"], "DEM build: per-layer results (deposited profiles included) differ after resume")
+checks += 1
+expect(all(l["deposited"]["stats"] is not None for l in b["layers"]), "DEM build: resumed layers lost their statistics")
+with h5py.File(os.path.join(dem_ref, "fields.h5"), "r") as f1, h5py.File(os.path.join(dem_out, "fields.h5"), "r") as f2:
+    for name in ("packing", "particles", "used", "local_mean", "local_std", "coverage"):
+        checks += 1
+        expect(np.array_equal(f1["deposition"][name][:], f2["deposition"][name][:]),
+               f"DEM build: deposition/{name} differs after resume")
+
+# Edit the DEM scene (a friction coefficient) and resume the copy taken at the kill.
+with open(dem_scene) as f:
+    text = f.read()
+with open(dem_scene, "w") as f:
+    f.write(text.replace("friction = 0.3", "friction = 0.35", 1))
+with open(os.path.join(edited, "checkpoint.h5"), "rb") as f:
+    cp_before = f.read()
+r = run("run", "--resume", edited, "-q")
+checks += 1
+expect(r.returncode == 2, f"resume after editing the DEM scene: exit {r.returncode}, expected 2; stderr: {r.stderr}")
+for needle in (dem_scene, "deposition.scene", "changed"):
+    checks += 1
+    expect(needle in r.stderr, f"resume after editing the DEM scene: message lacks '{needle}': {r.stderr.strip()}")
+checks += 1
+expect(not os.path.exists(os.path.join(edited, "summary.json")), "a refused resume wrote summary.json")
+with open(os.path.join(edited, "checkpoint.h5"), "rb") as f:
+    checks += 1
+    expect(f.read() == cp_before, "a refused resume rewrote the checkpoint")
+# The same file back: the run resumes and ends as the uninterrupted one.
+with open(dem_scene, "w") as f:
+    f.write(text)
+run("run", "--resume", edited, "-q", check=0)
+checks += 1
+expect(load_summary(edited)["layers"] == a["layers"], "DEM build resumed after restoring the scene differs")
 finish("resume", checks)

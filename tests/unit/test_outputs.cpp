@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "outputs.hpp"
 #include "scene_loader.hpp"
@@ -31,6 +33,14 @@ TEST(Checkpoint, RoundTripIsBitwise) {
   EXPECT_EQ(r.cells.body, s.cells.body);
   ASSERT_EQ(r.layers.size(), s.layers.size());
   EXPECT_EQ(r.layers[1].density_mean, s.layers[1].density_mean);
+  // Uniform deposition: the profile is every cell at packing_deposited, no statistics.
+  EXPECT_EQ(s.layers[1].deposited.packing, std::vector<double>(4, s.layers[1].packing_deposited));
+  EXPECT_FALSE(s.layers[1].deposited.has_stats());
+  EXPECT_EQ(s.layers[1].thickness_deposited, 1000e-6);
+  for (std::size_t k = 0; k < s.layers.size(); ++k) {
+    EXPECT_EQ(r.layers[k].deposited, s.layers[k].deposited);
+    EXPECT_EQ(r.layers[k].thickness_deposited, s.layers[k].thickness_deposited);
+  }
   EXPECT_EQ(r.layers[1].energy_residual, s.layers[1].energy_residual);
   ASSERT_EQ(r.timeseries.size(), s.timeseries.size());
   EXPECT_EQ(r.timeseries.back().stage, s.timeseries.back().stage);
@@ -45,4 +55,86 @@ TEST(Timeseries, HeaderCarriesUnits) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "time[s],layer[-],stage[-],lamp_power[W],T_window_outer[K],T_window_inner[K],T_fresh_layer[K],T_max[K],"
             "density_mean[-]");
+}
+
+// A particle deposition's profile and statistics come back from the checkpoint bit for bit, layers of
+// different cell counts included (the flat storage's offsets).
+TEST(Checkpoint, DepositedProfilesRoundTripBitwise) {
+  coupling::BuildState s;
+  s.layers.resize(3);
+  for (int k = 0; k < 3; ++k) s.layers[k].index = k + 1;
+  auto& a = s.layers[0].deposited;
+  a.packing = {0.51234567890123456, 0.55, 1.0 / 3.0};
+  a.particles = {12, 40, 7};
+  a.used = {3, 38, 0};
+  a.local_mean = {0.5, 0.123456789012345678, 0.0};
+  a.local_std = {0.01, 0.02, 0.0};
+  a.coverage = {1.0, 0.999999999999, 0.25};
+  s.layers[0].thickness_deposited = 1e-3;
+  s.layers[1].deposited.packing = {0.6, 0.61};  // a profile without statistics
+  s.layers[1].thickness_deposited = 7e-4;
+  s.layers[2].deposited = a;
+  s.layers[2].deposited.particles[1] = 41;
+  const fs::path p = fs::temp_directory_path() / "sinter_checkpoint_profiles.h5";
+  app::write_checkpoint(p, s, "abc", 0.0);
+  const auto r = app::read_checkpoint(p, "abc", nullptr);
+  ASSERT_EQ(r.layers.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(r.layers[k].deposited, s.layers[k].deposited) << "layer " << k + 1;
+    EXPECT_EQ(r.layers[k].thickness_deposited, s.layers[k].thickness_deposited);
+  }
+  fs::remove(p);
+}
+
+// A checkpoint whose input file has other bytes than the file now is refused as bad input naming key and file.
+TEST(Checkpoint, ChangedInputFileIsNamed) {
+  coupling::BuildState s;
+  const fs::path p = fs::temp_directory_path() / "sinter_checkpoint_files.h5";
+  const std::vector<app::InputFile> then = {{"deposition.scene", "/somewhere/dem.toml", "00000000000000aa"}};
+  app::write_checkpoint(p, s, "hash-then", 0.0, then);
+  EXPECT_NO_THROW(app::read_checkpoint(p, "hash-then", nullptr, then));
+  const std::vector<app::InputFile> now = {{"deposition.scene", "/somewhere/dem.toml", "00000000000000bb"}};
+  try {
+    app::read_checkpoint(p, "hash-now", nullptr, now);
+    ADD_FAILURE() << "a changed input file was not refused";
+  } catch (const app::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("deposition.scene"), std::string::npos) << m;
+    EXPECT_NE(m.find("/somewhere/dem.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find(p.string()), std::string::npos) << m;
+  }
+  // Another difference (not an input file): still bad input, naming the checkpoint.
+  EXPECT_THROW(app::read_checkpoint(p, "hash-now", nullptr, then), app::InputError);
+  fs::remove(p);
+}
+
+// deposition.scene is made absolute (relative to the scene file), and its bytes are in the scene hash.
+TEST(SceneHash, CoversTheDemSceneFile) {
+  const fs::path dir = fs::temp_directory_path() / "sinter_scene_hash_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const char* f : {"materials.toml", "dem_layer_small.toml", "paper_ss_dem_layer.toml"})
+    fs::copy_file(fs::path(SINTER_SOURCE_DIR) / "cases" / f, dir / f);
+  const auto a = app::load_scene(dir / "paper_ss_dem_layer.toml");
+  const std::string abs = (dir / "dem_layer_small.toml").lexically_normal().string();
+  EXPECT_EQ(std::get<std::string>(*a.scene.find("deposition.scene")), abs);
+  EXPECT_NE(a.resolved_scene_toml.find(abs), std::string::npos);
+  ASSERT_EQ(a.input_files.size(), 1u);
+  EXPECT_EQ(a.input_files[0].key, "deposition.scene");
+  EXPECT_EQ(a.input_files[0].path, abs);
+  EXPECT_EQ(app::load_scene(dir / "paper_ss_dem_layer.toml").hash, a.hash);  // deterministic
+  // The resolved scene (what --resume reads) has the same hash.
+  { std::ofstream(dir / "materials.resolved.toml") << a.resolved_materials_toml; }
+  { std::ofstream(dir / "scene.resolved.toml") << a.resolved_scene_toml; }
+  EXPECT_EQ(app::load_scene(dir / "scene.resolved.toml").hash, a.hash);
+  {
+    std::ofstream(dir / "dem_layer_small.toml", std::ios::app) << "# edited\n";
+  }
+  const auto b = app::load_scene(dir / "paper_ss_dem_layer.toml");
+  EXPECT_NE(b.hash, a.hash);
+  EXPECT_NE(b.input_files[0].hash, a.input_files[0].hash);
+  // A scene without deposition files keeps the hash it had (no input files).
+  const auto u = app::load_scene(fs::path(SINTER_SOURCE_DIR) / "cases/paper_ss_ground.toml");
+  EXPECT_TRUE(u.input_files.empty());
+  fs::remove_all(dir);
 }

@@ -28,12 +28,29 @@ struct ColumnCells {
   void resize(std::size_t n);
 };
 
+// The fresh layer as deposited (before compression), per cell from the window side up
+// (build.cells_per_layer cells of thickness_deposited / n each). `packing` is always
+// filled (uniform deposition: every cell at packing_deposited); the statistics come
+// with a particle deposition (dem, library: FreshLayer::cell_stats) and are empty otherwise.
+struct DepositedProfile {
+  std::vector<double> packing;            // solid fraction per cell
+  std::vector<std::int64_t> particles;    // particle centres in the cell's DEM bin
+  std::vector<std::int64_t> used;         // of those, with a Voronoi cell off the walls
+  std::vector<double> local_mean;         // mean local packing V_i / vol(C_i) of the used particles
+  std::vector<double> local_std;          // its standard deviation
+  std::vector<double> coverage;           // tessellated volume / bin volume
+  bool has_stats() const { return !particles.empty(); }
+  bool operator==(const DepositedProfile&) const = default;
+};
+
 struct LayerResult {
   int index = 0;                        // 1-based
   double density_mean = 0.0;            // solid fraction, thickness-weighted over the layer
   double density_std = 0.0;
   double packing_deposited = 0.0;
   double packing_compressed = 0.0;
+  double thickness_deposited = 0.0;     // m, the fresh layer before compression
+  DepositedProfile deposited;           // the fresh layer's per-cell packing and statistics
   double escaped_solid_fraction = 0.0;  // of the deposited solid, pushed out laterally
   double max_temperature = 0.0;         // K, powder, during this layer's exposure
   double max_window_temperature = 0.0;  // K
