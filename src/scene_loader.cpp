@@ -428,6 +428,31 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   return out;
 }
 
+namespace {
+// The files a DEM scene names in turn (granular.particles_file, the STL walls' files), hashed like the scene.
+// A DEM scene that does not load is left to the deposition model, which reports it naming file and key.
+void add_dem_scene_files(const std::string& dem_path, std::vector<InputFile>& files) {
+  LoadedDemScene dem;
+  try {
+    dem = load_dem_scene(dem_path);
+  } catch (const InputError&) {
+    return;
+  }
+  const std::string of = " of deposition.scene";
+  const auto& particles = std::get<std::string>(*dem.values.find("granular.particles_file"));
+  if (!particles.empty()) files.push_back({"granular.particles_file" + of, particles, file_hash(particles)});
+  for (const auto& wall : dem.values.children("granular.walls")) {
+    const std::string prefix = "granular.walls." + wall;
+    const auto* model = dem.values.find(prefix + ".model");
+    const auto* file = dem.values.find(prefix + ".file");
+    if (!model || !file || std::get<std::string>(*model) != "stl") continue;
+    std::filesystem::path f = std::get<std::string>(*file);
+    if (f.is_relative()) f = std::filesystem::absolute(std::filesystem::path(dem_path).parent_path() / f).lexically_normal();
+    files.push_back({prefix + ".file" + of, f.string(), file_hash(f)});
+  }
+}
+}  // namespace
+
 LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   LoadedScene out;
   out.path = path;
@@ -448,6 +473,7 @@ LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std:
       out.scene.set(key, name);
     }
     out.input_files.push_back({key, name, file_hash(name)});
+    if (key == "deposition.scene") add_dem_scene_files(name, out.input_files);
   }
 
   const auto& mat_name = std::get<std::string>(*out.scene.find("scene.materials"));

@@ -133,6 +133,32 @@ TEST(SceneHash, CoversTheDemSceneFile) {
   const auto b = app::load_scene(dir / "paper_ss_dem_layer.toml");
   EXPECT_NE(b.hash, a.hash);
   EXPECT_NE(b.input_files[0].hash, a.input_files[0].hash);
+  // The files the DEM scene names in turn (a particles file, an STL wall) are hashed too.
+  {
+    std::ofstream(dir / "dem_layer_small.toml", std::ios::app)
+        << "[granular.walls.extra]\nmodel = \"stl\"\ntype = \"PS\"\nfile = \"part.stl\"\n";
+  }
+  {
+    std::ifstream in(dir / "dem_layer_small.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string t = ss.str();
+    t.replace(t.find("[granular]\n"), 11, "[granular]\nparticles_file = \"bed.csv\"\n");
+    std::ofstream(dir / "dem_layer_small.toml") << t;
+  }
+  { std::ofstream(dir / "bed.csv") << "x,y,z,vx,vy,vz,wx,wy,wz,radius,type\n"; }
+  { std::ofstream(dir / "part.stl") << "solid a\nendsolid a\n"; }
+  const auto c = app::load_scene(dir / "paper_ss_dem_layer.toml");
+  ASSERT_EQ(c.input_files.size(), 3u);
+  EXPECT_EQ(c.input_files[1].key, "granular.particles_file of deposition.scene");
+  EXPECT_EQ(c.input_files[1].path, (dir / "bed.csv").lexically_normal().string());
+  EXPECT_EQ(c.input_files[2].key, "granular.walls.extra.file of deposition.scene");
+  EXPECT_EQ(c.input_files[2].path, (dir / "part.stl").lexically_normal().string());
+  { std::ofstream(dir / "part.stl") << "solid b\nendsolid b\n"; }
+  const auto e = app::load_scene(dir / "paper_ss_dem_layer.toml");
+  EXPECT_NE(e.hash, c.hash);
+  EXPECT_EQ(e.input_files[1].hash, c.input_files[1].hash);
+  EXPECT_NE(e.input_files[2].hash, c.input_files[2].hash);
   // A scene without deposition files keeps the hash it had (no input files).
   const auto u = app::load_scene(fs::path(SINTER_SOURCE_DIR) / "cases/paper_ss_ground.toml");
   EXPECT_TRUE(u.input_files.empty());
