@@ -230,7 +230,11 @@ private:
       case ParameterType::Curve: {
         if (n.is_number()) return coupling::Table2{{0.0, *n.value<double>()}};
         const auto* arr = n.as_array();
-        if (!arr || arr->empty()) fail_at(&n, key, "expected a number or a non-empty list of [x, y] pairs");
+        // An empty list is a curve's "none" where the default is none (z_changes): the resolved scene writes it so.
+        const bool empty_allowed = spec.default_value && std::holds_alternative<coupling::Table2>(*spec.default_value) &&
+                                   std::get<coupling::Table2>(*spec.default_value).empty();
+        if (!arr || (arr->empty() && !empty_allowed))
+          fail_at(&n, key, "expected a number or a non-empty list of [x, y] pairs");
         coupling::Table2 t;
         for (const auto& e : *arr) {
           const auto* pair = e.as_array();

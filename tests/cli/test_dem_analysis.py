@@ -11,7 +11,7 @@ import time
 from common import *  # noqa: F401,F403
 
 scene = os.path.join(CASES, "printer_reduced.toml")
-SET = ["--set", "granular.time=0.05", "--set", "granular.analysis.interval=0.01", "--set",
+SET = ["--set", "granular.time=0.1", "--set", "granular.analysis.interval=0.01", "--set",
        "granular.analysis.platform_part=inner", "--set", "granular.checkpoint_interval=0.01"]
 ref = tmpdir("dem_analysis")
 run("dem", scene, "--out", ref, "-q", *SET, check=0)
@@ -58,7 +58,7 @@ cp = os.path.join(out, "checkpoint.h5")
 deadline = time.time() + 60
 while time.time() < deadline and not os.path.exists(cp):
     time.sleep(0.01)
-time.sleep(0.3)
+time.sleep(0.05)
 p.send_signal(signal.SIGKILL)
 p.wait()
 checks += 1
