@@ -60,26 +60,24 @@ def main():
     k0 = min(k for _, k in runs)
     glevels = sorted({g for g, k in runs if k == k0}, reverse=True)
     if glevels:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        fig, (ax, ins) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
         series = {}
         for g in glevels:
             names, phi = by_move(runs[(g, k0)])
             series[g] = dict(zip(names, phi))
             ax.plot(range(len(names)), phi, "o-", label=f"{g:+d} g" if g else "0 g")
             ax.set_xticks(range(len(names)), names)
-        ax.set_xlabel("after move")
         ax.set_ylabel(r"$\langle\phi\rangle$ in the printing region [1]")
         ax.set_title(f"kappa = {k0:g} J/m$^3$")
         ax.legend(loc="upper left")
         if 1 in series and 0 in series:
             common = [m for m in series[1] if m in series[0]]
             rel = [(series[1][m] - series[0][m]) / series[0][m] if series[0][m] > 0 else float("nan") for m in common]
-            ins = ax.inset_axes([0.58, 0.12, 0.38, 0.35])
-            ins.plot(range(len(common)), rel, "k.-")
+            order = [names.index(m) for m in common] if all(m in names for m in common) else range(len(common))
+            ins.plot(list(order), rel, "k.-")
             ins.axhline(0, color="0.6", lw=0.8)
-            ins.set_xticks(range(len(common)), common, fontsize=6)
-            ins.tick_params(labelsize=6)
-            ins.set_title(r"$(\phi_{+1g}-\phi_{0g})/\phi_{0g}$", fontsize=7)
+            ins.set_ylabel(r"$(\phi_{+1g}-\phi_{0g})/\phi_{0g}$", fontsize=8)
+            ins.set_xlabel("after move")
         fig.tight_layout()
         written.append(os.path.join(out, "phi_by_move_g.png"))
         fig.savefig(written[-1], dpi=130)

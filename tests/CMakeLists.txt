@@ -55,9 +55,15 @@ if(NOT SINTER_SANITIZE)
                      ${dep_scene} ${dep_out}/g${g}_k${k} ${g} ${k})
     set_tests_properties(deposition.run_g${g}_k${k} PROPERTIES FIXTURES_SETUP deposition_runs TIMEOUT 900)
   endforeach()
-  add_test(NAME deposition.validation
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/check_validation.py ${dep_out})
-  set_tests_properties(deposition.validation PROPERTIES FIXTURES_REQUIRED deposition_runs)
+  foreach(claim move1 homogenisation compression)
+    add_test(NAME deposition.validation_${claim}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/check_validation.py ${dep_out} ${claim})
+    set_tests_properties(deposition.validation_${claim} PROPERTIES FIXTURES_REQUIRED deposition_runs)
+  endforeach()
+  # Not reproduced yet (docs/deposition.md, issue 5): at 0 g the shaken layer leaves the window (<phi> 0.27
+  # over 2 cells vs 0.56 at +1 g). Kept as a strict expected failure: when the model reproduces the paper,
+  # this test fails and must be turned into a plain one.
+  set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()
 
 # docs/scenes.md is generated from the schema; it must not drift.
