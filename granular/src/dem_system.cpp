@@ -1,13 +1,19 @@
 #include "sinter/granular/dem_system.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
+#include <thread>
 #include <limits>
 #include <numbers>
+#include <mutex>
 #include <sstream>
 
-#include <omp.h>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace sinter::granular {
 
@@ -23,6 +29,117 @@ inline void clear_history(double* shear, double* roll) {
   }
 }
 }  // namespace
+
+// A persistent team of threads for the multi-threaded step. run(f) calls f(t)
+// on threads t = 0 (the caller) .. nt-1 and returns when all are done;
+// barrier() synchronises them inside f. Every wait spins for a short time
+// (long enough for a balanced step's stragglers, ~50 us) and then sleeps on the
+// atomic (a futex on Linux), so a waiting thread does not keep a CPU from the
+// thread it waits for on a shared machine, whatever OMP_WAIT_POLICY says. The
+// work split is static (DemSystem::setup_threads), so the results do not
+// depend on the timing.
+class DemSystem::Team {
+public:
+  explicit Team(std::size_t nt) : nt_(nt) {
+    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this, t] { work(t); });
+  }
+  ~Team() {
+    stop_.store(true, std::memory_order_relaxed);
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  std::size_t size() const { return nt_; }
+
+  template <class F>
+  void run(F& f) {
+    job_ = [](void* c, std::size_t t) { (*static_cast<F*>(c))(t); };
+    ctx_ = &f;
+    done_.store(0, std::memory_order_relaxed);
+    go_.fetch_add(1, std::memory_order_release);  // publishes job_, ctx_
+    go_.notify_all();
+    call(0);
+    const auto want = static_cast<int>(nt_ - 1);
+    for (int d = done_.load(std::memory_order_acquire); d != want; d = done_.load(std::memory_order_acquire))
+      await_change(done_, d);
+    if (error_) {
+      std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
+  void barrier() {
+    const int phase = phase_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<int>(nt_)) {
+      arrived_.store(0, std::memory_order_relaxed);
+      phase_.fetch_add(1, std::memory_order_release);
+      phase_.notify_all();
+    } else {
+      await_change(phase_, phase);
+    }
+  }
+
+private:
+  static void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  }
+  // Returns once a != old: spins ~50 us, then sleeps until notified.
+  static void await_change(const std::atomic<int>& a, int old) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+    for (int k = 0;; ++k) {
+      if (a.load(std::memory_order_acquire) != old) return;
+      relax();
+      if ((k & 63) == 63 && std::chrono::steady_clock::now() > until) break;
+    }
+    while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
+  }
+  void call(std::size_t t) {
+    try {
+      job_(ctx_, t);
+    } catch (...) {  // kept for the caller; the step's own protocol keeps every thread at the barriers
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+  }
+  void work(std::size_t t) {
+    int seen = 0;
+    for (;;) {
+      await_change(go_, seen);
+      seen = go_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_relaxed)) return;
+      call(t);
+      done_.fetch_add(1, std::memory_order_acq_rel);
+      done_.notify_one();
+    }
+  }
+
+  std::size_t nt_;
+  std::vector<std::thread> workers_;
+  void (*job_)(void*, std::size_t) = nullptr;
+  void* ctx_ = nullptr;
+  alignas(64) std::atomic<int> go_{0};
+  alignas(64) std::atomic<int> done_{0};
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<int> phase_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+};
+
+DemSystem::~DemSystem() = default;
+DemSystem::DemSystem(DemSystem&&) noexcept = default;
+DemSystem& DemSystem::operator=(DemSystem&&) noexcept = default;
+
+DemSystem::Team& DemSystem::team() {
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  if (!team_ || team_->size() != nt) team_ = std::make_unique<Team>(nt);
+  return *team_;
+}
 
 DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings)
     : p_(std::move(particles)), types_(std::move(types)), ntypes_(static_cast<int>(types_.size())),
@@ -567,24 +684,6 @@ void DemSystem::thread_forces(std::size_t t) {
     const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
     std::int32_t* __restrict ts = touch_slot_.data();
     std::int32_t* __restrict tr = touch_row_.data();
-    std::size_t m_end = slot_begin;
-    for (std::size_t i = row_begin; i < row_end; ++i) {
-      const auto se = static_cast<std::size_t>(nbr_offset_[i + 1]);
-      for (auto s = static_cast<std::size_t>(nbr_offset_[i]); s < se; ++s) {
-        const auto j = static_cast<std::size_t>(nbr[s]);
-        const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-        const double rsum = r[i] + r[j];
-        const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
-        ts[m_end] = static_cast<std::int32_t>(s);  // branch-free compaction
-        tr[m_end] = static_cast<std::int32_t>(i);
-        m_end += touching ? 1 : 0;
-        if (!touching && live[s]) {
-          clear_history(&shear[3 * s], &roll[3 * s]);
-          live[s] = 0;
-        }
-      }
-    }
-    n_contacts = static_cast<long>(m_end - slot_begin);
     // Per lane: slot, i, where j's reaction goes, and the raw geometry.
     std::size_t ls[kB], li[kB], lj[kB];
     double d2[kB], rs[kB], ri[kB], rj[kB], mi[kB], mj[kB];
@@ -625,38 +724,64 @@ void DemSystem::thread_forces(std::size_t t) {
       }
       b.count = 0;
     };
-    for (std::size_t k = slot_begin; k < m_end; ++k) {
-      const auto s = static_cast<std::size_t>(ts[k]);
-      const auto i = static_cast<std::size_t>(tr[k]);
-      const auto j = static_cast<std::size_t>(nbr[s]);
-      const PairCoefficients* cc = single_type ? &coeffs_[0] : &coeff(type[i], type[j]);
-      if (cc != cur) {
-        if (b.count > 0) flush();
-        cur = cc;
+    // The slots are scanned and their touching pairs gathered chunk by chunk
+    // (about kChunk slots), so the partners' data are still in L1 when gathered;
+    // the order of the contacts (and so of every sum) is that of the slots.
+    constexpr std::int64_t kChunk = 256;
+    std::size_t m_end = slot_begin, k = slot_begin;
+    for (std::size_t row = row_begin; row < row_end;) {
+      const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
+      for (; row < row_end && nbr_offset_[row] < chunk_end; ++row) {
+        const std::size_t i = row;
+        const auto se = static_cast<std::size_t>(nbr_offset_[i + 1]);
+        for (auto s = static_cast<std::size_t>(nbr_offset_[i]); s < se; ++s) {
+          const auto j = static_cast<std::size_t>(nbr[s]);
+          const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+          const double rsum = r[i] + r[j];
+          const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
+          ts[m_end] = static_cast<std::int32_t>(s);  // branch-free compaction
+          tr[m_end] = static_cast<std::int32_t>(i);
+          m_end += touching ? 1 : 0;
+          if (!touching && live[s]) {
+            clear_history(&shear[3 * s], &roll[3 * s]);
+            live[s] = 0;
+          }
+        }
       }
-      const int l = b.count++;
-      ls[l] = s;
-      li[l] = i;
-      lj[l] = static_cast<std::size_t>(wr[s]);
-      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-      b.enx[l] = dx;
-      b.eny[l] = dy;
-      b.enz[l] = dz;
-      d2[l] = dx * dx + dy * dy + dz * dz;
-      rs[l] = r[i] + r[j];
-      ri[l] = r[i];
-      rj[l] = r[j];
-      mi[l] = m[i];
-      mj[l] = m[j];
-      b.vx[l] = vx[i] - vx[j];
-      b.vy[l] = vy[i] - vy[j];
-      b.vz[l] = vz[i] - vz[j];
-      b.wix[l] = wx[i]; b.wiy[l] = wy[i]; b.wiz[l] = wz[i];
-      b.wjx[l] = wx[j]; b.wjy[l] = wy[j]; b.wjz[l] = wz[j];
-      b.sx[l] = shear[3 * s]; b.sy[l] = shear[3 * s + 1]; b.sz[l] = shear[3 * s + 2];
-      b.rx[l] = roll[3 * s]; b.ry[l] = roll[3 * s + 1]; b.rz[l] = roll[3 * s + 2];
-      if (b.count == kB) flush();
+      for (; k < m_end; ++k) {
+        const auto s = static_cast<std::size_t>(ts[k]);
+        const auto i = static_cast<std::size_t>(tr[k]);
+        const auto j = static_cast<std::size_t>(nbr[s]);
+        const PairCoefficients* cc = single_type ? &coeffs_[0] : &coeff(type[i], type[j]);
+        if (cc != cur) {
+          if (b.count > 0) flush();
+          cur = cc;
+        }
+        const int l = b.count++;
+        ls[l] = s;
+        li[l] = i;
+        lj[l] = static_cast<std::size_t>(wr[s]);
+        const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+        b.enx[l] = dx;
+        b.eny[l] = dy;
+        b.enz[l] = dz;
+        d2[l] = dx * dx + dy * dy + dz * dz;
+        rs[l] = r[i] + r[j];
+        ri[l] = r[i];
+        rj[l] = r[j];
+        mi[l] = m[i];
+        mj[l] = m[j];
+        b.vx[l] = vx[i] - vx[j];
+        b.vy[l] = vy[i] - vy[j];
+        b.vz[l] = vz[i] - vz[j];
+        b.wix[l] = wx[i]; b.wiy[l] = wy[i]; b.wiz[l] = wz[i];
+        b.wjx[l] = wx[j]; b.wjy[l] = wy[j]; b.wjz[l] = wz[j];
+        b.sx[l] = shear[3 * s]; b.sy[l] = shear[3 * s + 1]; b.sz[l] = shear[3 * s + 2];
+        b.rx[l] = roll[3 * s]; b.ry[l] = roll[3 * s + 1]; b.rz[l] = roll[3 * s + 2];
+        if (b.count == kB) flush();
+      }
     }
+    n_contacts = static_cast<long>(m_end - slot_begin);
     if (b.count > 0) flush();
   }
 
@@ -809,12 +934,16 @@ void DemSystem::compute_forces() {
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   if (row_split_.size() != nt + 1) setup_threads();
-#pragma omp parallel num_threads(static_cast<int>(nt)) if (nt > 1)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    thread_forces(t);
-#pragma omp barrier
-    add_ghosts(t);
+  if (nt == 1) {
+    thread_forces(0);
+  } else {
+    Team& tm = team();
+    auto job = [&](std::size_t t) {
+      thread_forces(t);
+      tm.barrier();
+      add_ghosts(t);
+    };
+    tm.run(job);
   }
   mesh_forces();
   finish_forces();
@@ -930,36 +1059,35 @@ void DemSystem::step() {
     if (row_split_.size() != nt + 1) setup_threads();
     moved_.assign(nt, 0);
     std::exception_ptr error;
-#pragma omp parallel num_threads(static_cast<int>(nt))
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    Team& tm = team();
+    auto job = [&](std::size_t t) {
       moved_[t] = kick_drift(row_split_[t], row_split_[t + 1], g0) ? 1 : 0;
-#pragma omp barrier
+      tm.barrier();
       // The same decision in every thread.
       const bool rebuild = wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
       if (rebuild || record_fn_) {
-#pragma omp single
-        {
+        if (t == 0) {
           try {
             if (rebuild) build_neighbours();  // may move the split
             if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-          } catch (...) {  // a blow-up found by the rebuild: rethrown outside the region
+          } catch (...) {  // a blow-up found by the rebuild: rethrown after the team's run
             error = std::current_exception();
           }
         }
+        tm.barrier();
       }
-      if (!error) {
-        thread_forces(t);
-#pragma omp barrier
-        add_ghosts(t);
-        if (!meshes_.empty()) {  // the same branch in every thread
-#pragma omp barrier
-#pragma omp single
-          mesh_forces();
-        }
-        kick(row_split_[t], row_split_[t + 1], g_);
+      if (error) return;
+      thread_forces(t);
+      tm.barrier();
+      add_ghosts(t);
+      if (!meshes_.empty()) {  // the same branch in every thread
+        tm.barrier();
+        if (t == 0) mesh_forces();
+        tm.barrier();
       }
-    }
+      kick(row_split_[t], row_split_[t + 1], g_);
+    };
+    tm.run(job);
     if (error) std::rethrow_exception(error);
     finish_forces();
   }

@@ -5,6 +5,7 @@
 // rebuilds, velocity-Verlet time integration of translation and rotation.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -85,6 +86,9 @@ class DemSystem {
 public:
   // types[t-1] describes material type t; pair(t1, t2) parameters via set_pair.
   DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings);
+  ~DemSystem();
+  DemSystem(DemSystem&&) noexcept;
+  DemSystem& operator=(DemSystem&&) noexcept;
 
   void set_pair(std::int32_t t1, std::int32_t t2, const PairParameters& p);
   void add_plane(const PlaneWall& w);
@@ -216,6 +220,12 @@ private:
   bool kick_drift(std::size_t begin, std::size_t end, const double g[3]);
   bool advance_walls_and_time();
   std::vector<char> moved_;           // per thread, within a step
+  // The worker threads of a multi-threaded step (persistent, created at the
+  // first such step): the caller is thread 0. Their barriers spin briefly and
+  // then sleep, so a thread that waits gives its CPU away (dem_system.cpp).
+  class Team;
+  std::unique_ptr<Team> team_;
+  Team& team();
 
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
