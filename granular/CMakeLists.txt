@@ -18,11 +18,21 @@ target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE voro::vo
 # (no reassociation, no contraction), but no branch to the
 # library per sqrt and selects may be speculated, so the batched contact loops vectorise.
 target_compile_options(sinter_granular PRIVATE -fno-math-errno -fno-trapping-math)
-# Opt-in: the DEM kernels compiled for the build machine's instruction set
-# (e.g. AVX-512), with floating-point contraction off so that the results stay
-# bitwise those of the default x86-64 build (checked on the throughput bench);
-# the binary is not portable to older CPUs.
-option(SINTER_NATIVE "Compile granular/ with -march=native (not portable; same results)" OFF)
+# The DEM kernels are compiled for the build machine's instruction set (e.g.
+# AVX-512 on the project's Zen 5 machines: 1.5x faster on the throughput bench),
+# with floating-point contraction off so that the results stay bitwise those of
+# the portable x86-64 build: no FMA, no reassociation, and vector sqrt/div are
+# correctly rounded like the scalar ones (checked: the DEM/mesh tests and the
+# throughput bench's particles_final.csv are identical with ON and OFF, on 1 and
+# 2 threads). The binary then needs a CPU like the build machine's: configure
+# with -DSINTER_NATIVE=OFF for a binary to copy to other machines (packaging).
+option(SINTER_NATIVE "Compile granular/ with -march=native (same results; binary not portable to older CPUs)" ON)
 if(SINTER_NATIVE)
-  target_compile_options(sinter_granular PRIVATE -march=native -ffp-contract=off)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SINTER_HAS_MARCH_NATIVE)
+  if(SINTER_HAS_MARCH_NATIVE)
+    target_compile_options(sinter_granular PRIVATE -march=native -ffp-contract=off)
+  else()
+    message(STATUS "SINTER_NATIVE: the compiler does not take -march=native; portable build")
+  endif()
 endif()
