@@ -28,6 +28,64 @@ inline void clear_history(double* shear, double* roll) {
     roll[0] = roll[1] = roll[2] = 0.0;
   }
 }
+// The touching slots of rows [row_begin, row_end), compacted without a branch
+// into ts (slot) and tr (row) from position m; slots that stopped touching
+// forget their history. Returns the new end of the compacted list.
+inline std::size_t scan_slots(std::size_t row_begin, std::size_t row_end, const std::int64_t* __restrict offset,
+                              const std::int32_t* __restrict nbr, const double* __restrict x,
+                              const double* __restrict y, const double* __restrict z, const double* __restrict r,
+                              std::uint8_t* __restrict live, double* __restrict shear, double* __restrict roll,
+                              std::int32_t* __restrict ts, std::int32_t* __restrict tr, std::size_t m) {
+  for (std::size_t i = row_begin; i < row_end; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
+    const auto se = static_cast<std::size_t>(offset[i + 1]);
+    for (auto s = static_cast<std::size_t>(offset[i]); s < se; ++s) {
+      const auto j = static_cast<std::size_t>(nbr[s]);
+      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      const double rsum = ri + r[j];
+      const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
+      ts[m] = static_cast<std::int32_t>(s);
+      tr[m] = static_cast<std::int32_t>(i);
+      m += touching ? 1 : 0;
+      if (!touching && live[s]) {
+        clear_history(&shear[3 * s], &roll[3 * s]);
+        live[s] = 0;
+      }
+    }
+  }
+  return m;
+}
+
+// Forces, torques and history of a batch of pairs back to the particles, in
+// lane order. A function of its own so that every array is a restrict
+// parameter: in the lambda, each store (the uint8_t live flag above all) made
+// the compiler reload every captured pointer and keep the running maximum in
+// memory.
+template <int N>
+inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_t* __restrict bs,
+                            const std::int32_t* __restrict bi, const std::int32_t* __restrict wr,
+                            double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                            double* __restrict tx, double* __restrict ty, double* __restrict tz,
+                            std::int32_t* __restrict nc, double* __restrict shear, double* __restrict roll,
+                            std::uint8_t* __restrict live, double* __restrict fn_out, double overlap_max) {
+  for (int l = 0; l < cnt; ++l) {
+    const auto s = static_cast<std::size_t>(bs[l]);
+    const auto i = static_cast<std::size_t>(bi[l]);
+    const auto jw = static_cast<std::size_t>(wr[s]);
+    shear[3 * s] = b.sx[l]; shear[3 * s + 1] = b.sy[l]; shear[3 * s + 2] = b.sz[l];
+    roll[3 * s] = b.rx[l]; roll[3 * s + 1] = b.ry[l]; roll[3 * s + 2] = b.rz[l];
+    live[s] = 1;
+    if (fn_out) fn_out[s] = b.fn[l];
+    fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
+    fx[jw] -= b.fx[l]; fy[jw] -= b.fy[l]; fz[jw] -= b.fz[l];
+    tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
+    tx[jw] += b.tjx[l]; ty[jw] += b.tjy[l]; tz[jw] += b.tjz[l];
+    ++nc[i];
+    ++nc[jw];
+    overlap_max = std::max(overlap_max, b.overlap[l]);
+  }
+  return overlap_max;
+}
 }  // namespace
 
 // A persistent team of threads for the multi-threaded step. run(f) calls f(t)
@@ -684,93 +742,41 @@ void DemSystem::thread_forces(std::size_t t) {
     const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
     std::int32_t* __restrict ts = touch_slot_.data();
     std::int32_t* __restrict tr = touch_row_.data();
-    // Per lane: slot, i, where j's reaction goes, and the raw geometry.
-    std::size_t ls[kB], li[kB], lj[kB];
-    double d2[kB], rs[kB], ri[kB], rj[kB], mi[kB], mj[kB];
     const PairCoefficients* cur = nullptr;
     const bool single_type = ntypes_ == 1;  // no type lookups
-    auto flush = [&] {
-      const int cnt = b.count;
+    auto pair_coeff = [&](std::size_t k) {
+      return &coeff(type[static_cast<std::size_t>(tr[k])], type[static_cast<std::size_t>(nbr[static_cast<std::size_t>(ts[k])])]);
+    };
+    // A batch is a contiguous range [k0, k0 + cnt) of the compacted contacts, all
+    // of one material pair: gathered and its geometry computed in one vector loop
+    // (indexed loads), evaluated, and scattered back in lane order.
+    auto flush = [&](std::size_t k0, int cnt) {
+      const std::int32_t* __restrict bs = ts + k0;
+      const std::int32_t* __restrict bi = tr + k0;
+      b.count = cnt;
 #pragma omp simd
       for (int l = 0; l < cnt; ++l) {
-        const double dist = std::sqrt(d2[l]);
-        const double inv = 1.0 / dist;
-        b.enx[l] *= inv;  // held dx, dy, dz
-        b.eny[l] *= inv;
-        b.enz[l] *= inv;
-        const double ov = rs[l] - dist;
-        b.overlap[l] = ov;
-        b.r_eff[l] = ri[l] * rj[l] / rs[l];
-        b.m_eff[l] = mi[l] * mj[l] / (mi[l] + mj[l]);
-        b.cr_i[l] = ri[l] - 0.5 * ov;
-        b.cr_j[l] = rj[l] - 0.5 * ov;
-        const double dr = ri[l] - rj[l];
-        b.area[l] = kPi * std::max(0.0, (d2[l] - dr * dr) * (rs[l] * rs[l] - d2[l])) * (0.25 * inv * inv);
-      }
-      evaluate(*cur, b, dt);
-      for (int l = 0; l < cnt; ++l) {
-        const std::size_t s = ls[l], i = li[l], jw = lj[l];
-        shear[3 * s] = b.sx[l]; shear[3 * s + 1] = b.sy[l]; shear[3 * s + 2] = b.sz[l];
-        roll[3 * s] = b.rx[l]; roll[3 * s + 1] = b.ry[l]; roll[3 * s + 2] = b.rz[l];
-        live[s] = 1;
-        if (record_fn_) slot_fn_[s] = b.fn[l];
-        fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
-        fx[jw] -= b.fx[l]; fy[jw] -= b.fy[l]; fz[jw] -= b.fz[l];
-        tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
-        tx[jw] += b.tjx[l]; ty[jw] += b.tjy[l]; tz[jw] += b.tjz[l];
-        ++nc[i];
-        ++nc[jw];
-        overlap_max = std::max(overlap_max, b.overlap[l]);
-      }
-      b.count = 0;
-    };
-    // The slots are scanned and their touching pairs gathered chunk by chunk
-    // (about kChunk slots), so the partners' data are still in L1 when gathered;
-    // the order of the contacts (and so of every sum) is that of the slots.
-    constexpr std::int64_t kChunk = 256;
-    std::size_t m_end = slot_begin, k = slot_begin;
-    for (std::size_t row = row_begin; row < row_end;) {
-      const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
-      for (; row < row_end && nbr_offset_[row] < chunk_end; ++row) {
-        const std::size_t i = row;
-        const auto se = static_cast<std::size_t>(nbr_offset_[i + 1]);
-        for (auto s = static_cast<std::size_t>(nbr_offset_[i]); s < se; ++s) {
-          const auto j = static_cast<std::size_t>(nbr[s]);
-          const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-          const double rsum = r[i] + r[j];
-          const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
-          ts[m_end] = static_cast<std::int32_t>(s);  // branch-free compaction
-          tr[m_end] = static_cast<std::int32_t>(i);
-          m_end += touching ? 1 : 0;
-          if (!touching && live[s]) {
-            clear_history(&shear[3 * s], &roll[3 * s]);
-            live[s] = 0;
-          }
-        }
-      }
-      for (; k < m_end; ++k) {
-        const auto s = static_cast<std::size_t>(ts[k]);
-        const auto i = static_cast<std::size_t>(tr[k]);
+        const auto s = static_cast<std::size_t>(bs[l]);
+        const auto i = static_cast<std::size_t>(bi[l]);
         const auto j = static_cast<std::size_t>(nbr[s]);
-        const PairCoefficients* cc = single_type ? &coeffs_[0] : &coeff(type[i], type[j]);
-        if (cc != cur) {
-          if (b.count > 0) flush();
-          cur = cc;
-        }
-        const int l = b.count++;
-        ls[l] = s;
-        li[l] = i;
-        lj[l] = static_cast<std::size_t>(wr[s]);
         const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-        b.enx[l] = dx;
-        b.eny[l] = dy;
-        b.enz[l] = dz;
-        d2[l] = dx * dx + dy * dy + dz * dz;
-        rs[l] = r[i] + r[j];
-        ri[l] = r[i];
-        rj[l] = r[j];
-        mi[l] = m[i];
-        mj[l] = m[j];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double ri = r[i], rj = r[j];
+        const double rs = ri + rj;
+        const double dist = std::sqrt(d2);
+        const double inv = 1.0 / dist;
+        b.enx[l] = dx * inv;
+        b.eny[l] = dy * inv;
+        b.enz[l] = dz * inv;
+        const double ov = rs - dist;
+        b.overlap[l] = ov;
+        b.r_eff[l] = ri * rj / rs;
+        const double mi = m[i], mj = m[j];
+        b.m_eff[l] = mi * mj / (mi + mj);
+        b.cr_i[l] = ri - 0.5 * ov;
+        b.cr_j[l] = rj - 0.5 * ov;
+        const double dr = ri - rj;
+        b.area[l] = kPi * std::max(0.0, (d2 - dr * dr) * (rs * rs - d2)) * (0.25 * inv * inv);
         b.vx[l] = vx[i] - vx[j];
         b.vy[l] = vy[i] - vy[j];
         b.vz[l] = vz[i] - vz[j];
@@ -778,11 +784,44 @@ void DemSystem::thread_forces(std::size_t t) {
         b.wjx[l] = wx[j]; b.wjy[l] = wy[j]; b.wjz[l] = wz[j];
         b.sx[l] = shear[3 * s]; b.sy[l] = shear[3 * s + 1]; b.sz[l] = shear[3 * s + 2];
         b.rx[l] = roll[3 * s]; b.ry[l] = roll[3 * s + 1]; b.rz[l] = roll[3 * s + 2];
-        if (b.count == kB) flush();
       }
+      evaluate(*cur, b, dt);
+      overlap_max = scatter_pairs(b, cnt, bs, bi, wr, fx, fy, fz, tx, ty, tz, nc, shear, roll, live,
+                                  record_fn_ ? slot_fn_.data() : nullptr, overlap_max);
+      b.count = 0;
+    };
+    std::size_t m_end = slot_begin, k = slot_begin;
+    // Batches from the compacted contacts [k, m_end): full ones (kB lanes or up
+    // to a change of material pair) as they come, the rest when final.
+    auto drain = [&](bool final) {
+      while (k < m_end) {
+        std::size_t e = std::min(m_end, k + static_cast<std::size_t>(kB));
+        const PairCoefficients* cc = single_type ? &coeffs_[0] : pair_coeff(k);
+        bool complete = e == k + static_cast<std::size_t>(kB);
+        if (!single_type) {
+          std::size_t q = k + 1;
+          while (q < e && pair_coeff(q) == cc) ++q;
+          if (q < e) { e = q; complete = true; }
+        }
+        if (!complete && !final) return;
+        cur = cc;
+        flush(k, static_cast<int>(e - k));
+        k = e;
+      }
+    };
+    // The slots are scanned and their touching pairs gathered chunk by chunk
+    // (about kChunk slots), so the partners' data are still in L1 when gathered;
+    // the order of the contacts (and so of every sum) is that of the slots.
+    constexpr std::int64_t kChunk = 256;
+    for (std::size_t row = row_begin; row < row_end;) {
+      const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
+      const std::size_t row0 = row;
+      while (row < row_end && nbr_offset_[row] < chunk_end) ++row;
+      m_end = scan_slots(row0, row, nbr_offset_.data(), nbr, x, y, z, r, live, shear, roll, ts, tr, m_end);
+      drain(false);
     }
+    drain(true);
     n_contacts = static_cast<long>(m_end - slot_begin);
-    if (b.count > 0) flush();
   }
 
   // Walls: per particle planes first, then cylinders; history slot (i, w) is contiguous per particle.
