@@ -32,6 +32,13 @@ if(SINTER_NATIVE)
   check_cxx_compiler_flag(-march=native SINTER_HAS_MARCH_NATIVE)
   if(SINTER_HAS_MARCH_NATIVE)
     target_compile_options(sinter_granular PRIVATE -march=native -ffp-contract=off)
+    # GCC 12 tunes an unknown Zen 5 as Zen 3 and vectorises the contact batch's
+    # indexed loads into AVX-512 gathers, which measured 8 % slower than loads
+    # and inserts on the throughput bench (same results either way).
+    check_cxx_compiler_flag("-mtune-ctrl=^use_gather" SINTER_HAS_TUNE_GATHER)
+    if(SINTER_HAS_TUNE_GATHER)
+      target_compile_options(sinter_granular PRIVATE "-mtune-ctrl=^use_gather,^use_gather_2parts,^use_gather_4parts")
+    endif()
   else()
     message(STATUS "SINTER_NATIVE: the compiler does not take -march=native; portable build")
   endif()
