@@ -1020,34 +1020,54 @@ void DemSystem::check_health() {
   last_ke_ = ke;
 }
 
-void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
-  const double h = 0.5 * settings_.dt;
-  const double gx = g[0], gy = g[1], gz = g[2];
-  for (std::size_t i = begin; i < end; ++i) {
-    const double im = inv_mass_[i], ii = inv_inertia_[i];
-    p_.vx[i] += h * (fx_[i] * im + gx);
-    p_.vy[i] += h * (fy_[i] * im + gy);
-    p_.vz[i] += h * (fz_[i] * im + gz);
-    p_.wx[i] += h * tx_[i] * ii;
-    p_.wy[i] += h * ty_[i] * ii;
-    p_.wz[i] += h * tz_[i] * ii;
-  }
-}
-
-// Half kick and drift of particles [begin, end); true if one of them has moved
-// half the skin since the last build.
-bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
-  kick(begin, end, g);
-  const double dt = settings_.dt, lim = 0.25 * skin_ * skin_;
+namespace {
+// Half kick (and drift) of particles [begin, end) with restrict arrays, so the
+// loops vectorise without alias checks; per particle the same operations as
+// always. Returns whether one of them has moved more than sqrt(lim) since the
+// last build (drift only).
+template <bool Drift>
+inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, double lim, double gx, double gy,
+                      double gz, const double* __restrict fx, const double* __restrict fy, const double* __restrict fz,
+                      const double* __restrict tx, const double* __restrict ty, const double* __restrict tz,
+                      const double* __restrict inv_m, const double* __restrict inv_i, double* __restrict vx,
+                      double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
+                      double* __restrict wz, double* __restrict x, double* __restrict y, double* __restrict z,
+                      const double* __restrict x0, const double* __restrict y0, const double* __restrict z0) {
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
-    p_.x[i] += dt * p_.vx[i];
-    p_.y[i] += dt * p_.vy[i];
-    p_.z[i] += dt * p_.vz[i];
-    const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
-    moved = moved || dx * dx + dy * dy + dz * dz > lim;
+    const double im = inv_m[i], ii = inv_i[i];
+    vx[i] += h * (fx[i] * im + gx);
+    vy[i] += h * (fy[i] * im + gy);
+    vz[i] += h * (fz[i] * im + gz);
+    wx[i] += h * tx[i] * ii;
+    wy[i] += h * ty[i] * ii;
+    wz[i] += h * tz[i] * ii;
+    if constexpr (Drift) {
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      z[i] += dt * vz[i];
+      const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+      moved |= dx * dx + dy * dy + dz * dz > lim;
+    }
   }
   return moved;
+}
+}  // namespace
+
+void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
+  integrate<false>(begin, end, 0.5 * settings_.dt, 0.0, 0.0, g[0], g[1], g[2], fx_.data(), fy_.data(), fz_.data(),
+                   tx_.data(), ty_.data(), tz_.data(), inv_mass_.data(), inv_inertia_.data(), p_.vx.data(),
+                   p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), nullptr, nullptr, nullptr,
+                   nullptr, nullptr, nullptr);
+}
+
+// Half kick and drift of particles [begin, end), one pass; true if one of them
+// has moved half the skin since the last build.
+bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
+  return integrate<true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
+                         fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), inv_mass_.data(),
+                         inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(),
+                         p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), x0_.data(), y0_.data(), z0_.data());
 }
 
 // Walls move, time and gravity advance (none of it depends on the particles);
