@@ -6,6 +6,8 @@
 #include <cmath>
 #include <exception>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <limits>
 #include <numbers>
 #include <mutex>
@@ -290,7 +292,7 @@ void DemSystem::add_plane(const PlaneWall& w) {
   for (double& c : u.normal) c /= n;
   planes_.push_back(u);
   plane_load_.push_back({});
-  wall_shear_.assign(p_.size() * 3 * (planes_.size() + cylinders_.size()), 0.0);
+  wall_shear_.assign(3 * wall_i_.size(), 0.0);
   wall_roll_ = wall_shear_;
 }
 
@@ -298,7 +300,7 @@ void DemSystem::add_cylinder(const CylinderWall& w) {
   if (!(w.radius > 0.0)) throw std::invalid_argument("DEM: cylinder radius must be positive");
   cylinders_.push_back(w);
   cylinder_load_.push_back({});
-  wall_shear_.assign(p_.size() * 3 * (planes_.size() + cylinders_.size()), 0.0);
+  wall_shear_.assign(3 * wall_i_.size(), 0.0);
   wall_roll_ = wall_shear_;
 }
 
@@ -551,16 +553,23 @@ void DemSystem::reorder(const double lo[3], double h, const long dims[3]) {
   if (x0_.size() == n)
     for (auto* v : {&x0_, &y0_, &z0_}) permute(*v, order, sd);
   for (auto& m : meshes_) m.permute(order);
-  const std::size_t nw = planes_.size() + cylinders_.size();
-  if (nw > 0) {
-    const std::size_t b = 3 * nw;
-    for (auto* v : {&wall_shear_, &wall_roll_}) {
-      sd.assign(v->size(), 0.0);
-      for (std::size_t k = 0; k < n; ++k)
-        std::copy_n(v->begin() + static_cast<std::ptrdiff_t>(b * static_cast<std::size_t>(order[k])), b,
-                    sd.begin() + static_cast<std::ptrdiff_t>(b * k));
-      v->swap(sd);
+  // The wall list in the new numbering, sorted by (particle, wall), history alongside.
+  if (!wall_i_.empty()) {
+    std::vector<std::tuple<std::int32_t, std::int32_t, std::size_t>> ent(wall_i_.size());
+    for (std::size_t e = 0; e < wall_i_.size(); ++e) ent[e] = {rank[static_cast<std::size_t>(wall_i_[e])], wall_w_[e], e};
+    std::sort(ent.begin(), ent.end());
+    std::vector<double> ns(wall_shear_.size()), nr(wall_roll_.size());
+    for (std::size_t e = 0; e < ent.size(); ++e) {
+      const auto [ni, w, old] = ent[e];
+      wall_i_[e] = ni;
+      wall_w_[e] = w;
+      for (std::size_t k = 0; k < 3; ++k) {
+        ns[3 * e + k] = wall_shear_[3 * old + k];
+        nr[3 * e + k] = wall_roll_[3 * old + k];
+      }
     }
+    wall_shear_ = std::move(ns);
+    wall_roll_ = std::move(nr);
   }
   derive_per_particle();  // the same formula per particle: bitwise the values they had
   // The old neighbour list in the new numbering, rows sorted, history alongside,
@@ -610,19 +619,39 @@ void DemSystem::derive_live() {
   }
 }
 
+// The (particle, wall) list from the build positions; the history of pairs in
+// both the old and the new list is carried (both are sorted by (particle,
+// wall)), the others start from zero.
 void DemSystem::build_wall_lists() {
   const std::size_t n = p_.size(), nw = planes_.size() + cylinders_.size();
-  wall_i_.clear();
-  wall_w_.clear();
+  std::vector<std::int32_t> ni, nwl;
+  ni.reserve(wall_i_.size());
+  nwl.reserve(wall_w_.size());
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t w = 0; w < nw; ++w) {
+    for (std::size_t w = 0; w < nw; ++w)
       if (wall_distance(w, x0_[i], y0_[i], z0_[i], plane_points0_) < p_.radius[i] + skin_) {
-        wall_i_.push_back(static_cast<std::int32_t>(i));
-        wall_w_.push_back(static_cast<std::int32_t>(w));
-      } else {
-        clear_history(&wall_shear_[3 * (i * nw + w)], &wall_roll_[3 * (i * nw + w)]);
+        ni.push_back(static_cast<std::int32_t>(i));
+        nwl.push_back(static_cast<std::int32_t>(w));
       }
+  std::vector<double> ns(3 * ni.size(), 0.0), nr(3 * ni.size(), 0.0);
+  const std::size_t old = std::min(wall_i_.size(), wall_shear_.size() / 3);
+  for (std::size_t a = 0, b = 0; a < old && b < ni.size();) {
+    const auto ka = std::pair{wall_i_[a], wall_w_[a]}, kb = std::pair{ni[b], nwl[b]};
+    if (ka < kb) ++a;
+    else if (kb < ka) ++b;
+    else {
+      for (std::size_t k = 0; k < 3; ++k) {
+        ns[3 * b + k] = wall_shear_[3 * a + k];
+        nr[3 * b + k] = wall_roll_[3 * a + k];
+      }
+      ++a;
+      ++b;
     }
+  }
+  wall_i_ = std::move(ni);
+  wall_w_ = std::move(nwl);
+  wall_shear_ = std::move(ns);
+  wall_roll_ = std::move(nr);
 }
 
 double DemSystem::wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& pp) const {
@@ -824,17 +853,16 @@ void DemSystem::thread_forces(std::size_t t) {
     n_contacts = static_cast<long>(m_end - slot_begin);
   }
 
-  // Walls: per particle planes first, then cylinders; history slot (i, w) is contiguous per particle.
-  const std::size_t nw = planes_.size() + cylinders_.size();
+  // Walls: the (particle, wall) list, its history alongside (3 per entry).
   ThreadTally& tally = tally_[t];
   for (auto& l : tally.loads) l.fill(0.0);
-  std::size_t li[kB], lw[kB];
+  std::size_t li[kB], lw[kB], le[kB];
   double ldist[kB];
   const PairCoefficients* cur = nullptr;
   auto flush_walls = [&] {
     evaluate(*cur, b, dt);
     for (int l = 0; l < b.count; ++l) {
-      const std::size_t i = li[l], w = lw[l], h = 3 * (i * nw + w);
+      const std::size_t i = li[l], w = lw[l], h = 3 * le[l];
       wall_shear_[h] = b.sx[l]; wall_shear_[h + 1] = b.sy[l]; wall_shear_[h + 2] = b.sz[l];
       wall_roll_[h] = b.rx[l]; wall_roll_[h + 1] = b.ry[l]; wall_roll_[h + 2] = b.rz[l];
       fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
@@ -858,7 +886,7 @@ void DemSystem::thread_forces(std::size_t t) {
   for (std::size_t e = wall_split_[t]; e < wall_split_[t + 1]; ++e) {
     const auto i = static_cast<std::size_t>(wall_i_[e]);
     const auto w = static_cast<std::size_t>(wall_w_[e]);
-    const std::size_t h = 3 * (i * nw + w);
+    const std::size_t h = 3 * e;
     double en[3] = {0, 0, 0}, wall_v[3] = {0, 0, 0}, ww[3] = {0, 0, 0};
     std::int32_t wtype;
     double dist;
@@ -901,6 +929,7 @@ void DemSystem::thread_forces(std::size_t t) {
     }
     const int l = b.count++;
     li[l] = i;
+    le[l] = e;
     lw[l] = w;
     ldist[l] = dist;
     const double ov = r[i] - dist;
@@ -1237,8 +1266,17 @@ DemState DemSystem::state() const {
   s.nbr = nbr_;
   s.shear = shear_;
   s.roll = roll_;
-  s.wall_shear = wall_shear_;
-  s.wall_roll = wall_roll_;
+  // Wall history in the dense layout of the checkpoints: 3 per (particle, wall).
+  const std::size_t nw = planes_.size() + cylinders_.size();
+  s.wall_shear.assign(3 * n * nw, 0.0);
+  s.wall_roll.assign(3 * n * nw, 0.0);
+  for (std::size_t e = 0; e < wall_i_.size() && 3 * e + 2 < wall_shear_.size(); ++e) {
+    const std::size_t h = 3 * (static_cast<std::size_t>(wall_i_[e]) * nw + static_cast<std::size_t>(wall_w_[e]));
+    for (std::size_t k = 0; k < 3; ++k) {
+      s.wall_shear[h + k] = wall_shear_[3 * e + k];
+      s.wall_roll[h + k] = wall_roll_[3 * e + k];
+    }
+  }
   s.build_positions.resize(x0_.size() * 3);
   for (std::size_t i = 0; i < x0_.size(); ++i) {
     s.build_positions[3 * i] = x0_[i];
@@ -1265,7 +1303,8 @@ void DemSystem::restore(const DemState& s) {
   const std::size_t n = s.particles.size();
   if (n != p_.size()) throw std::invalid_argument("DEM restore: the state has " + std::to_string(n) +
                                                   " particles, the system " + std::to_string(p_.size()));
-  if (s.plane_points.size() != 3 * planes_.size() || s.wall_shear.size() != wall_shear_.size())
+  if (s.plane_points.size() != 3 * planes_.size() || s.wall_shear.size() != 3 * n * (planes_.size() + cylinders_.size()) ||
+      s.wall_roll.size() != s.wall_shear.size())
     throw std::invalid_argument("DEM restore: the state's walls do not match the scene's");
   if (s.forces.size() != 6 * n || s.nbr_offset.size() != (s.nbr_offset.empty() ? 0 : n + 1))
     throw std::invalid_argument("DEM restore: inconsistent state arrays");
@@ -1292,8 +1331,6 @@ void DemSystem::restore(const DemState& s) {
   nbr_ = s.nbr;
   shear_ = s.shear;
   roll_ = s.roll;
-  wall_shear_ = s.wall_shear;
-  wall_roll_ = s.wall_roll;
   const std::size_t nb = s.build_positions.size() / 3;
   x0_.resize(nb); y0_.resize(nb); z0_.resize(nb);
   for (std::size_t i = 0; i < nb; ++i) {
@@ -1304,7 +1341,21 @@ void DemSystem::restore(const DemState& s) {
   for (std::size_t w = 0; w < planes_.size(); ++w)
     for (int a = 0; a < 3; ++a) planes_[w].point[a] = s.plane_points[3 * w + static_cast<std::size_t>(a)];
   plane_points0_ = s.plane_points_build;
-  if (!nbr_offset_.empty()) build_wall_lists();
+  wall_i_.clear();
+  wall_w_.clear();
+  wall_shear_.clear();
+  wall_roll_.clear();
+  if (!nbr_offset_.empty()) {
+    build_wall_lists();  // the list of the last build, then its history from the dense layout
+    const std::size_t nw = planes_.size() + cylinders_.size();
+    for (std::size_t e = 0; e < wall_i_.size(); ++e) {
+      const std::size_t h = 3 * (static_cast<std::size_t>(wall_i_[e]) * nw + static_cast<std::size_t>(wall_w_[e]));
+      for (std::size_t k = 0; k < 3; ++k) {
+        wall_shear_[3 * e + k] = s.wall_shear[h + k];
+        wall_roll_[3 * e + k] = s.wall_roll[h + k];
+      }
+    }
+  }
   for (std::size_t w = 0; w < meshes_.size(); ++w) {
     MeshWall& m = meshes_[w];
     const auto off = static_cast<std::ptrdiff_t>(w * slots);

@@ -229,7 +229,7 @@ private:
 
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
-  std::vector<double> wall_shear_, wall_roll_;  // 3 per (particle, wall)
+  std::vector<double> wall_shear_, wall_roll_;  // 3 per entry of the wall list (wall_i_, wall_w_)
   // The (particle, wall) pairs within radius + skin at the last build, sorted by
   // particle: only they can touch before the next build (the Verlet argument).
   std::vector<std::int32_t> wall_i_, wall_w_;
