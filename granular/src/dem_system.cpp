@@ -672,20 +672,31 @@ double DemSystem::wall_distance(std::size_t w, double x, double y, double z, con
   return cw.inside ? cw.radius - rho : rho - cw.radius;
 }
 
-// Thread chunks of consecutive rows with about equal neighbour counts, the
-// ghost slots of partners beyond a chunk, and each chunk's wall contacts.
+// The rows are cut into blocks of consecutive rows with about equal neighbour
+// counts; with nt threads there are kBlocksPerThread x nt blocks and block b
+// belongs to thread b % nt, so that each thread's share is spread over the
+// whole bed and stays balanced when the contacts concentrate in one part of it
+// (the bottom of a settling bed). Partners in another thread's blocks get
+// ghost slots. All of it is a function of the neighbour list: deterministic,
+// and the same after a restore.
 void DemSystem::setup_threads() {
+  constexpr std::size_t kBlocksPerThread = 16;
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  row_split_.assign(nt + 1, n);
+  const std::size_t nb = nt == 1 ? 1 : kBlocksPerThread * nt;
+  split_threads_ = nt;
+  row_split_.assign(nb + 1, n);
   row_split_[0] = 0;
   if (!nbr_offset_.empty()) {
     const auto total = static_cast<double>(nbr_.size());
     std::size_t t = 1;
-    for (std::size_t i = 0; i < n && t < nt; ++i)
-      while (t < nt && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nt))
+    for (std::size_t i = 0; i < n && t < nb; ++i)
+      while (t < nb && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nb))
         row_split_[t++] = i + 1;
   }
+  owner_.assign(n, 0);
+  for (std::size_t bl = 0; bl < nb; ++bl)
+    for (std::size_t i = row_split_[bl]; i < row_split_[bl + 1]; ++i) owner_[i] = static_cast<std::int32_t>(bl % nt);
   ghost_split_.assign(nt + 1, 0);
   ghost_target_.clear();
   nbr_write_.clear();
@@ -693,20 +704,22 @@ void DemSystem::setup_threads() {
     nbr_write_.resize(nbr_.size());
     std::vector<std::int32_t> foreign;
     for (std::size_t t = 0; t < nt; ++t) {
-      const auto sb = static_cast<std::size_t>(nbr_offset_[row_split_[t]]);
-      const auto se = static_cast<std::size_t>(nbr_offset_[row_split_[t + 1]]);
-      const auto end = static_cast<std::int32_t>(row_split_[t + 1]);
       foreign.clear();
-      for (std::size_t s = sb; s < se; ++s)
-        if (nbr_[s] >= end) foreign.push_back(nbr_[s]);
+      for (std::size_t bl = t; bl < nb; bl += nt)
+        for (auto s = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
+             s < static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]); ++s)
+          if (owner_[static_cast<std::size_t>(nbr_[s])] != static_cast<std::int32_t>(t)) foreign.push_back(nbr_[s]);
       std::sort(foreign.begin(), foreign.end());
       foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
       const std::size_t base = ghost_target_.size();
-      for (std::size_t s = sb; s < se; ++s) {
-        const std::int32_t j = nbr_[s];
-        nbr_write_[s] = j < end ? j
-                                : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
-      }
+      for (std::size_t bl = t; bl < nb; bl += nt)
+        for (auto s = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
+             s < static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]); ++s) {
+          const std::int32_t j = nbr_[s];
+          nbr_write_[s] = owner_[static_cast<std::size_t>(j)] == static_cast<std::int32_t>(t)
+                              ? j
+                              : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
+        }
       ghost_target_.insert(ghost_target_.end(), foreign.begin(), foreign.end());
       ghost_split_[t + 1] = ghost_target_.size();
     }
@@ -716,10 +729,10 @@ void DemSystem::setup_threads() {
   ncontact_.resize(len, 0);
   touch_slot_.resize(nbr_.size());
   touch_row_.resize(nbr_.size());
-  wall_split_.assign(nt + 1, wall_i_.size());
-  for (std::size_t t = 0; t <= nt; ++t)
-    wall_split_[t] = static_cast<std::size_t>(
-        std::lower_bound(wall_i_.begin(), wall_i_.end(), static_cast<std::int32_t>(row_split_[t])) - wall_i_.begin());
+  wall_split_.assign(nb + 1, wall_i_.size());
+  for (std::size_t bl = 0; bl <= nb; ++bl)
+    wall_split_[bl] = static_cast<std::size_t>(
+        std::lower_bound(wall_i_.begin(), wall_i_.end(), static_cast<std::int32_t>(row_split_[bl])) - wall_i_.begin());
   tally_.resize(nt);
   for (auto& tl : tally_) tl.loads.assign(planes_.size() + cylinders_.size(), {});
 }
@@ -732,7 +745,7 @@ void DemSystem::setup_threads() {
 void DemSystem::thread_forces(std::size_t t) {
   constexpr int kB = 64;
   const std::size_t n = p_.size();
-  const std::size_t row_begin = row_split_[t], row_end = row_split_[t + 1];
+  const std::size_t nb = row_split_.size() - 1, nt = split_threads_;
   const double dt = settings_.dt;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -762,13 +775,12 @@ void DemSystem::thread_forces(std::size_t t) {
   auto zero = [&](std::size_t a, std::size_t e) {
     for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
   };
-  zero(row_begin, row_end);
+  for (std::size_t bl = t; bl < nb; bl += nt) zero(row_split_[bl], row_split_[bl + 1]);
   zero(n + ghost_split_[t], n + ghost_split_[t + 1]);
   long n_contacts = 0;
   double overlap_max = 0.0;
   ContactBatch<kB> b;
   if (!nbr_offset_.empty()) {
-    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
     std::int32_t* __restrict ts = touch_slot_.data();
     std::int32_t* __restrict tr = touch_row_.data();
     const PairCoefficients* cur = nullptr;
@@ -819,7 +831,7 @@ void DemSystem::thread_forces(std::size_t t) {
                                   record_fn_ ? slot_fn_.data() : nullptr, overlap_max);
       b.count = 0;
     };
-    std::size_t m_end = slot_begin, k = slot_begin;
+    std::size_t m_end = 0, k = 0;
     // Batches from the compacted contacts [k, m_end): full ones (kB lanes or up
     // to a change of material pair) as they come, the rest when final.
     auto drain = [&](bool final) {
@@ -842,6 +854,10 @@ void DemSystem::thread_forces(std::size_t t) {
     // (about kChunk slots), so the partners' data are still in L1 when gathered;
     // the order of the contacts (and so of every sum) is that of the slots.
     constexpr std::int64_t kChunk = 256;
+    for (std::size_t bl = t; bl < nb; bl += nt) {  // this thread's blocks; the compacted list of each starts at its first slot
+    const std::size_t row_begin = row_split_[bl], row_end = row_split_[bl + 1];
+    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
+    m_end = k = slot_begin;
     for (std::size_t row = row_begin; row < row_end;) {
       const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
       const std::size_t row0 = row;
@@ -850,7 +866,8 @@ void DemSystem::thread_forces(std::size_t t) {
       drain(false);
     }
     drain(true);
-    n_contacts = static_cast<long>(m_end - slot_begin);
+    n_contacts += static_cast<long>(m_end - slot_begin);
+    }
   }
 
   // Walls: the (particle, wall) list, its history alongside (3 per entry).
@@ -883,7 +900,8 @@ void DemSystem::thread_forces(std::size_t t) {
     }
     b.count = 0;
   };
-  for (std::size_t e = wall_split_[t]; e < wall_split_[t + 1]; ++e) {
+  for (std::size_t bl = t; bl < nb; bl += nt)
+  for (std::size_t e = wall_split_[bl]; e < wall_split_[bl + 1]; ++e) {
     const auto i = static_cast<std::size_t>(wall_i_[e]);
     const auto w = static_cast<std::size_t>(wall_w_[e]);
     const std::size_t h = 3 * e;
@@ -958,10 +976,9 @@ void DemSystem::thread_forces(std::size_t t) {
 // are added to their particles by the thread that owns them, in ghost order.
 void DemSystem::add_ghosts(std::size_t t) {
   const std::size_t n = p_.size();
-  const auto lo = static_cast<std::int32_t>(row_split_[t]), hi = static_cast<std::int32_t>(row_split_[t + 1]);
   for (std::size_t g = 0; g < ghost_target_.size(); ++g) {
     const std::int32_t j = ghost_target_[g];
-    if (j < lo || j >= hi) continue;
+    if (owner_[static_cast<std::size_t>(j)] != static_cast<std::int32_t>(t)) continue;
     const auto ju = static_cast<std::size_t>(j), gu = n + g;
     fx_[ju] += fx_[gu]; fy_[ju] += fy_[gu]; fz_[ju] += fz_[gu];
     tx_[ju] += tx_[gu]; ty_[ju] += ty_[gu]; tz_[ju] += tz_[gu];
@@ -1001,7 +1018,7 @@ void DemSystem::compute_forces() {
   if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  if (row_split_.size() != nt + 1) setup_threads();
+  if (split_threads_ != nt) setup_threads();
   if (nt == 1) {
     thread_forces(0);
   } else {
@@ -1144,12 +1161,14 @@ void DemSystem::step() {
     finish_forces();
     kick(0, n, g_);
   } else {
-    if (row_split_.size() != nt + 1) setup_threads();
+    if (split_threads_ != nt) setup_threads();
     moved_.assign(nt, 0);
     std::exception_ptr error;
     Team& tm = team();
     auto job = [&](std::size_t t) {
-      moved_[t] = kick_drift(row_split_[t], row_split_[t + 1], g0) ? 1 : 0;
+      bool moved = false;
+      for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) moved = kick_drift(row_split_[bl], row_split_[bl + 1], g0) || moved;
+      moved_[t] = moved ? 1 : 0;
       tm.barrier();
       // The same decision in every thread.
       const bool rebuild = wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
@@ -1173,7 +1192,7 @@ void DemSystem::step() {
         if (t == 0) mesh_forces();
         tm.barrier();
       }
-      kick(row_split_[t], row_split_[t + 1], g_);
+      for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) kick(row_split_[bl], row_split_[bl + 1], g_);
     };
     tm.run(job);
     if (error) std::rethrow_exception(error);

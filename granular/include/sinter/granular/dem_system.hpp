@@ -196,13 +196,16 @@ private:
   std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
   std::vector<std::int32_t> cell_next_;
 
-  // Threads: thread t owns the rows (and particles) [row_split_[t], row_split_[t+1])
-  // and writes their forces directly. A partner j beyond that range is written
+  // Threads: the rows are cut into blocks [row_split_[b], row_split_[b+1]);
+  // thread t owns the blocks b = t, t + nt, ... (and their particles) and writes
+  // their forces directly. A partner j of another thread is written
   // to a ghost slot n + g of the force arrays instead (nbr_write_), and the ghosts
   // are added to their particles after the loop in a fixed order: bitwise the
   // same result for the same thread count, no per-step zeroing or reduction of
   // whole per-thread arrays.
-  std::vector<std::size_t> row_split_;
+  std::vector<std::size_t> row_split_;      // blocks of rows; block b belongs to thread b % split_threads_
+  std::size_t split_threads_ = 0;           // the thread count row_split_ was made for
+  std::vector<std::int32_t> owner_;         // per stored particle: the thread that owns it
   std::vector<std::int32_t> nbr_write_;     // per slot: where the partner's reaction goes
   std::vector<std::size_t> ghost_split_;    // thread t's ghosts: [ghost_split_[t], ghost_split_[t+1])
   std::vector<std::int32_t> ghost_target_;  // per ghost: the stored particle it adds to
@@ -233,7 +236,7 @@ private:
   // The (particle, wall) pairs within radius + skin at the last build, sorted by
   // particle: only they can touch before the next build (the Verlet argument).
   std::vector<std::int32_t> wall_i_, wall_w_;
-  std::vector<std::size_t> wall_split_;          // per thread, into wall_i_
+  std::vector<std::size_t> wall_split_;          // per block, into wall_i_
   std::vector<double> plane_points0_;           // plane points at the last build (moving planes)
   // Distance of a centre (x, y, z) from wall w, with plane w's point taken from plane_points.
   double wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& plane_points) const;
