@@ -18,6 +18,7 @@ n=20736
 steps=10000
 results="$out/times.txt"
 : > "$results"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for rep in $(seq "$repeats"); do
   for threads in 1 2; do
     t0=$(date +%s.%N)
@@ -34,6 +35,7 @@ for rep in $(seq "$repeats"); do
     echo "liggghts $threads $(echo "$t1 - $t0" | bc)" >> "$results"
   done
 done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$py" - "$results" $n $steps <<'PY'
 import statistics, sys
 path, n, steps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])

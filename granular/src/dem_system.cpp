@@ -49,7 +49,9 @@ inline std::size_t scan_slots(std::size_t row_begin, std::size_t row_end, const 
       ts[m] = static_cast<std::int32_t>(s);
       tr[m] = static_cast<std::int32_t>(i);
       m += touching ? 1 : 0;
-      if (!touching && live[s]) {
+      // One predictable branch (rarely taken), not one on `touching`.
+      const unsigned stale = static_cast<unsigned>(live[s]) & static_cast<unsigned>(!touching);
+      if (stale) {
         clear_history(&shear[3 * s], &roll[3 * s]);
         live[s] = 0;
       }
@@ -742,7 +744,7 @@ void DemSystem::setup_threads() {
 // stopped touching) and compacts them; the second gathers them in batches of
 // one material pair, computes their geometry and calls the contact law on the
 // batch (contact_law.hpp), then scatters forces and history back.
-void DemSystem::thread_forces(std::size_t t) {
+void DemSystem::thread_forces(std::size_t t, bool zero_own) {
   constexpr int kB = 64;
   const std::size_t n = p_.size();
   const std::size_t nb = row_split_.size() - 1, nt = split_threads_;
@@ -775,7 +777,9 @@ void DemSystem::thread_forces(std::size_t t) {
   auto zero = [&](std::size_t a, std::size_t e) {
     for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
   };
-  for (std::size_t bl = t; bl < nb; bl += nt) zero(row_split_[bl], row_split_[bl + 1]);
+  // Own particles: zeroed by the kick and drift that used their old forces (zero_own false), or here.
+  if (zero_own)
+    for (std::size_t bl = t; bl < nb; bl += nt) zero(row_split_[bl], row_split_[bl + 1]);
   zero(n + ghost_split_[t], n + ghost_split_[t + 1]);
   long n_contacts = 0;
   double overlap_max = 0.0;
@@ -1020,11 +1024,11 @@ void DemSystem::compute_forces() {
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   if (split_threads_ != nt) setup_threads();
   if (nt == 1) {
-    thread_forces(0);
+    thread_forces(0, true);
   } else {
     Team& tm = team();
     auto job = [&](std::size_t t) {
-      thread_forces(t);
+      thread_forces(t, true);
       tm.barrier();
       add_ghosts(t);
     };
@@ -1070,11 +1074,12 @@ namespace {
 // Half kick (and drift) of particles [begin, end) with restrict arrays, so the
 // loops vectorise without alias checks; per particle the same operations as
 // always. Returns whether one of them has moved more than sqrt(lim) since the
-// last build (drift only).
+// last build (drift only). The drift also zeroes the forces and contact counts
+// it has used, saving the force pass a sweep over them.
 template <bool Drift>
 inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, double lim, double gx, double gy,
-                      double gz, const double* __restrict fx, const double* __restrict fy, const double* __restrict fz,
-                      const double* __restrict tx, const double* __restrict ty, const double* __restrict tz,
+                      double gz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                      double* __restrict tx, double* __restrict ty, double* __restrict tz, std::int32_t* __restrict nc,
                       const double* __restrict inv_m, const double* __restrict inv_i, double* __restrict vx,
                       double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
                       double* __restrict wz, double* __restrict x, double* __restrict y, double* __restrict z,
@@ -1094,6 +1099,9 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
       z[i] += dt * vz[i];
       const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
       moved |= dx * dx + dy * dy + dz * dz > lim;
+      // The forces have been used: zeroed for this step's force pass (thread_forces).
+      fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
+      nc[i] = 0;
     }
   }
   return moved;
@@ -1102,7 +1110,7 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
 
 void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
   integrate<false>(begin, end, 0.5 * settings_.dt, 0.0, 0.0, g[0], g[1], g[2], fx_.data(), fy_.data(), fz_.data(),
-                   tx_.data(), ty_.data(), tz_.data(), inv_mass_.data(), inv_inertia_.data(), p_.vx.data(),
+                   tx_.data(), ty_.data(), tz_.data(), nullptr, inv_mass_.data(), inv_inertia_.data(), p_.vx.data(),
                    p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), nullptr, nullptr, nullptr,
                    nullptr, nullptr, nullptr);
 }
@@ -1111,7 +1119,7 @@ void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
 // has moved half the skin since the last build.
 bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
   return integrate<true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
-                         fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), inv_mass_.data(),
+                         fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(), inv_mass_.data(),
                          inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(),
                          p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), x0_.data(), y0_.data(), z0_.data());
 }
@@ -1156,7 +1164,7 @@ void DemSystem::step() {
   if (nt == 1) {
     if (kick_drift(0, n, g0) || wall_moved) build_neighbours();
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-    thread_forces(0);
+    thread_forces(0, false);
     mesh_forces();
     finish_forces();
     kick(0, n, g_);
@@ -1184,7 +1192,7 @@ void DemSystem::step() {
         tm.barrier();
       }
       if (error) return;
-      thread_forces(t);
+      thread_forces(t, false);
       tm.barrier();
       add_ghosts(t);
       if (!meshes_.empty()) {  // the same branch in every thread

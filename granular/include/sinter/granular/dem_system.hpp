@@ -216,7 +216,9 @@ private:
     std::vector<std::array<double, 6>> loads;  // per wall
   };
   std::vector<ThreadTally> tally_;
-  void thread_forces(std::size_t t);  // pairs and walls of thread t's own particles
+  // Pairs and walls of thread t's own particles; zero_own: zero their forces first
+  // (false in step(), where the drift has zeroed them).
+  void thread_forces(std::size_t t, bool zero_own);
   void add_ghosts(std::size_t t);     // the ghosts of thread t's particles, after all thread_forces
   void finish_forces();               // contact count, overlap and wall loads, in thread order
   void kick(std::size_t begin, std::size_t end, const double g[3]);
