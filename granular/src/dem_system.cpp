@@ -92,18 +92,20 @@ inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_
 }
 }  // namespace
 
-// A persistent team of threads for the multi-threaded step. run(f) calls f(t)
-// on threads t = 0 (the caller) .. nt-1 and returns when all are done;
-// barrier() synchronises them inside f. Every wait spins for a short time
-// (long enough for a balanced step's stragglers, ~50 us) and then sleeps on the
-// atomic (a futex on Linux), so a waiting thread does not keep a CPU from the
-// thread it waits for on a shared machine, whatever OMP_WAIT_POLICY says. The
-// work split is static (DemSystem::setup_threads), so the results do not
-// depend on the timing.
+// A persistent team of threads for the multi-threaded step. run(f, k) calls
+// f(0) .. f(k-1), each exactly once, on whichever team threads are awake (the
+// caller included: it claims tasks too) and returns when all are done. A
+// thread that is descheduled on a shared machine therefore does not hold the
+// others back: the awake ones take its tasks. Each task is the work of one
+// logical thread of the static split (DemSystem::setup_threads), so the results
+// depend only on the thread count, never on which OS thread ran what or when.
+// Every wait spins for ~50 us (long enough for a balanced step's stragglers)
+// and then sleeps on the atomic (a futex on Linux), so a waiting thread gives
+// its CPU back, whatever OMP_WAIT_POLICY says.
 class DemSystem::Team {
 public:
   explicit Team(std::size_t nt) : nt_(nt) {
-    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this, t] { work(t); });
+    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this] { work(); });
   }
   ~Team() {
     stop_.store(true, std::memory_order_relaxed);
@@ -116,31 +118,23 @@ public:
   std::size_t size() const { return nt_; }
 
   template <class F>
-  void run(F& f) {
+  void run(F& f, std::size_t tasks) {
     job_ = [](void* c, std::size_t t) { (*static_cast<F*>(c))(t); };
     ctx_ = &f;
-    done_.store(0, std::memory_order_relaxed);
-    go_.fetch_add(1, std::memory_order_release);  // publishes job_, ctx_
+    tasks_.store(tasks, std::memory_order_relaxed);
+    completed_.store(0, std::memory_order_relaxed);
+    const std::uint64_t g = ++generation_;
+    claim_.store(g << 32, std::memory_order_release);  // publishes job_, ctx_, tasks_
+    go_.fetch_add(1, std::memory_order_release);
     go_.notify_all();
-    call(0);
-    const auto want = static_cast<int>(nt_ - 1);
-    for (int d = done_.load(std::memory_order_acquire); d != want; d = done_.load(std::memory_order_acquire))
-      await_change(done_, d);
+    work_on(g);
+    const auto want = static_cast<int>(tasks);
+    for (int d = completed_.load(std::memory_order_acquire); d != want; d = completed_.load(std::memory_order_acquire))
+      await_change(completed_, d);
     if (error_) {
       std::exception_ptr e = error_;
       error_ = nullptr;
       std::rethrow_exception(e);
-    }
-  }
-
-  void barrier() {
-    const int phase = phase_.load(std::memory_order_acquire);
-    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<int>(nt_)) {
-      arrived_.store(0, std::memory_order_relaxed);
-      phase_.fetch_add(1, std::memory_order_release);
-      phase_.notify_all();
-    } else {
-      await_change(phase_, phase);
     }
   }
 
@@ -160,23 +154,30 @@ private:
     }
     while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
   }
-  void call(std::size_t t) {
-    try {
-      job_(ctx_, t);
-    } catch (...) {  // kept for the caller; the step's own protocol keeps every thread at the barriers
-      std::lock_guard<std::mutex> lock(error_mutex_);
-      if (!error_) error_ = std::current_exception();
+  // Claims and runs tasks of generation g until none is left.
+  void work_on(std::uint64_t g) {
+    std::uint64_t c = claim_.load(std::memory_order_acquire);
+    for (;;) {
+      if ((c >> 32) != g || (c & 0xffffffffULL) >= tasks_.load(std::memory_order_relaxed)) return;
+      if (!claim_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+      try {
+        job_(ctx_, static_cast<std::size_t>(c & 0xffffffffULL));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex_);
+        if (!error_) error_ = std::current_exception();
+      }
+      completed_.fetch_add(1, std::memory_order_acq_rel);
+      completed_.notify_all();
+      c = claim_.load(std::memory_order_acquire);
     }
   }
-  void work(std::size_t t) {
+  void work() {
     int seen = 0;
     for (;;) {
       await_change(go_, seen);
       seen = go_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_relaxed)) return;
-      call(t);
-      done_.fetch_add(1, std::memory_order_acq_rel);
-      done_.notify_one();
+      work_on(claim_.load(std::memory_order_acquire) >> 32);
     }
   }
 
@@ -184,10 +185,11 @@ private:
   std::vector<std::thread> workers_;
   void (*job_)(void*, std::size_t) = nullptr;
   void* ctx_ = nullptr;
+  std::atomic<std::size_t> tasks_{0};
+  std::uint64_t generation_ = 0;  // the caller's only
+  alignas(64) std::atomic<std::uint64_t> claim_{0};  // generation << 32 | next task
   alignas(64) std::atomic<int> go_{0};
-  alignas(64) std::atomic<int> done_{0};
-  alignas(64) std::atomic<int> arrived_{0};
-  alignas(64) std::atomic<int> phase_{0};
+  alignas(64) std::atomic<int> completed_{0};
   std::atomic<bool> stop_{false};
   std::mutex error_mutex_;
   std::exception_ptr error_;
@@ -1027,12 +1029,10 @@ void DemSystem::compute_forces() {
     thread_forces(0, true);
   } else {
     Team& tm = team();
-    auto job = [&](std::size_t t) {
-      thread_forces(t, true);
-      tm.barrier();
-      add_ghosts(t);
-    };
-    tm.run(job);
+    auto forces = [&](std::size_t t) { thread_forces(t, true); };
+    tm.run(forces, nt);
+    auto ghosts = [&](std::size_t t) { add_ghosts(t); };
+    tm.run(ghosts, nt);
   }
   mesh_forces();
   finish_forces();
@@ -1171,39 +1171,32 @@ void DemSystem::step() {
   } else {
     if (split_threads_ != nt) setup_threads();
     moved_.assign(nt, 0);
-    std::exception_ptr error;
+    // Three parallel phases (drift, forces, ghosts and kick); the rebuild and
+    // the mesh walls are serial between them.
     Team& tm = team();
-    auto job = [&](std::size_t t) {
+    auto drift = [&](std::size_t t) {
       bool moved = false;
       for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) moved = kick_drift(row_split_[bl], row_split_[bl + 1], g0) || moved;
       moved_[t] = moved ? 1 : 0;
-      tm.barrier();
-      // The same decision in every thread.
-      const bool rebuild = wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
-      if (rebuild || record_fn_) {
-        if (t == 0) {
-          try {
-            if (rebuild) build_neighbours();  // may move the split
-            if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-          } catch (...) {  // a blow-up found by the rebuild: rethrown after the team's run
-            error = std::current_exception();
-          }
-        }
-        tm.barrier();
-      }
-      if (error) return;
-      thread_forces(t, false);
-      tm.barrier();
-      add_ghosts(t);
-      if (!meshes_.empty()) {  // the same branch in every thread
-        tm.barrier();
-        if (t == 0) mesh_forces();
-        tm.barrier();
-      }
+    };
+    tm.run(drift, nt);
+    if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
+    if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+    auto forces = [&](std::size_t t) { thread_forces(t, false); };
+    tm.run(forces, nt);
+    const bool meshes = !meshes_.empty();
+    auto kick_own = [&](std::size_t t) {
       for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) kick(row_split_[bl], row_split_[bl + 1], g_);
     };
-    tm.run(job);
-    if (error) std::rethrow_exception(error);
+    auto ghosts = [&](std::size_t t) {
+      add_ghosts(t);
+      if (!meshes) kick_own(t);
+    };
+    tm.run(ghosts, nt);
+    if (meshes) {
+      mesh_forces();
+      tm.run(kick_own, nt);
+    }
     finish_forces();
   }
   ++steps_;

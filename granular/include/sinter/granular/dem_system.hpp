@@ -226,8 +226,9 @@ private:
   bool advance_walls_and_time();
   std::vector<char> moved_;           // per thread, within a step
   // The worker threads of a multi-threaded step (persistent, created at the
-  // first such step): the caller is thread 0. Their barriers spin briefly and
-  // then sleep, so a thread that waits gives its CPU away (dem_system.cpp).
+  // first such step). Each parallel phase of a step is one task per logical
+  // thread of the split, run by whichever team threads are awake (the caller
+  // too); waits spin briefly and then sleep (dem_system.cpp).
   class Team;
   std::unique_ptr<Team> team_;
   Team& team();
