@@ -1,13 +1,21 @@
 #include "sinter/granular/dem_system.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
+#include <thread>
+#include <tuple>
+#include <utility>
 #include <limits>
 #include <numbers>
+#include <mutex>
 #include <sstream>
 
-#include <omp.h>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace sinter::granular {
 
@@ -22,7 +30,180 @@ inline void clear_history(double* shear, double* roll) {
     roll[0] = roll[1] = roll[2] = 0.0;
   }
 }
+// The touching slots of rows [row_begin, row_end), compacted without a branch
+// into ts (slot) and tr (row) from position m; slots that stopped touching
+// forget their history. Returns the new end of the compacted list.
+inline std::size_t scan_slots(std::size_t row_begin, std::size_t row_end, const std::int64_t* __restrict offset,
+                              const std::int32_t* __restrict nbr, const double* __restrict x,
+                              const double* __restrict y, const double* __restrict z, const double* __restrict r,
+                              std::uint8_t* __restrict live, double* __restrict shear, double* __restrict roll,
+                              std::int32_t* __restrict ts, std::int32_t* __restrict tr, std::size_t m) {
+  for (std::size_t i = row_begin; i < row_end; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
+    const auto se = static_cast<std::size_t>(offset[i + 1]);
+    for (auto s = static_cast<std::size_t>(offset[i]); s < se; ++s) {
+      const auto j = static_cast<std::size_t>(nbr[s]);
+      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      const double rsum = ri + r[j];
+      const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
+      ts[m] = static_cast<std::int32_t>(s);
+      tr[m] = static_cast<std::int32_t>(i);
+      m += touching ? 1 : 0;
+      // One predictable branch (rarely taken), not one on `touching`.
+      const unsigned stale = static_cast<unsigned>(live[s]) & static_cast<unsigned>(!touching);
+      if (stale) {
+        clear_history(&shear[3 * s], &roll[3 * s]);
+        live[s] = 0;
+      }
+    }
+  }
+  return m;
+}
+
+// Forces, torques and history of a batch of pairs back to the particles, in
+// lane order. A function of its own so that every array is a restrict
+// parameter: in the lambda, each store (the uint8_t live flag above all) made
+// the compiler reload every captured pointer and keep the running maximum in
+// memory.
+template <int N>
+inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_t* __restrict bs,
+                            const std::int32_t* __restrict bi, const std::int32_t* __restrict wr,
+                            double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                            double* __restrict tx, double* __restrict ty, double* __restrict tz,
+                            std::int32_t* __restrict nc, double* __restrict shear, double* __restrict roll,
+                            std::uint8_t* __restrict live, double* __restrict fn_out, double overlap_max) {
+  for (int l = 0; l < cnt; ++l) {
+    const auto s = static_cast<std::size_t>(bs[l]);
+    const auto i = static_cast<std::size_t>(bi[l]);
+    const auto jw = static_cast<std::size_t>(wr[s]);
+    shear[3 * s] = b.sx[l]; shear[3 * s + 1] = b.sy[l]; shear[3 * s + 2] = b.sz[l];
+    roll[3 * s] = b.rx[l]; roll[3 * s + 1] = b.ry[l]; roll[3 * s + 2] = b.rz[l];
+    live[s] = 1;
+    if (fn_out) fn_out[s] = b.fn[l];
+    fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
+    fx[jw] -= b.fx[l]; fy[jw] -= b.fy[l]; fz[jw] -= b.fz[l];
+    tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
+    tx[jw] += b.tjx[l]; ty[jw] += b.tjy[l]; tz[jw] += b.tjz[l];
+    ++nc[i];
+    ++nc[jw];
+    overlap_max = std::max(overlap_max, b.overlap[l]);
+  }
+  return overlap_max;
+}
 }  // namespace
+
+// A persistent team of threads for the multi-threaded step. run(f, k) calls
+// f(0) .. f(k-1), each exactly once, on whichever team threads are awake (the
+// caller included: it claims tasks too) and returns when all are done. A
+// thread that is descheduled on a shared machine therefore does not hold the
+// others back: the awake ones take its tasks. Each task is the work of one
+// logical thread of the static split (DemSystem::setup_threads), so the results
+// depend only on the thread count, never on which OS thread ran what or when.
+// Every wait spins for ~50 us (long enough for a balanced step's stragglers)
+// and then sleeps on the atomic (a futex on Linux), so a waiting thread gives
+// its CPU back, whatever OMP_WAIT_POLICY says.
+class DemSystem::Team {
+public:
+  explicit Team(std::size_t nt) : nt_(nt) {
+    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this] { work(); });
+  }
+  ~Team() {
+    stop_.store(true, std::memory_order_relaxed);
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  std::size_t size() const { return nt_; }
+
+  template <class F>
+  void run(F& f, std::size_t tasks) {
+    job_ = [](void* c, std::size_t t) { (*static_cast<F*>(c))(t); };
+    ctx_ = &f;
+    tasks_.store(tasks, std::memory_order_relaxed);
+    completed_.store(0, std::memory_order_relaxed);
+    const std::uint64_t g = ++generation_;
+    claim_.store(g << 32, std::memory_order_release);  // publishes job_, ctx_, tasks_
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_all();
+    work_on(g);
+    const auto want = static_cast<int>(tasks);
+    for (int d = completed_.load(std::memory_order_acquire); d != want; d = completed_.load(std::memory_order_acquire))
+      await_change(completed_, d);
+    if (error_) {
+      std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
+private:
+  static void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  }
+  // Returns once a != old: spins ~50 us, then sleeps until notified.
+  static void await_change(const std::atomic<int>& a, int old) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+    for (int k = 0;; ++k) {
+      if (a.load(std::memory_order_acquire) != old) return;
+      relax();
+      if ((k & 63) == 63 && std::chrono::steady_clock::now() > until) break;
+    }
+    while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
+  }
+  // Claims and runs tasks of generation g until none is left.
+  void work_on(std::uint64_t g) {
+    std::uint64_t c = claim_.load(std::memory_order_acquire);
+    for (;;) {
+      if ((c >> 32) != g || (c & 0xffffffffULL) >= tasks_.load(std::memory_order_relaxed)) return;
+      if (!claim_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+      try {
+        job_(ctx_, static_cast<std::size_t>(c & 0xffffffffULL));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex_);
+        if (!error_) error_ = std::current_exception();
+      }
+      completed_.fetch_add(1, std::memory_order_acq_rel);
+      completed_.notify_all();
+      c = claim_.load(std::memory_order_acquire);
+    }
+  }
+  void work() {
+    int seen = 0;
+    for (;;) {
+      await_change(go_, seen);
+      seen = go_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_relaxed)) return;
+      work_on(claim_.load(std::memory_order_acquire) >> 32);
+    }
+  }
+
+  std::size_t nt_;
+  std::vector<std::thread> workers_;
+  void (*job_)(void*, std::size_t) = nullptr;
+  void* ctx_ = nullptr;
+  std::atomic<std::size_t> tasks_{0};
+  std::uint64_t generation_ = 0;  // the caller's only
+  alignas(64) std::atomic<std::uint64_t> claim_{0};  // generation << 32 | next task
+  alignas(64) std::atomic<int> go_{0};
+  alignas(64) std::atomic<int> completed_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+};
+
+DemSystem::~DemSystem() = default;
+DemSystem::DemSystem(DemSystem&&) noexcept = default;
+DemSystem& DemSystem::operator=(DemSystem&&) noexcept = default;
+
+DemSystem::Team& DemSystem::team() {
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  if (!team_ || team_->size() != nt) team_ = std::make_unique<Team>(nt);
+  return *team_;
+}
 
 DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings)
     : p_(std::move(particles)), types_(std::move(types)), ntypes_(static_cast<int>(types_.size())),
@@ -115,7 +296,7 @@ void DemSystem::add_plane(const PlaneWall& w) {
   for (double& c : u.normal) c /= n;
   planes_.push_back(u);
   plane_load_.push_back({});
-  wall_shear_.assign(p_.size() * 3 * (planes_.size() + cylinders_.size()), 0.0);
+  wall_shear_.assign(3 * wall_i_.size(), 0.0);
   wall_roll_ = wall_shear_;
 }
 
@@ -123,7 +304,7 @@ void DemSystem::add_cylinder(const CylinderWall& w) {
   if (!(w.radius > 0.0)) throw std::invalid_argument("DEM: cylinder radius must be positive");
   cylinders_.push_back(w);
   cylinder_load_.push_back({});
-  wall_shear_.assign(p_.size() * 3 * (planes_.size() + cylinders_.size()), 0.0);
+  wall_shear_.assign(3 * wall_i_.size(), 0.0);
   wall_roll_ = wall_shear_;
 }
 
@@ -376,16 +557,23 @@ void DemSystem::reorder(const double lo[3], double h, const long dims[3]) {
   if (x0_.size() == n)
     for (auto* v : {&x0_, &y0_, &z0_}) permute(*v, order, sd);
   for (auto& m : meshes_) m.permute(order);
-  const std::size_t nw = planes_.size() + cylinders_.size();
-  if (nw > 0) {
-    const std::size_t b = 3 * nw;
-    for (auto* v : {&wall_shear_, &wall_roll_}) {
-      sd.assign(v->size(), 0.0);
-      for (std::size_t k = 0; k < n; ++k)
-        std::copy_n(v->begin() + static_cast<std::ptrdiff_t>(b * static_cast<std::size_t>(order[k])), b,
-                    sd.begin() + static_cast<std::ptrdiff_t>(b * k));
-      v->swap(sd);
+  // The wall list in the new numbering, sorted by (particle, wall), history alongside.
+  if (!wall_i_.empty()) {
+    std::vector<std::tuple<std::int32_t, std::int32_t, std::size_t>> ent(wall_i_.size());
+    for (std::size_t e = 0; e < wall_i_.size(); ++e) ent[e] = {rank[static_cast<std::size_t>(wall_i_[e])], wall_w_[e], e};
+    std::sort(ent.begin(), ent.end());
+    std::vector<double> ns(wall_shear_.size()), nr(wall_roll_.size());
+    for (std::size_t e = 0; e < ent.size(); ++e) {
+      const auto [ni, w, old] = ent[e];
+      wall_i_[e] = ni;
+      wall_w_[e] = w;
+      for (std::size_t k = 0; k < 3; ++k) {
+        ns[3 * e + k] = wall_shear_[3 * old + k];
+        nr[3 * e + k] = wall_roll_[3 * old + k];
+      }
     }
+    wall_shear_ = std::move(ns);
+    wall_roll_ = std::move(nr);
   }
   derive_per_particle();  // the same formula per particle: bitwise the values they had
   // The old neighbour list in the new numbering, rows sorted, history alongside,
@@ -435,19 +623,39 @@ void DemSystem::derive_live() {
   }
 }
 
+// The (particle, wall) list from the build positions; the history of pairs in
+// both the old and the new list is carried (both are sorted by (particle,
+// wall)), the others start from zero.
 void DemSystem::build_wall_lists() {
   const std::size_t n = p_.size(), nw = planes_.size() + cylinders_.size();
-  wall_i_.clear();
-  wall_w_.clear();
+  std::vector<std::int32_t> ni, nwl;
+  ni.reserve(wall_i_.size());
+  nwl.reserve(wall_w_.size());
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t w = 0; w < nw; ++w) {
+    for (std::size_t w = 0; w < nw; ++w)
       if (wall_distance(w, x0_[i], y0_[i], z0_[i], plane_points0_) < p_.radius[i] + skin_) {
-        wall_i_.push_back(static_cast<std::int32_t>(i));
-        wall_w_.push_back(static_cast<std::int32_t>(w));
-      } else {
-        clear_history(&wall_shear_[3 * (i * nw + w)], &wall_roll_[3 * (i * nw + w)]);
+        ni.push_back(static_cast<std::int32_t>(i));
+        nwl.push_back(static_cast<std::int32_t>(w));
       }
+  std::vector<double> ns(3 * ni.size(), 0.0), nr(3 * ni.size(), 0.0);
+  const std::size_t old = std::min(wall_i_.size(), wall_shear_.size() / 3);
+  for (std::size_t a = 0, b = 0; a < old && b < ni.size();) {
+    const auto ka = std::pair{wall_i_[a], wall_w_[a]}, kb = std::pair{ni[b], nwl[b]};
+    if (ka < kb) ++a;
+    else if (kb < ka) ++b;
+    else {
+      for (std::size_t k = 0; k < 3; ++k) {
+        ns[3 * b + k] = wall_shear_[3 * a + k];
+        nr[3 * b + k] = wall_roll_[3 * a + k];
+      }
+      ++a;
+      ++b;
     }
+  }
+  wall_i_ = std::move(ni);
+  wall_w_ = std::move(nwl);
+  wall_shear_ = std::move(ns);
+  wall_roll_ = std::move(nr);
 }
 
 double DemSystem::wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& pp) const {
@@ -468,20 +676,31 @@ double DemSystem::wall_distance(std::size_t w, double x, double y, double z, con
   return cw.inside ? cw.radius - rho : rho - cw.radius;
 }
 
-// Thread chunks of consecutive rows with about equal neighbour counts, the
-// ghost slots of partners beyond a chunk, and each chunk's wall contacts.
+// The rows are cut into blocks of consecutive rows with about equal neighbour
+// counts; with nt threads there are kBlocksPerThread x nt blocks and block b
+// belongs to thread b % nt, so that each thread's share is spread over the
+// whole bed and stays balanced when the contacts concentrate in one part of it
+// (the bottom of a settling bed). Partners in another thread's blocks get
+// ghost slots. All of it is a function of the neighbour list: deterministic,
+// and the same after a restore.
 void DemSystem::setup_threads() {
+  constexpr std::size_t kBlocksPerThread = 16;
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  row_split_.assign(nt + 1, n);
+  const std::size_t nb = nt == 1 ? 1 : kBlocksPerThread * nt;
+  split_threads_ = nt;
+  row_split_.assign(nb + 1, n);
   row_split_[0] = 0;
   if (!nbr_offset_.empty()) {
     const auto total = static_cast<double>(nbr_.size());
     std::size_t t = 1;
-    for (std::size_t i = 0; i < n && t < nt; ++i)
-      while (t < nt && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nt))
+    for (std::size_t i = 0; i < n && t < nb; ++i)
+      while (t < nb && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nb))
         row_split_[t++] = i + 1;
   }
+  owner_.assign(n, 0);
+  for (std::size_t bl = 0; bl < nb; ++bl)
+    for (std::size_t i = row_split_[bl]; i < row_split_[bl + 1]; ++i) owner_[i] = static_cast<std::int32_t>(bl % nt);
   ghost_split_.assign(nt + 1, 0);
   ghost_target_.clear();
   nbr_write_.clear();
@@ -489,20 +708,22 @@ void DemSystem::setup_threads() {
     nbr_write_.resize(nbr_.size());
     std::vector<std::int32_t> foreign;
     for (std::size_t t = 0; t < nt; ++t) {
-      const auto sb = static_cast<std::size_t>(nbr_offset_[row_split_[t]]);
-      const auto se = static_cast<std::size_t>(nbr_offset_[row_split_[t + 1]]);
-      const auto end = static_cast<std::int32_t>(row_split_[t + 1]);
       foreign.clear();
-      for (std::size_t s = sb; s < se; ++s)
-        if (nbr_[s] >= end) foreign.push_back(nbr_[s]);
+      for (std::size_t bl = t; bl < nb; bl += nt)
+        for (auto s = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
+             s < static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]); ++s)
+          if (owner_[static_cast<std::size_t>(nbr_[s])] != static_cast<std::int32_t>(t)) foreign.push_back(nbr_[s]);
       std::sort(foreign.begin(), foreign.end());
       foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
       const std::size_t base = ghost_target_.size();
-      for (std::size_t s = sb; s < se; ++s) {
-        const std::int32_t j = nbr_[s];
-        nbr_write_[s] = j < end ? j
-                                : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
-      }
+      for (std::size_t bl = t; bl < nb; bl += nt)
+        for (auto s = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
+             s < static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]); ++s) {
+          const std::int32_t j = nbr_[s];
+          nbr_write_[s] = owner_[static_cast<std::size_t>(j)] == static_cast<std::int32_t>(t)
+                              ? j
+                              : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
+        }
       ghost_target_.insert(ghost_target_.end(), foreign.begin(), foreign.end());
       ghost_split_[t + 1] = ghost_target_.size();
     }
@@ -512,10 +733,10 @@ void DemSystem::setup_threads() {
   ncontact_.resize(len, 0);
   touch_slot_.resize(nbr_.size());
   touch_row_.resize(nbr_.size());
-  wall_split_.assign(nt + 1, wall_i_.size());
-  for (std::size_t t = 0; t <= nt; ++t)
-    wall_split_[t] = static_cast<std::size_t>(
-        std::lower_bound(wall_i_.begin(), wall_i_.end(), static_cast<std::int32_t>(row_split_[t])) - wall_i_.begin());
+  wall_split_.assign(nb + 1, wall_i_.size());
+  for (std::size_t bl = 0; bl <= nb; ++bl)
+    wall_split_[bl] = static_cast<std::size_t>(
+        std::lower_bound(wall_i_.begin(), wall_i_.end(), static_cast<std::int32_t>(row_split_[bl])) - wall_i_.begin());
   tally_.resize(nt);
   for (auto& tl : tally_) tl.loads.assign(planes_.size() + cylinders_.size(), {});
 }
@@ -525,10 +746,10 @@ void DemSystem::setup_threads() {
 // stopped touching) and compacts them; the second gathers them in batches of
 // one material pair, computes their geometry and calls the contact law on the
 // batch (contact_law.hpp), then scatters forces and history back.
-void DemSystem::thread_forces(std::size_t t) {
+void DemSystem::thread_forces(std::size_t t, bool zero_own) {
   constexpr int kB = 64;
   const std::size_t n = p_.size();
-  const std::size_t row_begin = row_split_[t], row_end = row_split_[t + 1];
+  const std::size_t nb = row_split_.size() - 1, nt = split_threads_;
   const double dt = settings_.dt;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -558,119 +779,113 @@ void DemSystem::thread_forces(std::size_t t) {
   auto zero = [&](std::size_t a, std::size_t e) {
     for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
   };
-  zero(row_begin, row_end);
+  // Own particles: zeroed by the kick and drift that used their old forces (zero_own false), or here.
+  if (zero_own)
+    for (std::size_t bl = t; bl < nb; bl += nt) zero(row_split_[bl], row_split_[bl + 1]);
   zero(n + ghost_split_[t], n + ghost_split_[t + 1]);
   long n_contacts = 0;
   double overlap_max = 0.0;
   ContactBatch<kB> b;
   if (!nbr_offset_.empty()) {
-    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
     std::int32_t* __restrict ts = touch_slot_.data();
     std::int32_t* __restrict tr = touch_row_.data();
-    std::size_t m_end = slot_begin;
-    for (std::size_t i = row_begin; i < row_end; ++i) {
-      const auto se = static_cast<std::size_t>(nbr_offset_[i + 1]);
-      for (auto s = static_cast<std::size_t>(nbr_offset_[i]); s < se; ++s) {
-        const auto j = static_cast<std::size_t>(nbr[s]);
-        const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-        const double rsum = r[i] + r[j];
-        const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
-        ts[m_end] = static_cast<std::int32_t>(s);  // branch-free compaction
-        tr[m_end] = static_cast<std::int32_t>(i);
-        m_end += touching ? 1 : 0;
-        if (!touching && live[s]) {
-          clear_history(&shear[3 * s], &roll[3 * s]);
-          live[s] = 0;
-        }
-      }
-    }
-    n_contacts = static_cast<long>(m_end - slot_begin);
-    // Per lane: slot, i, where j's reaction goes, and the raw geometry.
-    std::size_t ls[kB], li[kB], lj[kB];
-    double d2[kB], rs[kB], ri[kB], rj[kB], mi[kB], mj[kB];
     const PairCoefficients* cur = nullptr;
     const bool single_type = ntypes_ == 1;  // no type lookups
-    auto flush = [&] {
-      const int cnt = b.count;
+    auto pair_coeff = [&](std::size_t k) {
+      return &coeff(type[static_cast<std::size_t>(tr[k])], type[static_cast<std::size_t>(nbr[static_cast<std::size_t>(ts[k])])]);
+    };
+    // A batch is a contiguous range [k0, k0 + cnt) of the compacted contacts, all
+    // of one material pair: gathered and its geometry computed in one vector loop
+    // (indexed loads), evaluated, and scattered back in lane order.
+    auto flush = [&](std::size_t k0, int cnt) {
+      const std::int32_t* __restrict bs = ts + k0;
+      const std::int32_t* __restrict bi = tr + k0;
+      b.count = cnt;
 #pragma omp simd
       for (int l = 0; l < cnt; ++l) {
-        const double dist = std::sqrt(d2[l]);
+        const auto s = static_cast<std::size_t>(bs[l]);
+        const auto i = static_cast<std::size_t>(bi[l]);
+        const auto j = static_cast<std::size_t>(nbr[s]);
+        const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double ri = r[i], rj = r[j];
+        const double rs = ri + rj;
+        const double dist = std::sqrt(d2);
         const double inv = 1.0 / dist;
-        b.enx[l] *= inv;  // held dx, dy, dz
-        b.eny[l] *= inv;
-        b.enz[l] *= inv;
-        const double ov = rs[l] - dist;
+        b.enx[l] = dx * inv;
+        b.eny[l] = dy * inv;
+        b.enz[l] = dz * inv;
+        const double ov = rs - dist;
         b.overlap[l] = ov;
-        b.r_eff[l] = ri[l] * rj[l] / rs[l];
-        b.m_eff[l] = mi[l] * mj[l] / (mi[l] + mj[l]);
-        b.cr_i[l] = ri[l] - 0.5 * ov;
-        b.cr_j[l] = rj[l] - 0.5 * ov;
-        const double dr = ri[l] - rj[l];
-        b.area[l] = kPi * std::max(0.0, (d2[l] - dr * dr) * (rs[l] * rs[l] - d2[l])) * (0.25 * inv * inv);
+        b.r_eff[l] = ri * rj / rs;
+        const double mi = m[i], mj = m[j];
+        b.m_eff[l] = mi * mj / (mi + mj);
+        b.cr_i[l] = ri - 0.5 * ov;
+        b.cr_j[l] = rj - 0.5 * ov;
+        const double dr = ri - rj;
+        b.area[l] = kPi * std::max(0.0, (d2 - dr * dr) * (rs * rs - d2)) * (0.25 * inv * inv);
+        b.vx[l] = vx[i] - vx[j];
+        b.vy[l] = vy[i] - vy[j];
+        b.vz[l] = vz[i] - vz[j];
+        b.wix[l] = wx[i]; b.wiy[l] = wy[i]; b.wiz[l] = wz[i];
+        b.wjx[l] = wx[j]; b.wjy[l] = wy[j]; b.wjz[l] = wz[j];
+        b.sx[l] = shear[3 * s]; b.sy[l] = shear[3 * s + 1]; b.sz[l] = shear[3 * s + 2];
+        b.rx[l] = roll[3 * s]; b.ry[l] = roll[3 * s + 1]; b.rz[l] = roll[3 * s + 2];
       }
       evaluate(*cur, b, dt);
-      for (int l = 0; l < cnt; ++l) {
-        const std::size_t s = ls[l], i = li[l], jw = lj[l];
-        shear[3 * s] = b.sx[l]; shear[3 * s + 1] = b.sy[l]; shear[3 * s + 2] = b.sz[l];
-        roll[3 * s] = b.rx[l]; roll[3 * s + 1] = b.ry[l]; roll[3 * s + 2] = b.rz[l];
-        live[s] = 1;
-        if (record_fn_) slot_fn_[s] = b.fn[l];
-        fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
-        fx[jw] -= b.fx[l]; fy[jw] -= b.fy[l]; fz[jw] -= b.fz[l];
-        tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
-        tx[jw] += b.tjx[l]; ty[jw] += b.tjy[l]; tz[jw] += b.tjz[l];
-        ++nc[i];
-        ++nc[jw];
-        overlap_max = std::max(overlap_max, b.overlap[l]);
-      }
+      overlap_max = scatter_pairs(b, cnt, bs, bi, wr, fx, fy, fz, tx, ty, tz, nc, shear, roll, live,
+                                  record_fn_ ? slot_fn_.data() : nullptr, overlap_max);
       b.count = 0;
     };
-    for (std::size_t k = slot_begin; k < m_end; ++k) {
-      const auto s = static_cast<std::size_t>(ts[k]);
-      const auto i = static_cast<std::size_t>(tr[k]);
-      const auto j = static_cast<std::size_t>(nbr[s]);
-      const PairCoefficients* cc = single_type ? &coeffs_[0] : &coeff(type[i], type[j]);
-      if (cc != cur) {
-        if (b.count > 0) flush();
+    std::size_t m_end = 0, k = 0;
+    // Batches from the compacted contacts [k, m_end): full ones (kB lanes or up
+    // to a change of material pair) as they come, the rest when final.
+    auto drain = [&](bool final) {
+      while (k < m_end) {
+        std::size_t e = std::min(m_end, k + static_cast<std::size_t>(kB));
+        const PairCoefficients* cc = single_type ? &coeffs_[0] : pair_coeff(k);
+        bool complete = e == k + static_cast<std::size_t>(kB);
+        if (!single_type) {
+          std::size_t q = k + 1;
+          while (q < e && pair_coeff(q) == cc) ++q;
+          if (q < e) { e = q; complete = true; }
+        }
+        if (!complete && !final) return;
         cur = cc;
+        flush(k, static_cast<int>(e - k));
+        k = e;
       }
-      const int l = b.count++;
-      ls[l] = s;
-      li[l] = i;
-      lj[l] = static_cast<std::size_t>(wr[s]);
-      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-      b.enx[l] = dx;
-      b.eny[l] = dy;
-      b.enz[l] = dz;
-      d2[l] = dx * dx + dy * dy + dz * dz;
-      rs[l] = r[i] + r[j];
-      ri[l] = r[i];
-      rj[l] = r[j];
-      mi[l] = m[i];
-      mj[l] = m[j];
-      b.vx[l] = vx[i] - vx[j];
-      b.vy[l] = vy[i] - vy[j];
-      b.vz[l] = vz[i] - vz[j];
-      b.wix[l] = wx[i]; b.wiy[l] = wy[i]; b.wiz[l] = wz[i];
-      b.wjx[l] = wx[j]; b.wjy[l] = wy[j]; b.wjz[l] = wz[j];
-      b.sx[l] = shear[3 * s]; b.sy[l] = shear[3 * s + 1]; b.sz[l] = shear[3 * s + 2];
-      b.rx[l] = roll[3 * s]; b.ry[l] = roll[3 * s + 1]; b.rz[l] = roll[3 * s + 2];
-      if (b.count == kB) flush();
+    };
+    // The slots are scanned and their touching pairs gathered chunk by chunk
+    // (about kChunk slots), so the partners' data are still in L1 when gathered;
+    // the order of the contacts (and so of every sum) is that of the slots.
+    constexpr std::int64_t kChunk = 256;
+    for (std::size_t bl = t; bl < nb; bl += nt) {  // this thread's blocks; the compacted list of each starts at its first slot
+    const std::size_t row_begin = row_split_[bl], row_end = row_split_[bl + 1];
+    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
+    m_end = k = slot_begin;
+    for (std::size_t row = row_begin; row < row_end;) {
+      const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
+      const std::size_t row0 = row;
+      while (row < row_end && nbr_offset_[row] < chunk_end) ++row;
+      m_end = scan_slots(row0, row, nbr_offset_.data(), nbr, x, y, z, r, live, shear, roll, ts, tr, m_end);
+      drain(false);
     }
-    if (b.count > 0) flush();
+    drain(true);
+    n_contacts += static_cast<long>(m_end - slot_begin);
+    }
   }
 
-  // Walls: per particle planes first, then cylinders; history slot (i, w) is contiguous per particle.
-  const std::size_t nw = planes_.size() + cylinders_.size();
+  // Walls: the (particle, wall) list, its history alongside (3 per entry).
   ThreadTally& tally = tally_[t];
   for (auto& l : tally.loads) l.fill(0.0);
-  std::size_t li[kB], lw[kB];
+  std::size_t li[kB], lw[kB], le[kB];
   double ldist[kB];
   const PairCoefficients* cur = nullptr;
   auto flush_walls = [&] {
     evaluate(*cur, b, dt);
     for (int l = 0; l < b.count; ++l) {
-      const std::size_t i = li[l], w = lw[l], h = 3 * (i * nw + w);
+      const std::size_t i = li[l], w = lw[l], h = 3 * le[l];
       wall_shear_[h] = b.sx[l]; wall_shear_[h + 1] = b.sy[l]; wall_shear_[h + 2] = b.sz[l];
       wall_roll_[h] = b.rx[l]; wall_roll_[h + 1] = b.ry[l]; wall_roll_[h + 2] = b.rz[l];
       fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
@@ -691,10 +906,11 @@ void DemSystem::thread_forces(std::size_t t) {
     }
     b.count = 0;
   };
-  for (std::size_t e = wall_split_[t]; e < wall_split_[t + 1]; ++e) {
+  for (std::size_t bl = t; bl < nb; bl += nt)
+  for (std::size_t e = wall_split_[bl]; e < wall_split_[bl + 1]; ++e) {
     const auto i = static_cast<std::size_t>(wall_i_[e]);
     const auto w = static_cast<std::size_t>(wall_w_[e]);
-    const std::size_t h = 3 * (i * nw + w);
+    const std::size_t h = 3 * e;
     double en[3] = {0, 0, 0}, wall_v[3] = {0, 0, 0}, ww[3] = {0, 0, 0};
     std::int32_t wtype;
     double dist;
@@ -737,6 +953,7 @@ void DemSystem::thread_forces(std::size_t t) {
     }
     const int l = b.count++;
     li[l] = i;
+    le[l] = e;
     lw[l] = w;
     ldist[l] = dist;
     const double ov = r[i] - dist;
@@ -765,10 +982,9 @@ void DemSystem::thread_forces(std::size_t t) {
 // are added to their particles by the thread that owns them, in ghost order.
 void DemSystem::add_ghosts(std::size_t t) {
   const std::size_t n = p_.size();
-  const auto lo = static_cast<std::int32_t>(row_split_[t]), hi = static_cast<std::int32_t>(row_split_[t + 1]);
   for (std::size_t g = 0; g < ghost_target_.size(); ++g) {
     const std::int32_t j = ghost_target_[g];
-    if (j < lo || j >= hi) continue;
+    if (owner_[static_cast<std::size_t>(j)] != static_cast<std::int32_t>(t)) continue;
     const auto ju = static_cast<std::size_t>(j), gu = n + g;
     fx_[ju] += fx_[gu]; fy_[ju] += fy_[gu]; fz_[ju] += fz_[gu];
     tx_[ju] += tx_[gu]; ty_[ju] += ty_[gu]; tz_[ju] += tz_[gu];
@@ -808,13 +1024,15 @@ void DemSystem::compute_forces() {
   if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  if (row_split_.size() != nt + 1) setup_threads();
-#pragma omp parallel num_threads(static_cast<int>(nt)) if (nt > 1)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    thread_forces(t);
-#pragma omp barrier
-    add_ghosts(t);
+  if (split_threads_ != nt) setup_threads();
+  if (nt == 1) {
+    thread_forces(0, true);
+  } else {
+    Team& tm = team();
+    auto forces = [&](std::size_t t) { thread_forces(t, true); };
+    tm.run(forces, nt);
+    auto ghosts = [&](std::size_t t) { add_ghosts(t); };
+    tm.run(ghosts, nt);
   }
   mesh_forces();
   finish_forces();
@@ -852,34 +1070,58 @@ void DemSystem::check_health() {
   last_ke_ = ke;
 }
 
-void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
-  const double h = 0.5 * settings_.dt;
-  const double gx = g[0], gy = g[1], gz = g[2];
-  for (std::size_t i = begin; i < end; ++i) {
-    const double im = inv_mass_[i], ii = inv_inertia_[i];
-    p_.vx[i] += h * (fx_[i] * im + gx);
-    p_.vy[i] += h * (fy_[i] * im + gy);
-    p_.vz[i] += h * (fz_[i] * im + gz);
-    p_.wx[i] += h * tx_[i] * ii;
-    p_.wy[i] += h * ty_[i] * ii;
-    p_.wz[i] += h * tz_[i] * ii;
-  }
-}
-
-// Half kick and drift of particles [begin, end); true if one of them has moved
-// half the skin since the last build.
-bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
-  kick(begin, end, g);
-  const double dt = settings_.dt, lim = 0.25 * skin_ * skin_;
+namespace {
+// Half kick (and drift) of particles [begin, end) with restrict arrays, so the
+// loops vectorise without alias checks; per particle the same operations as
+// always. Returns whether one of them has moved more than sqrt(lim) since the
+// last build (drift only). The drift also zeroes the forces and contact counts
+// it has used, saving the force pass a sweep over them.
+template <bool Drift>
+inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, double lim, double gx, double gy,
+                      double gz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                      double* __restrict tx, double* __restrict ty, double* __restrict tz, std::int32_t* __restrict nc,
+                      const double* __restrict inv_m, const double* __restrict inv_i, double* __restrict vx,
+                      double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
+                      double* __restrict wz, double* __restrict x, double* __restrict y, double* __restrict z,
+                      const double* __restrict x0, const double* __restrict y0, const double* __restrict z0) {
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
-    p_.x[i] += dt * p_.vx[i];
-    p_.y[i] += dt * p_.vy[i];
-    p_.z[i] += dt * p_.vz[i];
-    const double dx = p_.x[i] - x0_[i], dy = p_.y[i] - y0_[i], dz = p_.z[i] - z0_[i];
-    moved = moved || dx * dx + dy * dy + dz * dz > lim;
+    const double im = inv_m[i], ii = inv_i[i];
+    vx[i] += h * (fx[i] * im + gx);
+    vy[i] += h * (fy[i] * im + gy);
+    vz[i] += h * (fz[i] * im + gz);
+    wx[i] += h * tx[i] * ii;
+    wy[i] += h * ty[i] * ii;
+    wz[i] += h * tz[i] * ii;
+    if constexpr (Drift) {
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      z[i] += dt * vz[i];
+      const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+      moved |= dx * dx + dy * dy + dz * dz > lim;
+      // The forces have been used: zeroed for this step's force pass (thread_forces).
+      fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
+      nc[i] = 0;
+    }
   }
   return moved;
+}
+}  // namespace
+
+void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
+  integrate<false>(begin, end, 0.5 * settings_.dt, 0.0, 0.0, g[0], g[1], g[2], fx_.data(), fy_.data(), fz_.data(),
+                   tx_.data(), ty_.data(), tz_.data(), nullptr, inv_mass_.data(), inv_inertia_.data(), p_.vx.data(),
+                   p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), nullptr, nullptr, nullptr,
+                   nullptr, nullptr, nullptr);
+}
+
+// Half kick and drift of particles [begin, end), one pass; true if one of them
+// has moved half the skin since the last build.
+bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
+  return integrate<true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
+                         fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(), inv_mass_.data(),
+                         inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(),
+                         p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), x0_.data(), y0_.data(), z0_.data());
 }
 
 // Walls move, time and gravity advance (none of it depends on the particles);
@@ -922,45 +1164,39 @@ void DemSystem::step() {
   if (nt == 1) {
     if (kick_drift(0, n, g0) || wall_moved) build_neighbours();
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-    thread_forces(0);
+    thread_forces(0, false);
     mesh_forces();
     finish_forces();
     kick(0, n, g_);
   } else {
-    if (row_split_.size() != nt + 1) setup_threads();
+    if (split_threads_ != nt) setup_threads();
     moved_.assign(nt, 0);
-    std::exception_ptr error;
-#pragma omp parallel num_threads(static_cast<int>(nt))
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      moved_[t] = kick_drift(row_split_[t], row_split_[t + 1], g0) ? 1 : 0;
-#pragma omp barrier
-      // The same decision in every thread.
-      const bool rebuild = wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
-      if (rebuild || record_fn_) {
-#pragma omp single
-        {
-          try {
-            if (rebuild) build_neighbours();  // may move the split
-            if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-          } catch (...) {  // a blow-up found by the rebuild: rethrown outside the region
-            error = std::current_exception();
-          }
-        }
-      }
-      if (!error) {
-        thread_forces(t);
-#pragma omp barrier
-        add_ghosts(t);
-        if (!meshes_.empty()) {  // the same branch in every thread
-#pragma omp barrier
-#pragma omp single
-          mesh_forces();
-        }
-        kick(row_split_[t], row_split_[t + 1], g_);
-      }
+    // Three parallel phases (drift, forces, ghosts and kick); the rebuild and
+    // the mesh walls are serial between them.
+    Team& tm = team();
+    auto drift = [&](std::size_t t) {
+      bool moved = false;
+      for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) moved = kick_drift(row_split_[bl], row_split_[bl + 1], g0) || moved;
+      moved_[t] = moved ? 1 : 0;
+    };
+    tm.run(drift, nt);
+    if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
+    if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+    auto forces = [&](std::size_t t) { thread_forces(t, false); };
+    tm.run(forces, nt);
+    const bool meshes = !meshes_.empty();
+    auto kick_own = [&](std::size_t t) {
+      for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) kick(row_split_[bl], row_split_[bl + 1], g_);
+    };
+    auto ghosts = [&](std::size_t t) {
+      add_ghosts(t);
+      if (!meshes) kick_own(t);
+    };
+    tm.run(ghosts, nt);
+    if (meshes) {
+      mesh_forces();
+      tm.run(kick_own, nt);
     }
-    if (error) std::rethrow_exception(error);
     finish_forces();
   }
   ++steps_;
@@ -1050,8 +1286,17 @@ DemState DemSystem::state() const {
   s.nbr = nbr_;
   s.shear = shear_;
   s.roll = roll_;
-  s.wall_shear = wall_shear_;
-  s.wall_roll = wall_roll_;
+  // Wall history in the dense layout of the checkpoints: 3 per (particle, wall).
+  const std::size_t nw = planes_.size() + cylinders_.size();
+  s.wall_shear.assign(3 * n * nw, 0.0);
+  s.wall_roll.assign(3 * n * nw, 0.0);
+  for (std::size_t e = 0; e < wall_i_.size() && 3 * e + 2 < wall_shear_.size(); ++e) {
+    const std::size_t h = 3 * (static_cast<std::size_t>(wall_i_[e]) * nw + static_cast<std::size_t>(wall_w_[e]));
+    for (std::size_t k = 0; k < 3; ++k) {
+      s.wall_shear[h + k] = wall_shear_[3 * e + k];
+      s.wall_roll[h + k] = wall_roll_[3 * e + k];
+    }
+  }
   s.build_positions.resize(x0_.size() * 3);
   for (std::size_t i = 0; i < x0_.size(); ++i) {
     s.build_positions[3 * i] = x0_[i];
@@ -1078,7 +1323,8 @@ void DemSystem::restore(const DemState& s) {
   const std::size_t n = s.particles.size();
   if (n != p_.size()) throw std::invalid_argument("DEM restore: the state has " + std::to_string(n) +
                                                   " particles, the system " + std::to_string(p_.size()));
-  if (s.plane_points.size() != 3 * planes_.size() || s.wall_shear.size() != wall_shear_.size())
+  if (s.plane_points.size() != 3 * planes_.size() || s.wall_shear.size() != 3 * n * (planes_.size() + cylinders_.size()) ||
+      s.wall_roll.size() != s.wall_shear.size())
     throw std::invalid_argument("DEM restore: the state's walls do not match the scene's");
   if (s.forces.size() != 6 * n || s.nbr_offset.size() != (s.nbr_offset.empty() ? 0 : n + 1))
     throw std::invalid_argument("DEM restore: inconsistent state arrays");
@@ -1105,8 +1351,6 @@ void DemSystem::restore(const DemState& s) {
   nbr_ = s.nbr;
   shear_ = s.shear;
   roll_ = s.roll;
-  wall_shear_ = s.wall_shear;
-  wall_roll_ = s.wall_roll;
   const std::size_t nb = s.build_positions.size() / 3;
   x0_.resize(nb); y0_.resize(nb); z0_.resize(nb);
   for (std::size_t i = 0; i < nb; ++i) {
@@ -1117,7 +1361,21 @@ void DemSystem::restore(const DemState& s) {
   for (std::size_t w = 0; w < planes_.size(); ++w)
     for (int a = 0; a < 3; ++a) planes_[w].point[a] = s.plane_points[3 * w + static_cast<std::size_t>(a)];
   plane_points0_ = s.plane_points_build;
-  if (!nbr_offset_.empty()) build_wall_lists();
+  wall_i_.clear();
+  wall_w_.clear();
+  wall_shear_.clear();
+  wall_roll_.clear();
+  if (!nbr_offset_.empty()) {
+    build_wall_lists();  // the list of the last build, then its history from the dense layout
+    const std::size_t nw = planes_.size() + cylinders_.size();
+    for (std::size_t e = 0; e < wall_i_.size(); ++e) {
+      const std::size_t h = 3 * (static_cast<std::size_t>(wall_i_[e]) * nw + static_cast<std::size_t>(wall_w_[e]));
+      for (std::size_t k = 0; k < 3; ++k) {
+        wall_shear_[3 * e + k] = s.wall_shear[h + k];
+        wall_roll_[3 * e + k] = s.wall_roll[h + k];
+      }
+    }
+  }
   for (std::size_t w = 0; w < meshes_.size(); ++w) {
     MeshWall& m = meshes_[w];
     const auto off = static_cast<std::ptrdiff_t>(w * slots);

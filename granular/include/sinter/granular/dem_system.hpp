@@ -5,6 +5,7 @@
 // rebuilds, velocity-Verlet time integration of translation and rotation.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -85,6 +86,9 @@ class DemSystem {
 public:
   // types[t-1] describes material type t; pair(t1, t2) parameters via set_pair.
   DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings);
+  ~DemSystem();
+  DemSystem(DemSystem&&) noexcept;
+  DemSystem& operator=(DemSystem&&) noexcept;
 
   void set_pair(std::int32_t t1, std::int32_t t2, const PairParameters& p);
   void add_plane(const PlaneWall& w);
@@ -192,13 +196,16 @@ private:
   std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
   std::vector<std::int32_t> cell_next_;
 
-  // Threads: thread t owns the rows (and particles) [row_split_[t], row_split_[t+1])
-  // and writes their forces directly. A partner j beyond that range is written
+  // Threads: the rows are cut into blocks [row_split_[b], row_split_[b+1]);
+  // thread t owns the blocks b = t, t + nt, ... (and their particles) and writes
+  // their forces directly. A partner j of another thread is written
   // to a ghost slot n + g of the force arrays instead (nbr_write_), and the ghosts
   // are added to their particles after the loop in a fixed order: bitwise the
   // same result for the same thread count, no per-step zeroing or reduction of
   // whole per-thread arrays.
-  std::vector<std::size_t> row_split_;
+  std::vector<std::size_t> row_split_;      // blocks of rows; block b belongs to thread b % split_threads_
+  std::size_t split_threads_ = 0;           // the thread count row_split_ was made for
+  std::vector<std::int32_t> owner_;         // per stored particle: the thread that owns it
   std::vector<std::int32_t> nbr_write_;     // per slot: where the partner's reaction goes
   std::vector<std::size_t> ghost_split_;    // thread t's ghosts: [ghost_split_[t], ghost_split_[t+1])
   std::vector<std::int32_t> ghost_target_;  // per ghost: the stored particle it adds to
@@ -209,21 +216,30 @@ private:
     std::vector<std::array<double, 6>> loads;  // per wall
   };
   std::vector<ThreadTally> tally_;
-  void thread_forces(std::size_t t);  // pairs and walls of thread t's own particles
+  // Pairs and walls of thread t's own particles; zero_own: zero their forces first
+  // (false in step(), where the drift has zeroed them).
+  void thread_forces(std::size_t t, bool zero_own);
   void add_ghosts(std::size_t t);     // the ghosts of thread t's particles, after all thread_forces
   void finish_forces();               // contact count, overlap and wall loads, in thread order
   void kick(std::size_t begin, std::size_t end, const double g[3]);
   bool kick_drift(std::size_t begin, std::size_t end, const double g[3]);
   bool advance_walls_and_time();
   std::vector<char> moved_;           // per thread, within a step
+  // The worker threads of a multi-threaded step (persistent, created at the
+  // first such step). Each parallel phase of a step is one task per logical
+  // thread of the split, run by whichever team threads are awake (the caller
+  // too); waits spin briefly and then sleep (dem_system.cpp).
+  class Team;
+  std::unique_ptr<Team> team_;
+  Team& team();
 
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
-  std::vector<double> wall_shear_, wall_roll_;  // 3 per (particle, wall)
+  std::vector<double> wall_shear_, wall_roll_;  // 3 per entry of the wall list (wall_i_, wall_w_)
   // The (particle, wall) pairs within radius + skin at the last build, sorted by
   // particle: only they can touch before the next build (the Verlet argument).
   std::vector<std::int32_t> wall_i_, wall_w_;
-  std::vector<std::size_t> wall_split_;          // per thread, into wall_i_
+  std::vector<std::size_t> wall_split_;          // per block, into wall_i_
   std::vector<double> plane_points0_;           // plane points at the last build (moving planes)
   // Distance of a centre (x, y, z) from wall w, with plane w's point taken from plane_points.
   double wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& plane_points) const;
