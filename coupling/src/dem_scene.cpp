@@ -113,7 +113,7 @@ const FileSchema& dem_schema() {
          {number("dt", std::nullopt, "s", "time step").above(0.0),
           number("time", std::nullopt, "s", "simulated time").above(0.0),
           number("skin", 0.0, "m", "Verlet skin; 0 = 0.2 x largest radius").at_least(0.0),
-          integer("threads", 1, "OpenMP threads of the force loop (same count, same result)").range(1, 1024),
+          integer("threads", 1, "threads of the force loop, a persistent team (same count, same result)").range(1, 1024),
           integer("reorder_interval", 10,
                   "sort the particle storage along a Morton curve every this many neighbour builds (0 = never); "
                   "outputs stay in input order").range(0, 1000000),
