@@ -105,7 +105,7 @@ if __name__ == "__main__":
         ("deposition_full", "paper deposition, full scale", 0.002, 76000, None, 1, 5e-7,
          "The paper's deposition at full scale: 76,000 PS spheres, d = 2 mm, dt = 5e-7 s, all moves (a benchmark)."),
         ("deposition_d4", "paper deposition, d = 4 mm", 0.004, None, 0.030, 1, 1.9e-6,
-         "The paper's deposition coarse-grained: d = 4 mm in the same container, a 30 mm bed, the paper's timings."),
+         "The paper's deposition coarse-grained: d = 4 mm in the same container, a 30 mm bed, the paper's timings. As it stands it stops with a diagnosis at the start of move 5 (the screw overlaps a sphere by 0.385 r, docs/deposition.md)."),
         ("deposition_d6", "paper deposition, d = 6 mm", 0.006, None, 0.030, 1, 2.8e-6,
          "The paper's deposition coarse-grained: d = 6 mm in the same container, a 30 mm bed, the paper's timings."),
         ("deposition_d6short", "paper deposition, d = 6 mm, 2x faster", 0.006, None, 0.030, 2, 2.8e-6,
