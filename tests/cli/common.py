@@ -50,6 +50,20 @@ FAST = ["--set", "build.cells_per_layer=6", "--set", "apparatus.window.cells=12"
         "--set", "apparatus.substrate.cells=4"]
 
 
+def kill_after_first_checkpoint(args, out, linger=0.05):
+    """Starts `sinter ARGS`, waits for OUT/checkpoint.h5, lets it run `linger` s more and kills it hard."""
+    import signal
+    import time
+    p = subprocess.Popen([SINTER, *args])
+    cp = os.path.join(out, "checkpoint.h5")
+    deadline = time.time() + 60
+    while time.time() < deadline and not os.path.exists(cp):
+        time.sleep(0.01)
+    time.sleep(linger)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+
+
 def finish(name, checks):
     print(f"{name}: {checks - len(FAILURES)} passed, {len(FAILURES)} failed")
     sys.exit(1 if FAILURES else 0)

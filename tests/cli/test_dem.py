@@ -2,9 +2,6 @@
 import csv
 import json
 import os
-import signal
-import subprocess
-import time
 
 from common import *  # noqa: F401,F403
 
@@ -33,14 +30,7 @@ with open(os.path.join(ref, "particles_final.csv")) as f:
 
 # Kill mid-run, resume, compare bitwise.
 out = tmpdir("dem_killed")
-p = subprocess.Popen([SINTER, "dem", scene, "--out", out, "-q"])
-cp = os.path.join(out, "checkpoint.h5")
-deadline = time.time() + 60
-while time.time() < deadline and not os.path.exists(cp):
-    time.sleep(0.01)
-time.sleep(0.05)
-p.send_signal(signal.SIGKILL)
-p.wait()
+kill_after_first_checkpoint(["dem", scene, "--out", out, "-q"], out)
 checks += 1
 expect(not os.path.exists(os.path.join(out, "summary.json")), "killed run left summary.json (or finished too fast)")
 run("dem", "--resume", out, "-q", check=0)

@@ -4,9 +4,6 @@ killed run resumes with the same analyses."""
 import csv
 import json
 import os
-import signal
-import subprocess
-import time
 
 from common import *  # noqa: F401,F403
 
@@ -53,14 +50,7 @@ for k in ("phi_mean", "solid_fraction"):
 
 # Killed and resumed: the same records.
 out = tmpdir("dem_analysis_killed")
-p = subprocess.Popen([SINTER, "dem", scene, "--out", out, "-q", *SET])
-cp = os.path.join(out, "checkpoint.h5")
-deadline = time.time() + 60
-while time.time() < deadline and not os.path.exists(cp):
-    time.sleep(0.01)
-time.sleep(0.05)
-p.send_signal(signal.SIGKILL)
-p.wait()
+kill_after_first_checkpoint(["dem", scene, "--out", out, "-q", *SET], out)
 checks += 1
 expect(not os.path.exists(os.path.join(out, "summary.json")), "killed run left summary.json (or finished too fast)")
 run("dem", "--resume", out, "-q", check=0)
