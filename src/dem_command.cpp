@@ -206,6 +206,18 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
 
 std::string snapshot_name(std::size_t k) { return fmt::format("snapshots/particles_{:06d}.h5", k); }
 
+void write_timeseries(const fs::path& path, const coupling::DemScene& scene, const std::vector<std::vector<double>>& rows) {
+  std::string csv;
+  const auto header = timeseries_header(scene);
+  for (std::size_t k = 0; k < header.size(); ++k) csv += (k ? "," : "") + header[k];
+  csv += "\n";
+  for (const auto& r : rows) {
+    for (std::size_t k = 0; k < r.size(); ++k) csv += fmt::format("{}{:.10g}", k ? "," : "", r[k]);
+    csv += "\n";
+  }
+  write_text_atomic(path, csv);
+}
+
 // One packing analysis of the current configuration, as a JSON record
 // (kept in the checkpoint as text, so a resumed run carries them on).
 nlohmann::ordered_json packing_record(const coupling::DemAnalysis& a, const granular::DemSystem& d, const std::string& after,
@@ -368,6 +380,9 @@ int dem_command(const RunOptions& o) {
     granular::write_particles_csv((o.out / "particles_last_good.csv").string(), last_good);
     // The state that failed, for diagnosis (where the overlap is, which part pinched it).
     granular::write_particles_csv((o.out / "particles_failed.csv").string(), dem.particles());
+    // What was computed up to the last good output stays: the timeseries and the packing records.
+    write_timeseries(o.out / "timeseries.csv", scene, rows);
+    if (scene.analysis) write_packing_tables(o.out, analyses);
     throw std::runtime_error(std::string(e.what()) + "; the last good state (t = " + fmt::format("{:.6g}", rows.back()[0]) +
                              " s) is in " + (o.out / "particles_last_good.csv").string());
   }
@@ -380,15 +395,7 @@ int dem_command(const RunOptions& o) {
   write_text_atomic(o.out / "particles.xdmf", xdmf_series(snaps, dem.particles().size()));
   write_atomic(o.out / "particles_final.csv",
                [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
-  std::string csv;
-  const auto header = timeseries_header(scene);
-  for (std::size_t k = 0; k < header.size(); ++k) csv += (k ? "," : "") + header[k];
-  csv += "\n";
-  for (const auto& r : rows) {
-    for (std::size_t k = 0; k < r.size(); ++k) csv += fmt::format("{}{:.10g}", k ? "," : "", r[k]);
-    csv += "\n";
-  }
-  write_text_atomic(o.out / "timeseries.csv", csv);
+  write_timeseries(o.out / "timeseries.csv", scene, rows);
 
   const auto st = dem.stability();
   const long steps_here = dem.steps_done() - first_step;

@@ -56,6 +56,10 @@ expect(r.returncode == 1 and "blow-up" in r.stderr, f"rc {r.returncode}: {r.stde
 checks += 1
 expect(os.path.exists(os.path.join(bad, "particles_last_good.csv")) and not os.path.exists(os.path.join(bad, "summary.json")),
        "blow-up must leave the last good state and no summary")
+checks += 1
+ts = list(csv.DictReader(open(os.path.join(bad, "timeseries.csv")))) if os.path.exists(os.path.join(bad, "timeseries.csv")) else []
+expect(len(ts) >= 1 and os.path.exists(os.path.join(bad, "particles_failed.csv")),
+       "blow-up must keep the timeseries up to the last good output and the failed state")
 # Particles listed in the scene: two spheres meeting head-on (e = 1 by exact restitution -> they swap speeds).
 d = scene_dir()
 listed = os.path.join(d, "listed.toml")
