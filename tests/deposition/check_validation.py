@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The deposition study's validation (issue 5) on the CI scene, from the runs of run_variant.py:
   - after move 1 the printing region is empty at 0 g and -1 g, not at +1 g (powder flows in under
-    gravity only);
+    gravity only); with 6 mm spheres the powder enters at the platform's rim, so the +1 g side counts
+    the slab under the whole platform (>= 3 centres; 7 measured, 1 of them inside the 30 mm region);
   - after homogenisation (moves 6-7) <phi> at +1 g and 0 g differ by less than 10 %;
   - after compression (move 8) <phi> is higher than after homogenisation, for every g-level and for
     kappa = 1e-4 and 1e5 J/m^3.
@@ -41,10 +42,23 @@ if failures:
 for name in ("g0_k1e-4", "g-1_k1e-4") if "move1" in claims else ():
     n = runs[name]["1"]["particles"]
     expect(n == 0, f"{name}: printing region empty after move 1 ({n} particles)")
+def under_platform(run, move, r_platform=0.0325):
+    """Centres of the bottom slab under the platform after a move: the rings inside its rim."""
+    with open(os.path.join(base, run, "summary.json")) as f:
+        recs = json.load(f)["packing_analysis"]["records"]
+    rec = next(r for r in recs if move in r["after"].split("+"))
+    return sum(q["particles"] for q in rec["rings"] if q["r_outer"] <= r_platform + 1e-12)
+
+
 if "move1" in claims:
+    # Powder enters at the platform's rim (28-32 mm, just outside the 30 mm region with 6 mm spheres):
+    # the claim is checked on the region and on the whole disc under the platform.
     n1 = runs["g+1_k1e-4"]["1"]["particles"]
-    sf1 = runs["g+1_k1e-4"]["1"]["solid_fraction"]
-    expect(n1 >= 1, f"g+1_k1e-4: printing region not empty after move 1 ({n1} particles, solid fraction {sf1:.3f})")
+    u1 = under_platform("g+1_k1e-4", "1")
+    expect(u1 >= 3, f"g+1_k1e-4: powder under the platform after move 1 ({u1} inside the rim, {n1} of them in the region)")
+    for name in ("g0_k1e-4", "g-1_k1e-4"):
+        u = under_platform(name, "1")
+        expect(u == 0, f"{name}: nothing under the platform after move 1 ({u} inside the rim)")
 
 # Moves 6-7: homogenisation makes the layer independent of gravity.
 if "homogenisation" in claims:
