@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "lattices.hpp"
 #include "sinter/granular/packing_field.hpp"
 
 using namespace sinter::granular;
@@ -56,12 +57,7 @@ TEST(PackingField, FaceCentredCubicGivesTheKeplerFraction) {
   // FCC, touching spheres: rhombic dodecahedral cells of a^3/4, phi = pi/(3 sqrt 2) in every bin.
   const int n = 8;
   const double a = 1e-3, r = a / (2.0 * std::numbers::sqrt2);
-  ParticleStore p;
-  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        for (const auto& b : basis) p.push_back((i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a, r, 1);
+  const ParticleStore p = sinter::test::fcc_lattice(n, a);
   PackingFieldRegion reg;
   reg.cx = reg.cy = 4.0 * a;
   reg.z_bottom = 1.1 * a;

@@ -6,19 +6,14 @@
 #include <random>
 
 #include "sinter/granular/packing_analysis.hpp"
+#include "lattices.hpp"
 #include "sinter/granular/voronoi_packing.hpp"
 
 using namespace sinter::granular;
 
 namespace {
 // Simple cubic lattice of n^3 spheres of radius r, spacing a, first centre at a/2.
-ParticleStore cubic(int n, double a, double r) {
-  ParticleStore p;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) p.push_back((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a, r, 1);
-  return p;
-}
+ParticleStore cubic(int n, double a, double r) { return sinter::test::cubic_lattice(n, a, r); }
 VoronoiContainer box(double L) {
   VoronoiContainer c;
   for (int a = 0; a < 3; ++a) { c.lo[a] = 0.0; c.hi[a] = L; }
@@ -53,12 +48,7 @@ TEST(Voronoi, FaceCentredCubicInteriorIsTheKeplerFraction) {
   // phi = pi/(3 sqrt 2) = 0.74048 in the interior.
   const int n = 5;
   const double a = 1e-3, r = a / (2.0 * std::numbers::sqrt2);
-  ParticleStore p;
-  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        for (const auto& b : basis) p.push_back((i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a, r, 1);
+  const ParticleStore p = sinter::test::fcc_lattice(n, a);
   VoronoiContainer c = box(n * a);
   const LocalPacking lp = local_packing_fractions(p, c);
   std::size_t checked = 0;
