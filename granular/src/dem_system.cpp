@@ -93,19 +93,22 @@ inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_
 }  // namespace
 
 // A persistent team of threads for the multi-threaded step. run(f, k) calls
-// f(0) .. f(k-1), each exactly once, on whichever team threads are awake (the
-// caller included: it claims tasks too) and returns when all are done. A
-// thread that is descheduled on a shared machine therefore does not hold the
-// others back: the awake ones take its tasks. Each task is the work of one
-// logical thread of the static split (DemSystem::setup_threads), so the results
-// depend only on the thread count, never on which OS thread ran what or when.
-// Every wait spins for ~50 us (long enough for a balanced step's stragglers)
-// and then sleeps on the atomic (a futex on Linux), so a waiting thread gives
-// its CPU back, whatever OMP_WAIT_POLICY says.
+// f(0) .. f(k-1), each exactly once, and returns when all are done. The tasks
+// are cut into one contiguous home range per team thread (the caller is
+// thread 0); a thread runs its home tasks first, so the same thread keeps
+// working on the same blocks (and their data stays in its cache) step after
+// step, and then takes what is left of the others' ranges. A thread that is
+// slow or descheduled on a shared machine therefore does not hold the others
+// back: they finish its tasks. Each task is one block of the split
+// (DemSystem::setup_threads), so the results depend only on the thread count,
+// never on which OS thread ran what or when. Every wait spins for ~50 us (long
+// enough for a balanced step's stragglers) and then sleeps on the atomic (a
+// futex on Linux), so a waiting thread gives its CPU back, whatever
+// OMP_WAIT_POLICY says.
 class DemSystem::Team {
 public:
-  explicit Team(std::size_t nt) : nt_(nt) {
-    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this] { work(); });
+  explicit Team(std::size_t nt) : nt_(nt), homes_(new Home[nt]) {
+    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this, t] { work(t); });
   }
   ~Team() {
     stop_.store(true, std::memory_order_relaxed);
@@ -124,10 +127,12 @@ public:
     tasks_.store(tasks, std::memory_order_relaxed);
     completed_.store(0, std::memory_order_relaxed);
     const std::uint64_t g = ++generation_;
-    claim_.store(g << 32, std::memory_order_release);  // publishes job_, ctx_, tasks_
+    for (std::size_t h = 0; h < nt_; ++h)  // publishes job_, ctx_, tasks_
+      homes_[h].next.store(g << 32 | home_begin(h, tasks), std::memory_order_release);
+    generation_published_.store(g, std::memory_order_release);
     go_.fetch_add(1, std::memory_order_release);
     go_.notify_all();
-    work_on(g);
+    work_on(g, 0);
     const auto want = static_cast<int>(tasks);
     for (int d = completed_.load(std::memory_order_acquire); d != want; d = completed_.load(std::memory_order_acquire))
       await_change(completed_, d);
@@ -139,6 +144,10 @@ public:
   }
 
 private:
+  struct alignas(64) Home {
+    std::atomic<std::uint64_t> next{0};  // generation << 32 | next task of this home range
+  };
+  std::uint64_t home_begin(std::size_t h, std::size_t tasks) const { return h * tasks / nt_; }
   static void relax() {
 #if defined(__x86_64__) || defined(__i386__)
     _mm_pause();
@@ -154,40 +163,47 @@ private:
     }
     while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
   }
-  // Claims and runs tasks of generation g until none is left.
-  void work_on(std::uint64_t g) {
-    std::uint64_t c = claim_.load(std::memory_order_acquire);
-    for (;;) {
-      if ((c >> 32) != g || (c & 0xffffffffULL) >= tasks_.load(std::memory_order_relaxed)) return;
-      if (!claim_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
-      try {
-        job_(ctx_, static_cast<std::size_t>(c & 0xffffffffULL));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex_);
-        if (!error_) error_ = std::current_exception();
+  // Claims and runs tasks of generation g, its own home range first, until none is left.
+  void work_on(std::uint64_t g, std::size_t self) {
+    const std::size_t tasks = tasks_.load(std::memory_order_relaxed);
+    for (std::size_t k = 0; k < nt_; ++k) {
+      const std::size_t h = (self + k) % nt_;
+      const std::uint64_t end = home_begin(h + 1, tasks);
+      std::atomic<std::uint64_t>& next = homes_[h].next;
+      std::uint64_t c = next.load(std::memory_order_acquire);
+      for (;;) {
+        if ((c >> 32) != g || (c & 0xffffffffULL) >= end) break;
+        if (!next.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+        try {
+          job_(ctx_, static_cast<std::size_t>(c & 0xffffffffULL));
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex_);
+          if (!error_) error_ = std::current_exception();
+        }
+        completed_.fetch_add(1, std::memory_order_acq_rel);
+        completed_.notify_all();
+        c = next.load(std::memory_order_acquire);
       }
-      completed_.fetch_add(1, std::memory_order_acq_rel);
-      completed_.notify_all();
-      c = claim_.load(std::memory_order_acquire);
     }
   }
-  void work() {
+  void work(std::size_t self) {
     int seen = 0;
     for (;;) {
       await_change(go_, seen);
       seen = go_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_relaxed)) return;
-      work_on(claim_.load(std::memory_order_acquire) >> 32);
+      work_on(generation_published_.load(std::memory_order_acquire), self);
     }
   }
 
   std::size_t nt_;
+  std::unique_ptr<Home[]> homes_;
   std::vector<std::thread> workers_;
   void (*job_)(void*, std::size_t) = nullptr;
   void* ctx_ = nullptr;
   std::atomic<std::size_t> tasks_{0};
   std::uint64_t generation_ = 0;  // the caller's only
-  alignas(64) std::atomic<std::uint64_t> claim_{0};  // generation << 32 | next task
+  alignas(64) std::atomic<std::uint64_t> generation_published_{0};
   alignas(64) std::atomic<int> go_{0};
   alignas(64) std::atomic<int> completed_{0};
   std::atomic<bool> stop_{false};
@@ -677,17 +693,20 @@ double DemSystem::wall_distance(std::size_t w, double x, double y, double z, con
 }
 
 // The rows are cut into blocks of consecutive rows with about equal neighbour
-// counts; with nt threads there are kBlocksPerThread x nt blocks and block b
-// belongs to thread b % nt, so that each thread's share is spread over the
-// whole bed and stays balanced when the contacts concentrate in one part of it
-// (the bottom of a settling bed). Partners in another thread's blocks get
-// ghost slots. All of it is a function of the neighbour list: deterministic,
-// and the same after a restore.
+// counts: one block with one thread, else max(32, 4 nt) blocks, so that the
+// split, and with it the result, is the same for every count from 2 to 8
+// threads (a test runs 2, 3, 4 and 8 on the same bed). Each block
+// owns its particles and is one task of every parallel phase, taken by
+// whichever thread is free: a slower or descheduled core (a shared VM) then
+// does fewer blocks instead of holding the step back. Partners in another
+// block get ghost slots, added after the force phase by the partner's block.
+// All of it is a function of the neighbour list and the thread count, never
+// of which thread ran which block: deterministic, and the same after a restore.
 void DemSystem::setup_threads() {
-  constexpr std::size_t kBlocksPerThread = 16;
+  constexpr std::size_t kMinBlocks = 32, kBlocksPerThread = 4;
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  const std::size_t nb = nt == 1 ? 1 : kBlocksPerThread * nt;
+  const std::size_t nb = nt == 1 ? 1 : std::max(kMinBlocks, kBlocksPerThread * nt);
   split_threads_ = nt;
   row_split_.assign(nb + 1, n);
   row_split_[0] = 0;
@@ -700,33 +719,41 @@ void DemSystem::setup_threads() {
   }
   owner_.assign(n, 0);
   for (std::size_t bl = 0; bl < nb; ++bl)
-    for (std::size_t i = row_split_[bl]; i < row_split_[bl + 1]; ++i) owner_[i] = static_cast<std::int32_t>(bl % nt);
-  ghost_split_.assign(nt + 1, 0);
+    for (std::size_t i = row_split_[bl]; i < row_split_[bl + 1]; ++i) owner_[i] = static_cast<std::int32_t>(bl);
+  ghost_split_.assign(nb + 1, 0);
   ghost_target_.clear();
   nbr_write_.clear();
-  if (nt > 1 && !nbr_offset_.empty()) {
+  ghost_in_offset_.assign(nb + 1, 0);
+  ghost_in_.clear();
+  if (nb > 1 && !nbr_offset_.empty()) {
     nbr_write_.resize(nbr_.size());
     std::vector<std::int32_t> foreign;
-    for (std::size_t t = 0; t < nt; ++t) {
+    for (std::size_t bl = 0; bl < nb; ++bl) {
+      const auto s0 = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
+      const auto s1 = static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]);
       foreign.clear();
-      for (std::size_t bl = t; bl < nb; bl += nt)
-        for (auto s = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
-             s < static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]); ++s)
-          if (owner_[static_cast<std::size_t>(nbr_[s])] != static_cast<std::int32_t>(t)) foreign.push_back(nbr_[s]);
+      for (std::size_t s = s0; s < s1; ++s)
+        if (owner_[static_cast<std::size_t>(nbr_[s])] != static_cast<std::int32_t>(bl)) foreign.push_back(nbr_[s]);
       std::sort(foreign.begin(), foreign.end());
       foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
       const std::size_t base = ghost_target_.size();
-      for (std::size_t bl = t; bl < nb; bl += nt)
-        for (auto s = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
-             s < static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]); ++s) {
-          const std::int32_t j = nbr_[s];
-          nbr_write_[s] = owner_[static_cast<std::size_t>(j)] == static_cast<std::int32_t>(t)
-                              ? j
-                              : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
-        }
+      for (std::size_t s = s0; s < s1; ++s) {
+        const std::int32_t j = nbr_[s];
+        nbr_write_[s] = owner_[static_cast<std::size_t>(j)] == static_cast<std::int32_t>(bl)
+                            ? j
+                            : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
+      }
       ghost_target_.insert(ghost_target_.end(), foreign.begin(), foreign.end());
-      ghost_split_[t + 1] = ghost_target_.size();
+      ghost_split_[bl + 1] = ghost_target_.size();
     }
+    // Per block, the ghosts that add to its particles, in ghost order (so in
+    // the order of the blocks that wrote them): a fixed summation order.
+    for (const std::int32_t j : ghost_target_) ++ghost_in_offset_[static_cast<std::size_t>(owner_[static_cast<std::size_t>(j)]) + 1];
+    for (std::size_t bl = 0; bl < nb; ++bl) ghost_in_offset_[bl + 1] += ghost_in_offset_[bl];
+    ghost_in_.resize(ghost_target_.size());
+    std::vector<std::size_t> fill(ghost_in_offset_.begin(), ghost_in_offset_.end() - 1);
+    for (std::size_t g = 0; g < ghost_target_.size(); ++g)
+      ghost_in_[fill[static_cast<std::size_t>(owner_[static_cast<std::size_t>(ghost_target_[g])])]++] = static_cast<std::int32_t>(g);
   }
   const std::size_t len = n + ghost_target_.size();
   for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->resize(len, 0.0);
@@ -737,19 +764,19 @@ void DemSystem::setup_threads() {
   for (std::size_t bl = 0; bl <= nb; ++bl)
     wall_split_[bl] = static_cast<std::size_t>(
         std::lower_bound(wall_i_.begin(), wall_i_.end(), static_cast<std::int32_t>(row_split_[bl])) - wall_i_.begin());
-  tally_.resize(nt);
+  tally_.resize(nb);
   for (auto& tl : tally_) tl.loads.assign(planes_.size() + cylinders_.size(), {});
+  moved_.assign(nb, 0);
 }
 
-// Pairs, then walls, of thread t's own particles. The first pass over the
+// Pairs, then walls, of block bl's own particles. The first pass over the
 // pairs finds the touching slots (and forgets the history of those that
 // stopped touching) and compacts them; the second gathers them in batches of
 // one material pair, computes their geometry and calls the contact law on the
 // batch (contact_law.hpp), then scatters forces and history back.
-void DemSystem::thread_forces(std::size_t t, bool zero_own) {
+void DemSystem::thread_forces(std::size_t bl, bool zero_own) {
   constexpr int kB = 64;
   const std::size_t n = p_.size();
-  const std::size_t nb = row_split_.size() - 1, nt = split_threads_;
   const double dt = settings_.dt;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -775,14 +802,13 @@ void DemSystem::thread_forces(std::size_t t, bool zero_own) {
   std::uint8_t* __restrict live = live_.data();
   double* __restrict shear = shear_.data();
   double* __restrict roll = roll_.data();
-  // Zero this thread's particles and ghosts.
+  // Zero this block's particles and ghosts.
   auto zero = [&](std::size_t a, std::size_t e) {
     for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
   };
   // Own particles: zeroed by the kick and drift that used their old forces (zero_own false), or here.
-  if (zero_own)
-    for (std::size_t bl = t; bl < nb; bl += nt) zero(row_split_[bl], row_split_[bl + 1]);
-  zero(n + ghost_split_[t], n + ghost_split_[t + 1]);
+  if (zero_own) zero(row_split_[bl], row_split_[bl + 1]);
+  zero(n + ghost_split_[bl], n + ghost_split_[bl + 1]);
   long n_contacts = 0;
   double overlap_max = 0.0;
   ContactBatch<kB> b;
@@ -860,9 +886,8 @@ void DemSystem::thread_forces(std::size_t t, bool zero_own) {
     // (about kChunk slots), so the partners' data are still in L1 when gathered;
     // the order of the contacts (and so of every sum) is that of the slots.
     constexpr std::int64_t kChunk = 256;
-    for (std::size_t bl = t; bl < nb; bl += nt) {  // this thread's blocks; the compacted list of each starts at its first slot
     const std::size_t row_begin = row_split_[bl], row_end = row_split_[bl + 1];
-    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);
+    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);  // the block's compacted list starts here
     m_end = k = slot_begin;
     for (std::size_t row = row_begin; row < row_end;) {
       const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
@@ -873,11 +898,10 @@ void DemSystem::thread_forces(std::size_t t, bool zero_own) {
     }
     drain(true);
     n_contacts += static_cast<long>(m_end - slot_begin);
-    }
   }
 
   // Walls: the (particle, wall) list, its history alongside (3 per entry).
-  ThreadTally& tally = tally_[t];
+  ThreadTally& tally = tally_[bl];
   for (auto& l : tally.loads) l.fill(0.0);
   std::size_t li[kB], lw[kB], le[kB];
   double ldist[kB];
@@ -906,7 +930,6 @@ void DemSystem::thread_forces(std::size_t t, bool zero_own) {
     }
     b.count = 0;
   };
-  for (std::size_t bl = t; bl < nb; bl += nt)
   for (std::size_t e = wall_split_[bl]; e < wall_split_[bl + 1]; ++e) {
     const auto i = static_cast<std::size_t>(wall_i_[e]);
     const auto w = static_cast<std::size_t>(wall_w_[e]);
@@ -978,14 +1001,13 @@ void DemSystem::thread_forces(std::size_t t, bool zero_own) {
   tally.overlap = overlap_max;
 }
 
-// After every thread's own pass: the ghosts (partners beyond a thread's rows)
-// are added to their particles by the thread that owns them, in ghost order.
-void DemSystem::add_ghosts(std::size_t t) {
+// After every block's own pass: the ghosts of block bl's particles (their
+// partners' reactions written by other blocks), in ghost order.
+void DemSystem::add_ghosts(std::size_t bl) {
   const std::size_t n = p_.size();
-  for (std::size_t g = 0; g < ghost_target_.size(); ++g) {
-    const std::int32_t j = ghost_target_[g];
-    if (owner_[static_cast<std::size_t>(j)] != static_cast<std::int32_t>(t)) continue;
-    const auto ju = static_cast<std::size_t>(j), gu = n + g;
+  for (std::size_t k = ghost_in_offset_[bl]; k < ghost_in_offset_[bl + 1]; ++k) {
+    const auto gu = n + static_cast<std::size_t>(ghost_in_[k]);
+    const auto ju = static_cast<std::size_t>(ghost_target_[gu - n]);
     fx_[ju] += fx_[gu]; fy_[ju] += fy_[gu]; fz_[ju] += fz_[gu];
     tx_[ju] += tx_[gu]; ty_[ju] += ty_[gu]; tz_[ju] += tz_[gu];
     ncontact_[ju] += ncontact_[gu];
@@ -997,7 +1019,7 @@ void DemSystem::finish_forces() {
   max_overlap_ = 0.0;
   for (auto& l : plane_load_) l.fill(0.0);
   for (auto& l : cylinder_load_) l.fill(0.0);
-  for (const ThreadTally& tl : tally_) {  // thread order: deterministic
+  for (const ThreadTally& tl : tally_) {  // block order: deterministic
     contacts_ += tl.contacts;
     max_overlap_ = std::max(max_overlap_, tl.overlap);
     for (std::size_t w = 0; w < tl.loads.size(); ++w) {
@@ -1029,10 +1051,11 @@ void DemSystem::compute_forces() {
     thread_forces(0, true);
   } else {
     Team& tm = team();
-    auto forces = [&](std::size_t t) { thread_forces(t, true); };
-    tm.run(forces, nt);
-    auto ghosts = [&](std::size_t t) { add_ghosts(t); };
-    tm.run(ghosts, nt);
+    const std::size_t nb = row_split_.size() - 1;
+    auto forces = [&](std::size_t bl) { thread_forces(bl, true); };
+    tm.run(forces, nb);
+    auto ghosts = [&](std::size_t bl) { add_ghosts(bl); };
+    tm.run(ghosts, nb);
   }
   mesh_forces();
   finish_forces();
@@ -1170,32 +1193,27 @@ void DemSystem::step() {
     kick(0, n, g_);
   } else {
     if (split_threads_ != nt) setup_threads();
-    moved_.assign(nt, 0);
-    // Three parallel phases (drift, forces, ghosts and kick); the rebuild and
-    // the mesh walls are serial between them.
+    // Three parallel phases (drift, forces, ghosts and kick) of one task per
+    // block; the rebuild and the mesh walls are serial between them.
     Team& tm = team();
-    auto drift = [&](std::size_t t) {
-      bool moved = false;
-      for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) moved = kick_drift(row_split_[bl], row_split_[bl + 1], g0) || moved;
-      moved_[t] = moved ? 1 : 0;
-    };
-    tm.run(drift, nt);
+    std::size_t nb = row_split_.size() - 1;
+    auto drift = [&](std::size_t bl) { moved_[bl] = kick_drift(row_split_[bl], row_split_[bl + 1], g0) ? 1 : 0; };
+    tm.run(drift, nb);
     if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
+    nb = row_split_.size() - 1;
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
-    auto forces = [&](std::size_t t) { thread_forces(t, false); };
-    tm.run(forces, nt);
+    auto forces = [&](std::size_t bl) { thread_forces(bl, false); };
+    tm.run(forces, nb);
     const bool meshes = !meshes_.empty();
-    auto kick_own = [&](std::size_t t) {
-      for (std::size_t bl = t; bl + 1 < row_split_.size(); bl += nt) kick(row_split_[bl], row_split_[bl + 1], g_);
+    auto kick_own = [&](std::size_t bl) { kick(row_split_[bl], row_split_[bl + 1], g_); };
+    auto ghosts = [&](std::size_t bl) {
+      add_ghosts(bl);
+      if (!meshes) kick_own(bl);
     };
-    auto ghosts = [&](std::size_t t) {
-      add_ghosts(t);
-      if (!meshes) kick_own(t);
-    };
-    tm.run(ghosts, nt);
+    tm.run(ghosts, nb);
     if (meshes) {
       mesh_forces();
-      tm.run(kick_own, nt);
+      tm.run(kick_own, nb);
     }
     finish_forces();
   }

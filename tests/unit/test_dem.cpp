@@ -615,6 +615,33 @@ TEST(DemReorder, ReorderingEveryBuildChangesOnlyTheRoundOff) {
   EXPECT_EQ(never->contact_count(), every->contact_count());
 }
 
+// The threaded step cuts the rows into the same 32 blocks for 2 to 8 threads
+// and lets any free thread run any block: which thread ran which block (on 2
+// cores, 8 threads are descheduled all the time) must not change a bit. One
+// thread sums in another order: round-off only (the bound of the reorder test).
+TEST(DemThreads, TwoToEightThreadsGiveBitwiseTheSameResult) {
+  auto one = reorder_bed(2, 1);
+  one->run(2000);
+  auto two = reorder_bed(2, 2);
+  two->run(2000);
+  for (int threads : {3, 4, 8}) {
+    auto other = reorder_bed(2, threads);
+    other->run(2000);
+    EXPECT_EQ(two->particles().x, other->particles().x) << threads;
+    EXPECT_EQ(two->particles().vz, other->particles().vz) << threads;
+    EXPECT_EQ(two->particles().wx, other->particles().wx) << threads;
+    EXPECT_EQ(two->force_x(), other->force_x()) << threads;
+    EXPECT_EQ(two->contacts_per_particle(), other->contacts_per_particle()) << threads;
+  }
+  double dmax = 0.0;
+  for (std::size_t k = 0; k < one->particles().size(); ++k)
+    dmax = std::max({dmax, std::abs(one->particles().x[k] - two->particles().x[k]),
+                     std::abs(one->particles().z[k] - two->particles().z[k])});
+  std::printf("1 thread vs 2 threads: max |dx| %.3g m\n", dmax);
+  EXPECT_LT(dmax, 1e-12);
+  EXPECT_EQ(one->contact_count(), two->contact_count());
+}
+
 TEST(DemReorder, SameThreadCountBitwiseAndResumeBitwiseWithReordering) {
   for (int threads : {1, 2}) {
     auto full = reorder_bed(2, threads), twin = reorder_bed(2, threads);

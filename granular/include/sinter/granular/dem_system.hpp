@@ -74,7 +74,9 @@ struct DemSettings {
   double kinetic_jump_factor = 1e6;    // blow-up if KE grows by this factor within one check
   int check_interval = 100;            // steps between blow-up checks
   double max_impact_speed = 1.0;       // m/s, for the stability analysis
-  int threads = 1;                     // OpenMP threads of the force loop; results depend only on this count
+  // Threads of the step; the result depends only on this count, and is the
+  // same for every count from 2 to 8 (the blocks of the split do not change).
+  int threads = 1;
   // Reorder the particle storage along a Morton (Z-order) curve over the cell
   // grid at the first neighbour build and then every reorder_interval builds,
   // so that spatial neighbours are neighbours in memory; 0 = never. Outputs
@@ -196,19 +198,21 @@ private:
   std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
   std::vector<std::int32_t> cell_next_;
 
-  // Threads: the rows are cut into blocks [row_split_[b], row_split_[b+1]);
-  // thread t owns the blocks b = t, t + nt, ... (and their particles) and writes
-  // their forces directly. A partner j of another thread is written
-  // to a ghost slot n + g of the force arrays instead (nbr_write_), and the ghosts
-  // are added to their particles after the loop in a fixed order: bitwise the
-  // same result for the same thread count, no per-step zeroing or reduction of
-  // whole per-thread arrays.
-  std::vector<std::size_t> row_split_;      // blocks of rows; block b belongs to thread b % split_threads_
+  // Threads: the rows are cut into blocks [row_split_[b], row_split_[b+1]), the
+  // tasks of every parallel phase. Block b owns its particles and writes their
+  // forces directly; a partner j of another block is written to a ghost slot
+  // n + g of the force arrays instead (nbr_write_), and the ghosts are added to
+  // their particles after the loop by the partner's block in a fixed order:
+  // bitwise the same result for the same thread count, whichever thread ran
+  // which block, and no per-step zeroing or reduction of whole arrays.
+  std::vector<std::size_t> row_split_;      // blocks of rows (1 with 1 thread, else max(32, 4 threads))
   std::size_t split_threads_ = 0;           // the thread count row_split_ was made for
-  std::vector<std::int32_t> owner_;         // per stored particle: the thread that owns it
+  std::vector<std::int32_t> owner_;         // per stored particle: the block that owns it
   std::vector<std::int32_t> nbr_write_;     // per slot: where the partner's reaction goes
-  std::vector<std::size_t> ghost_split_;    // thread t's ghosts: [ghost_split_[t], ghost_split_[t+1])
+  std::vector<std::size_t> ghost_split_;    // block b's ghosts: [ghost_split_[b], ghost_split_[b+1])
   std::vector<std::int32_t> ghost_target_;  // per ghost: the stored particle it adds to
+  std::vector<std::size_t> ghost_in_offset_;  // block b adds ghosts ghost_in_[ghost_in_offset_[b] ..)
+  std::vector<std::int32_t> ghost_in_;        // ghost indices grouped by target block, in ghost order
   std::vector<std::int32_t> touch_slot_, touch_row_;  // compacted touching slots, in each thread's slot range
   struct alignas(64) ThreadTally {
     long contacts = 0;
@@ -216,19 +220,19 @@ private:
     std::vector<std::array<double, 6>> loads;  // per wall
   };
   std::vector<ThreadTally> tally_;
-  // Pairs and walls of thread t's own particles; zero_own: zero their forces first
+  // Pairs and walls of block bl's own particles; zero_own: zero their forces first
   // (false in step(), where the drift has zeroed them).
-  void thread_forces(std::size_t t, bool zero_own);
-  void add_ghosts(std::size_t t);     // the ghosts of thread t's particles, after all thread_forces
-  void finish_forces();               // contact count, overlap and wall loads, in thread order
+  void thread_forces(std::size_t bl, bool zero_own);
+  void add_ghosts(std::size_t bl);    // the ghosts of block bl's particles, after all thread_forces
+  void finish_forces();               // contact count, overlap and wall loads, in block order
   void kick(std::size_t begin, std::size_t end, const double g[3]);
   bool kick_drift(std::size_t begin, std::size_t end, const double g[3]);
   bool advance_walls_and_time();
-  std::vector<char> moved_;           // per thread, within a step
+  std::vector<char> moved_;           // per block, within a step
   // The worker threads of a multi-threaded step (persistent, created at the
-  // first such step). Each parallel phase of a step is one task per logical
-  // thread of the split, run by whichever team threads are awake (the caller
-  // too); waits spin briefly and then sleep (dem_system.cpp).
+  // first such step). Each parallel phase of a step is one task per block,
+  // run by whichever team threads are free (the caller too); waits spin
+  // briefly and then sleep (dem_system.cpp).
   class Team;
   std::unique_ptr<Team> team_;
   Team& team();
