@@ -64,7 +64,10 @@ inline std::size_t scan_slots(std::size_t row_begin, std::size_t row_end, const 
 // lane order. A function of its own so that every array is a restrict
 // parameter: in the lambda, each store (the uint8_t live flag above all) made
 // the compiler reload every captured pointer and keep the running maximum in
-// memory.
+// memory. The lanes of one row i are consecutive and no lane of the row writes
+// particle i's entries as a partner (partners j > i), so i's sums are carried
+// in registers from its first lane to its last: the same additions in the same
+// order as a load and a store per lane, without the store-to-load chain.
 template <int N>
 inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_t* __restrict bs,
                             const std::int32_t* __restrict bi, const std::int32_t* __restrict wr,
@@ -72,22 +75,32 @@ inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_
                             double* __restrict tx, double* __restrict ty, double* __restrict tz,
                             std::int32_t* __restrict nc, double* __restrict shear, double* __restrict roll,
                             std::uint8_t* __restrict live, double* __restrict fn_out, double overlap_max) {
+  if (cnt == 0) return overlap_max;
+  auto row = static_cast<std::size_t>(bi[0]);
+  double ax = fx[row], ay = fy[row], az = fz[row], bx = tx[row], by = ty[row], bz = tz[row];
+  std::int32_t an = nc[row];
   for (int l = 0; l < cnt; ++l) {
     const auto s = static_cast<std::size_t>(bs[l]);
     const auto i = static_cast<std::size_t>(bi[l]);
     const auto jw = static_cast<std::size_t>(wr[s]);
+    if (i != row) {  // the next row: store the finished one, load this one
+      fx[row] = ax; fy[row] = ay; fz[row] = az; tx[row] = bx; ty[row] = by; tz[row] = bz; nc[row] = an;
+      row = i;
+      ax = fx[row]; ay = fy[row]; az = fz[row]; bx = tx[row]; by = ty[row]; bz = tz[row]; an = nc[row];
+    }
     shear[3 * s] = b.sx[l]; shear[3 * s + 1] = b.sy[l]; shear[3 * s + 2] = b.sz[l];
     roll[3 * s] = b.rx[l]; roll[3 * s + 1] = b.ry[l]; roll[3 * s + 2] = b.rz[l];
     live[s] = 1;
     if (fn_out) fn_out[s] = b.fn[l];
-    fx[i] += b.fx[l]; fy[i] += b.fy[l]; fz[i] += b.fz[l];
+    ax += b.fx[l]; ay += b.fy[l]; az += b.fz[l];
     fx[jw] -= b.fx[l]; fy[jw] -= b.fy[l]; fz[jw] -= b.fz[l];
-    tx[i] += b.tix[l]; ty[i] += b.tiy[l]; tz[i] += b.tiz[l];
+    bx += b.tix[l]; by += b.tiy[l]; bz += b.tiz[l];
     tx[jw] += b.tjx[l]; ty[jw] += b.tjy[l]; tz[jw] += b.tjz[l];
-    ++nc[i];
+    ++an;
     ++nc[jw];
     overlap_max = std::max(overlap_max, b.overlap[l]);
   }
+  fx[row] = ax; fy[row] = ay; fz[row] = az; tx[row] = bx; ty[row] = by; tz[row] = bz; nc[row] = an;
   return overlap_max;
 }
 }  // namespace
