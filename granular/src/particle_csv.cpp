@@ -57,16 +57,31 @@ ParticleStore read_particles_csv(const std::string& path) {
   return p;
 }
 
+// Shortest round-trip form (std::to_chars): reading the file back gives the
+// same doubles bit for bit, several times faster than printf's %.17g.
 void write_particles_csv(const std::string& path, const ParticleStore& p) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write particle file");
   out << kHeader << '\n';
-  char buf[512];
+  std::string text;
+  text.reserve(64 * 1024 + 512);
+  char buf[32];
+  auto put = [&](double v) {
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    text.append(buf, r.ptr);
+    text.push_back(',');
+  };
   for (std::size_t i = 0; i < p.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", p.x[i],
-                  p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.radius[i], p.type[i]);
-    out << buf;
+    for (double v : {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.radius[i]}) put(v);
+    const auto r = std::to_chars(buf, buf + sizeof buf, p.type[i]);
+    text.append(buf, r.ptr);
+    text.push_back('\n');
+    if (text.size() >= 64 * 1024) {
+      out << text;
+      text.clear();
+    }
   }
+  out << text;
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
