@@ -356,8 +356,15 @@ int dem_command(const RunOptions& o) {
   };
   try {
     while (dem.steps_done() < end_step) {
-      if (dem.steps_done() + 1 == end_step) dem.record_contact_forces(true);  // the final state's contact forces
-      dem.step();
+      // Run to the next output, snapshot or checkpoint in one call (the engine
+      // fuses the steps' kicks); the final step alone, as it records the final
+      // state's contact forces.
+      const long s0 = dem.steps_done();
+      long next = s0 + 1 < end_step ? end_step - 1 : end_step;
+      for (const long every : {out_every, snap_every, cp_every})
+        if (every > 0) next = std::min(next, (s0 / every + 1) * every);
+      if (next == end_step) dem.record_contact_forces(true);
+      dem.run(next - s0);
       const long s = dem.steps_done();
       if (s % out_every == 0 || s == end_step) {
         if (!scene.schedule.empty()) scene.schedule.update(dem);  // closed-loop moves are judged here

@@ -1112,7 +1112,7 @@ namespace {
 // always. Returns whether one of them has moved more than sqrt(lim) since the
 // last build (drift only). The drift also zeroes the forces and contact counts
 // it has used, saving the force pass a sweep over them.
-template <bool Drift>
+template <bool Drift, bool Pending = false>
 inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, double lim, double gx, double gy,
                       double gz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
                       double* __restrict tx, double* __restrict ty, double* __restrict tz, std::int32_t* __restrict nc,
@@ -1123,6 +1123,14 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
     const double im = inv_m[i], ii = inv_i[i];
+    if constexpr (Pending) {  // the previous step's closing half kick, the same forces and gravity
+      vx[i] += h * (fx[i] * im + gx);
+      vy[i] += h * (fy[i] * im + gy);
+      vz[i] += h * (fz[i] * im + gz);
+      wx[i] += h * tx[i] * ii;
+      wy[i] += h * ty[i] * ii;
+      wz[i] += h * tz[i] * ii;
+    }
     vx[i] += h * (fx[i] * im + gx);
     vy[i] += h * (fy[i] * im + gy);
     vz[i] += h * (fz[i] * im + gz);
@@ -1154,6 +1162,12 @@ void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
 // Half kick and drift of particles [begin, end), one pass; true if one of them
 // has moved half the skin since the last build.
 bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
+  if (kick_deferred_)
+    return integrate<true, true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
+                                 fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(),
+                                 inv_mass_.data(), inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(),
+                                 p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(),
+                                 x0_.data(), y0_.data(), z0_.data());
   return integrate<true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
                          fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(), inv_mass_.data(),
                          inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(),
@@ -1182,13 +1196,24 @@ bool DemSystem::advance_walls_and_time() {
 
 // Velocity Verlet: half kick (gravity of the step's start), drift, forces,
 // half kick (gravity of its end). Every per-particle update is exact whatever
-// the thread count; with threads the step is one parallel region in which each
-// thread updates the particles it owns, with two barriers (after the drift,
-// after the forces) and a serial section only when the list is rebuilt.
-void DemSystem::step() {
+// the thread count; with threads the step is three parallel phases of one task
+// per block (drift, forces, ghosts and kick; two when the kick is deferred to
+// the next drift), serial only for a rebuild and the mesh walls.
+void DemSystem::step() { step(false); }
+
+// defer_kick: leave this step's closing half kick to the next step's drift,
+// which applies it first in the same pass (the same additions, so the same
+// bits): one sweep over the particles and, with threads, one synchronisation
+// fewer per step. Only run() defers, never across its last step or a health
+// check, so the state is complete whenever anyone can look at it.
+void DemSystem::step(bool defer_kick) {
   ++version_;
   const std::size_t n = p_.size();
   if (nbr_offset_.empty()) {
+    if (kick_deferred_) {  // not reached (run() changes nothing between its steps); kept safe
+      kick(0, n, g_);
+      kick_deferred_ = false;
+    }
     build_neighbours();
     compute_forces();
   }
@@ -1198,12 +1223,14 @@ void DemSystem::step() {
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   if (nt == 1) {
-    if (kick_drift(0, n, g0) || wall_moved) build_neighbours();
+    const bool moved = kick_drift(0, n, g0);
+    kick_deferred_ = false;
+    if (moved || wall_moved) build_neighbours();
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
     thread_forces(0, false);
     mesh_forces();
     finish_forces();
-    kick(0, n, g_);
+    if (!defer_kick) kick(0, n, g_);
   } else {
     if (split_threads_ != nt) setup_threads();
     // Three parallel phases (drift, forces, ghosts and kick) of one task per
@@ -1212,6 +1239,7 @@ void DemSystem::step() {
     std::size_t nb = row_split_.size() - 1;
     auto drift = [&](std::size_t bl) { moved_[bl] = kick_drift(row_split_[bl], row_split_[bl + 1], g0) ? 1 : 0; };
     tm.run(drift, nb);
+    kick_deferred_ = false;
     if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
     nb = row_split_.size() - 1;
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
@@ -1221,21 +1249,23 @@ void DemSystem::step() {
     auto kick_own = [&](std::size_t bl) { kick(row_split_[bl], row_split_[bl + 1], g_); };
     auto ghosts = [&](std::size_t bl) {
       add_ghosts(bl);
-      if (!meshes) kick_own(bl);
+      if (!meshes && !defer_kick) kick_own(bl);
     };
     tm.run(ghosts, nb);
     if (meshes) {
       mesh_forces();
-      tm.run(kick_own, nb);
+      if (!defer_kick) tm.run(kick_own, nb);
     }
     finish_forces();
   }
+  kick_deferred_ = defer_kick;
   ++steps_;
   if (settings_.check_interval > 0 && steps_ % settings_.check_interval == 0) check_health();
 }
 
 void DemSystem::run(long steps) {
-  for (long s = 0; s < steps; ++s) step();
+  const long check = settings_.check_interval;
+  for (long s = 0; s < steps; ++s) step(s + 1 < steps && !(check > 0 && (steps_ + 1) % check == 0));
 }
 
 double DemSystem::translational_energy() const {

@@ -642,6 +642,25 @@ TEST(DemThreads, TwoToEightThreadsGiveBitwiseTheSameResult) {
   EXPECT_EQ(one->contact_count(), two->contact_count());
 }
 
+// run(k) leaves each step's closing half kick to the next step's drift (one
+// sweep fewer); what comes out must be k step() calls bit for bit, across a
+// gravity change, health checks (every 100 steps) and neighbour rebuilds.
+TEST(DemRun, FusedKicksGiveBitwiseTheStepByStepResult) {
+  for (int threads : {1, 2}) {
+    auto fused = reorder_bed(2, threads), stepped = reorder_bed(2, threads);
+    for (auto* d : {fused.get(), stepped.get()}) d->schedule_gravity({4e-3, {0.0, 0.0, 9.81}});
+    fused->run(4321);
+    for (int k = 0; k < 4321; ++k) stepped->step();
+    ASSERT_GE(fused->neighbour_builds(), 2);
+    EXPECT_EQ(fused->particles().x, stepped->particles().x) << threads;
+    EXPECT_EQ(fused->particles().vz, stepped->particles().vz) << threads;
+    EXPECT_EQ(fused->particles().wy, stepped->particles().wy) << threads;
+    EXPECT_EQ(fused->force_z(), stepped->force_z()) << threads;
+    EXPECT_EQ(fused->translational_energy(), stepped->translational_energy()) << threads;
+    EXPECT_EQ(fused->time(), stepped->time());
+  }
+}
+
 TEST(DemReorder, SameThreadCountBitwiseAndResumeBitwiseWithReordering) {
   for (int threads : {1, 2}) {
     auto full = reorder_bed(2, threads), twin = reorder_bed(2, threads);

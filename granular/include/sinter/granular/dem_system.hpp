@@ -109,6 +109,8 @@ public:
   void check_time_step() const;
 
   void step();
+  // steps x step(), faster: each step's closing half kick is fused into the
+  // next step's drift (bitwise the same result).
   void run(long steps);
   DemState state() const;
   // Record the normal force of every particle-particle contact during the
@@ -152,6 +154,8 @@ public:
 
 private:
   void compute_forces();
+  void step(bool defer_kick);
+  bool kick_deferred_ = false;  // within run() only: the last step's closing half kick is still to do
   void build_neighbours();
   void check_health();
   // Sorts the storage along the Morton curve of the cell grid of a build
