@@ -162,10 +162,11 @@ inline void evaluate(const PairCoefficients& c, ContactBatch<N>& b, double dt) {
     b.fx[l] = fn * b.enx[l];
     b.fy[l] = fn * b.eny[l];
     b.fz[l] = fn * b.enz[l];
-    b.tix[l] = b.tiy[l] = b.tiz[l] = 0.0;
-    b.tjx[l] = b.tjy[l] = b.tjz[l] = 0.0;
   }
-  if (!c.tangential) return;
+  if (!c.tangential) {  // no torques (the tangential stage sets them, and rolling needs it)
+    for (int l = 0; l < n; ++l) b.tix[l] = b.tiy[l] = b.tiz[l] = b.tjx[l] = b.tjy[l] = b.tjz[l] = 0.0;
+    return;
+  }
   // 3. Tangential spring with history, rotated into the current tangent plane,
   //    capped at mu |Fn| (sliding: the spring is rescaled to the cap).
   const double mu = c.friction;
