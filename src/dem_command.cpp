@@ -314,11 +314,9 @@ int dem_command(const RunOptions& o) {
   fs::create_directories(o.out / "snapshots");
 
   const double dt = dem.dt();
-  auto steps_until = [&](double t) { return static_cast<long>(std::llround(t / dt)); };
-  const long end_step = steps_until(scene.end_time);
-  const long out_every = std::max(1L, steps_until(scene.output_interval));
-  const long snap_every = scene.snapshot_interval > 0 ? std::max(1L, steps_until(scene.snapshot_interval)) : 0;
-  const long cp_every = scene.checkpoint_interval > 0 ? std::max(1L, steps_until(scene.checkpoint_interval)) : 0;
+  const coupling::DemStepping stepping = coupling::dem_stepping(scene);
+  const long end_step = stepping.end_step, out_every = stepping.out_every, snap_every = stepping.snap_every,
+             cp_every = stepping.cp_every;
   const long first_step = dem.steps_done();
   if (rows.empty()) rows.push_back(timeseries_row(scene));
   ParticleStore last_good = dem.particles();
@@ -355,19 +353,8 @@ int dem_command(const RunOptions& o) {
     analyses.push_back(packing_record(*scene.analysis, dem, after, wall()));
   };
   try {
-    while (dem.steps_done() < end_step) {
-      // Run to the next output, snapshot or checkpoint in one call (the engine
-      // fuses the steps' kicks); the final step alone, as it records the final
-      // state's contact forces.
-      const long s0 = dem.steps_done();
-      long next = s0 + 1 < end_step ? end_step - 1 : end_step;
-      for (const long every : {out_every, snap_every, cp_every})
-        if (every > 0) next = std::min(next, (s0 / every + 1) * every);
-      if (next == end_step) dem.record_contact_forces(true);
-      dem.run(next - s0);
-      const long s = dem.steps_done();
+    coupling::step_dem_scene(scene, stepping, [&](long s) {  // the moves are judged: outputs
       if (s % out_every == 0 || s == end_step) {
-        if (!scene.schedule.empty()) scene.schedule.update(dem);  // closed-loop moves are judged here
         analyse_if_due(false);
         rows.push_back(timeseries_row(scene));
         last_good = dem.particles();
@@ -382,7 +369,7 @@ int dem_command(const RunOptions& o) {
       }
       if (cp_every && s % cp_every == 0) write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall(),
                                                 scene.schedule, analyses);
-    }
+    });
   } catch (const granular::DemBlowUp& e) {
     granular::write_particles_csv((o.out / "particles_last_good.csv").string(), last_good);
     // The state that failed, for diagnosis (where the overlap is, which part pinched it).

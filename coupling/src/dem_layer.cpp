@@ -24,16 +24,7 @@ DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::pat
     throw std::invalid_argument(e.what());
   }
   granular::DemSystem& dem = *scene.system;
-  // The same stepping as `sinter dem`: closed-loop moves are judged at the output interval and at the end.
-  const double dt = dem.dt();
-  auto steps_until = [&](double t) { return static_cast<long>(std::llround(t / dt)); };
-  const long end_step = steps_until(scene.end_time);
-  const long out_every = std::max(1L, steps_until(scene.output_interval));
-  while (dem.steps_done() < end_step) {
-    dem.step();
-    const long s = dem.steps_done();
-    if ((s % out_every == 0 || s == end_step) && !scene.schedule.empty()) scene.schedule.update(dem);
-  }
+  step_dem_scene(scene, dem_stepping(scene), nullptr);  // the stepping of `sinter dem`
 
   const granular::ParticleStore p = dem.particles();
   // Voronoi container: the particles' extent, grown to hold the printing region.

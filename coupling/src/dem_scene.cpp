@@ -1,6 +1,7 @@
 #include "sinter/coupling/dem_scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <set>
@@ -498,6 +499,32 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     scene.analysis = an;
   }
   return scene;
+}
+
+DemStepping dem_stepping(const DemScene& scene) {
+  const double dt = scene.system->dt();
+  auto steps_until = [&](double t) { return static_cast<long>(std::llround(t / dt)); };
+  DemStepping st;
+  st.end_step = steps_until(scene.end_time);
+  st.out_every = std::max(1L, steps_until(scene.output_interval));
+  st.snap_every = scene.snapshot_interval > 0 ? std::max(1L, steps_until(scene.snapshot_interval)) : 0;
+  st.cp_every = scene.checkpoint_interval > 0 ? std::max(1L, steps_until(scene.checkpoint_interval)) : 0;
+  return st;
+}
+
+void step_dem_scene(DemScene& scene, const DemStepping& st, const std::function<void(long step)>& at_event) {
+  granular::DemSystem& dem = *scene.system;
+  while (dem.steps_done() < st.end_step) {
+    const long s0 = dem.steps_done();
+    long next = s0 + 1 < st.end_step ? st.end_step - 1 : st.end_step;
+    for (const long every : {st.out_every, st.snap_every, st.cp_every})
+      if (every > 0) next = std::min(next, (s0 / every + 1) * every);
+    if (next == st.end_step) dem.record_contact_forces(true);
+    dem.run(next - s0);
+    const long s = dem.steps_done();
+    if ((s % st.out_every == 0 || s == st.end_step) && !scene.schedule.empty()) scene.schedule.update(dem);
+    if (at_event) at_event(s);
+  }
 }
 
 }  // namespace sinter::coupling

@@ -2,6 +2,7 @@
 // A DEM scene (`sinter dem SCENE`): particles, material types, pair contact
 // models, walls, gravity and its schedule, built into a granular::DemSystem.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,24 @@ struct DemScene {
   std::vector<std::string> type_names;  // index = type id - 1
   std::optional<DemAnalysis> analysis;
 };
+
+// The step counts of a scene's intervals (dt from its system), 0 for an
+// interval that is off.
+struct DemStepping {
+  long end_step = 0;
+  long out_every = 1;   // timeseries, closed-loop moves, analyses
+  long snap_every = 0;  // HDF5 snapshots
+  long cp_every = 0;    // checkpoints
+};
+DemStepping dem_stepping(const DemScene& scene);
+
+// Steps the scene from its current step to its end the way every DEM run does
+// (`sinter dem` and the DEM deposition stage): in one DemSystem::run call to
+// the next output, snapshot or checkpoint step; the closed-loop moves are
+// judged at every output step and at the end, then at_event(step) is called
+// (at those steps and at the snapshot and checkpoint steps). The final step
+// runs alone and records the final state's contact normal forces.
+void step_dem_scene(DemScene& scene, const DemStepping& st, const std::function<void(long step)>& at_event);
 
 const FileSchema& dem_schema();
 std::vector<ModelDescription> dem_registry_models(const std::string& registry);
