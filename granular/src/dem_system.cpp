@@ -1211,8 +1211,10 @@ void DemSystem::step(bool defer_kick) {
   const std::size_t n = p_.size();
   if (nbr_offset_.empty()) {
     if (kick_deferred_) {  // not reached (run() changes nothing between its steps); kept safe
+      if (ghosts_deferred_)
+        for (std::size_t bl = 0; bl + 1 < row_split_.size(); ++bl) add_ghosts(bl);
       kick(0, n, g_);
-      kick_deferred_ = false;
+      kick_deferred_ = ghosts_deferred_ = false;
     }
     build_neighbours();
     compute_forces();
@@ -1234,24 +1236,31 @@ void DemSystem::step(bool defer_kick) {
   } else {
     if (split_threads_ != nt) setup_threads();
     // Three parallel phases (drift, forces, ghosts and kick) of one task per
-    // block; the rebuild and the mesh walls are serial between them.
+    // block; the rebuild and the mesh walls are serial between them. A
+    // deferred kick takes its block's ghosts with it into the next drift
+    // (without mesh walls, whose forces come after the ghosts): two phases.
     Team& tm = team();
     std::size_t nb = row_split_.size() - 1;
-    auto drift = [&](std::size_t bl) { moved_[bl] = kick_drift(row_split_[bl], row_split_[bl + 1], g0) ? 1 : 0; };
+    const bool ghosts_pending = ghosts_deferred_;
+    auto drift = [&](std::size_t bl) {
+      if (ghosts_pending) add_ghosts(bl);  // the previous step's: complete its forces before its kick
+      moved_[bl] = kick_drift(row_split_[bl], row_split_[bl + 1], g0) ? 1 : 0;
+    };
     tm.run(drift, nb);
-    kick_deferred_ = false;
+    kick_deferred_ = ghosts_deferred_ = false;
     if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
     nb = row_split_.size() - 1;
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
     auto forces = [&](std::size_t bl) { thread_forces(bl, false); };
     tm.run(forces, nb);
     const bool meshes = !meshes_.empty();
+    ghosts_deferred_ = defer_kick && !meshes;
     auto kick_own = [&](std::size_t bl) { kick(row_split_[bl], row_split_[bl + 1], g_); };
     auto ghosts = [&](std::size_t bl) {
       add_ghosts(bl);
       if (!meshes && !defer_kick) kick_own(bl);
     };
-    tm.run(ghosts, nb);
+    if (!ghosts_deferred_) tm.run(ghosts, nb);
     if (meshes) {
       mesh_forces();
       if (!defer_kick) tm.run(kick_own, nb);

@@ -156,6 +156,7 @@ private:
   void compute_forces();
   void step(bool defer_kick);
   bool kick_deferred_ = false;  // within run() only: the last step's closing half kick is still to do
+  bool ghosts_deferred_ = false;  // and, with threads and no mesh walls, its ghosts
   void build_neighbours();
   void check_health();
   // Sorts the storage along the Morton curve of the cell grid of a build
