@@ -8,7 +8,8 @@
     kappa = 1e-4 and 1e5 J/m^3.
 check_validation.py DIR [CLAIM]: DIR holds g+1_k1e-4, g0_k1e-4, g-1_k1e-4, g+1_k1e5; CLAIM is move1,
 homogenisation or compression (default: all). ctest runs each claim as its own test (tests/CMakeLists.txt);
-docs/deposition.md gives the measured numbers and why the homogenisation claim is not reproduced yet."""
+docs/deposition.md gives the measured numbers and why the homogenisation claim is not reproduced yet (the
+screw's spin empties the 0 g region after move 5 and the flat shaking disc cannot refill it)."""
 import json
 import os
 import sys
