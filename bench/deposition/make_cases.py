@@ -20,7 +20,7 @@ CASES = os.path.join(HERE, "..", "..", "cases")
 R_IN, R_OUT = 0.0325, 0.060  # paper: 65 mm and 120 mm diameters
 
 
-def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.05):
+def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.05, youngs=5e7, youngs_note=None):
     """A scene's TOML text and the time its g-level is set."""
     """speed: 1 = the paper's timings; 2 = rotations and shaking at the paper's rates for half as long (twice
     the rate would put 15 m/s blade tips into the bed); translations always keep the paper's speed and travel,
@@ -70,7 +70,7 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
            f"x_min = {-R_OUT}", f"x_max = {R_OUT}", f"y_min = {-R_OUT}", f"y_max = {R_OUT}",
            "z_min = 0.006", f"z_max = {insert_top:.4f}", f"r_min = {R_IN + 0.0005}", f"r_max = {R_OUT}",
            f"radius = {r:g}", f"count = {count}", "seed = 7", 'type = "PS"', "",
-           "[granular.types.PS]", "id = 1", "density = 1050.0", "youngs_modulus = 5e7     # softened from ~3 GPa as LIGGGHTS users do; at 2e7 a 7.5 m/s vane tip overlaps a 6 mm sphere by 0.2 r", "",
+           "[granular.types.PS]", "id = 1", "density = 1050.0", f"youngs_modulus = {youngs:.0e}     # ".replace("e+0", "e") + (youngs_note or "softened from ~3 GPa as LIGGGHTS users do; at 2e7 a 7.5 m/s vane tip overlaps a 6 mm sphere by 0.2 r"), "",
            "[granular.types.Al]", "id = 2", "density = 2700.0", "youngs_modulus = 7e10", "poisson = 0.33", ""]
     for pair, b in (("PS_PS", "PS"), ("PS_Al", "Al")):
         out += [f"[granular.pairs.{pair}]", 'a = "PS"', f'b = "{b}"', "restitution = 0.5", "friction = 0.3",
@@ -104,19 +104,23 @@ if __name__ == "__main__":
     specs = [
         ("deposition_full", "paper deposition, full scale", 0.002, 76000, None, 1, 5e-7,
          "The paper's deposition at full scale: 76,000 PS spheres, d = 2 mm, dt = 5e-7 s, all moves (a benchmark)."),
-        ("deposition_d4", "paper deposition, d = 4 mm", 0.004, None, 0.030, 1, 1.9e-6,
-         "The paper's deposition coarse-grained: d = 4 mm in the same container, a 30 mm bed, the paper's timings. As it stands it stops with a diagnosis at the start of move 5 (the screw overlaps a sphere by 0.385 r, docs/deposition.md)."),
+        ("deposition_d4", "paper deposition, d = 4 mm", 0.004, None, 0.030, 1, 1.05e-6,
+         "The paper's deposition coarse-grained: d = 4 mm in the same container, a 30 mm bed, the paper's timings; PS at E = 2e8 Pa (at 5e7 the screw overlapped a 4 mm sphere by 0.385 r in move 5, docs/deposition.md)."),
         ("deposition_d6", "paper deposition, d = 6 mm", 0.006, None, 0.030, 1, 2.8e-6,
          "The paper's deposition coarse-grained: d = 6 mm in the same container, a 30 mm bed, the paper's timings."),
         ("deposition_d6short", "paper deposition, d = 6 mm, 2x faster", 0.006, None, 0.030, 2, 2.8e-6,
          "The CI scene: d = 6 mm, a 30 mm bed, every phase twice as fast with the same displacements."),
     ]
+    # d = 4 mm needs a stiffer PS: at 5e7 Pa the screw's ring overlapped a 4 mm sphere by 0.385 r (limit 0.35);
+    # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
+    stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:
             count = count_for(d, bed)
         else:
             bed = count * math.pi / 6 * d ** 3 / 0.6 / (math.pi * (R_OUT ** 2 - R_IN ** 2))
-        text, t_g = scene(name, d, count, bed, speed, dt, note)
+        youngs, ynote = stiff.get(fname, (5e7, None))
+        text, t_g = scene(name, d, count, bed, speed, dt, note, youngs=youngs, youngs_note=ynote)
         with open(os.path.join(CASES, fname + ".toml"), "w") as f:
             f.write(text)
         print(f"{fname}: {count} spheres, bed {bed * 1e3:.1f} mm, g set at {t_g:.4g} s")
