@@ -1123,7 +1123,8 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
     const double im = inv_m[i], ii = inv_i[i];
-    if constexpr (Pending) {  // the previous step's closing half kick, the same forces and gravity
+    // The half kick; first the previous step's closing one when it is pending (the same forces and gravity).
+    for (int k = 0; k < (Pending ? 2 : 1); ++k) {
       vx[i] += h * (fx[i] * im + gx);
       vy[i] += h * (fy[i] * im + gy);
       vz[i] += h * (fz[i] * im + gz);
@@ -1131,12 +1132,6 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
       wy[i] += h * ty[i] * ii;
       wz[i] += h * tz[i] * ii;
     }
-    vx[i] += h * (fx[i] * im + gx);
-    vy[i] += h * (fy[i] * im + gy);
-    vz[i] += h * (fz[i] * im + gz);
-    wx[i] += h * tx[i] * ii;
-    wy[i] += h * ty[i] * ii;
-    wz[i] += h * tz[i] * ii;
     if constexpr (Drift) {
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
