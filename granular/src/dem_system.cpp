@@ -1044,8 +1044,8 @@ void DemSystem::finish_forces() {
   max_overlap_ = std::max(max_overlap_, mesh_overlap_);
 }
 
-// Mesh walls, serially after the particle forces and before the kick: their pose is a function of the
-// current time.
+// Mesh walls, after the particle forces and before the kick: their pose is a function of the current
+// time. Serial here (one thread, the first step); the threaded step runs them per block.
 void DemSystem::mesh_forces() {
   mesh_contacts_ = 0;
   mesh_overlap_ = 0.0;
@@ -1231,7 +1231,7 @@ void DemSystem::step(bool defer_kick) {
   } else {
     if (split_threads_ != nt) setup_threads();
     // Three parallel phases (drift, forces, ghosts and kick) of one task per
-    // block; the rebuild and the mesh walls are serial between them. A
+    // block; the rebuild is serial between them, the mesh walls run per block in the third. A
     // deferred kick takes its block's ghosts with it into the next drift
     // (without mesh walls, whose forces come after the ghosts): two phases.
     Team& tm = team();
@@ -1250,15 +1250,27 @@ void DemSystem::step(bool defer_kick) {
     tm.run(forces, nb);
     const bool meshes = !meshes_.empty();
     ghosts_deferred_ = defer_kick && !meshes;
-    auto kick_own = [&](std::size_t bl) { kick(row_split_[bl], row_split_[bl + 1], g_); };
+    // With mesh walls each block adds its ghosts, then every mesh's contacts of its
+    // particles (the order of the serial pass, so the same forces), then kicks.
+    if (meshes) {
+      mesh_parts_.resize(meshes_.size());
+      for (auto& parts : mesh_parts_) parts.resize(nb);
+    }
     auto ghosts = [&](std::size_t bl) {
       add_ghosts(bl);
-      if (!meshes && !defer_kick) kick_own(bl);
+      if (meshes)
+        for (std::size_t m = 0; m < meshes_.size(); ++m)
+          meshes_[m].add_forces_part(p_, mass_, coeffs_.data(), ntypes_, time_, settings_.dt, row_split_[bl],
+                                     row_split_[bl + 1], fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(),
+                                     tz_.data(), ncontact_.data(), mesh_parts_[m][bl]);
+      if (!defer_kick) kick(row_split_[bl], row_split_[bl + 1], g_);
     };
     if (!ghosts_deferred_) tm.run(ghosts, nb);
     if (meshes) {
-      mesh_forces();
-      if (!defer_kick) tm.run(kick_own, nb);
+      mesh_contacts_ = 0;
+      mesh_overlap_ = 0.0;
+      for (std::size_t m = 0; m < meshes_.size(); ++m)
+        mesh_contacts_ += meshes_[m].finish_parts(mesh_parts_[m], mesh_overlap_);
     }
     finish_forces();
   }

@@ -122,11 +122,11 @@ void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContac
 }
 
 void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
-                                   std::vector<MeshContact>& out) const {
+                                   std::vector<MeshContact>& out, std::vector<MeshContact>& raw) const {
   out.clear();
   const auto T = static_cast<std::int32_t>(mesh_.triangle_count());
   const auto E = static_cast<std::int32_t>(mesh_.edge_count());
-  raw_.clear();
+  raw.clear();
   for (std::size_t ci = 0; ci < count; ++ci) {
     const std::int32_t t = triangles[ci];
     const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
@@ -152,10 +152,10 @@ void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32
       m.kind = MeshFeature::Vertex;
       m.feature = T + E + tri[static_cast<std::size_t>(region - 1)];
     }
-    raw_.push_back(m);
+    raw.push_back(m);
   }
   // Faces first (deepest first), then edges, then vertices; each feature once.
-  std::stable_sort(raw_.begin(), raw_.end(), [](const MeshContact& x, const MeshContact& y) {
+  std::stable_sort(raw.begin(), raw.end(), [](const MeshContact& x, const MeshContact& y) {
     if (x.kind != y.kind) return x.kind < y.kind;
     if (x.kind == MeshFeature::Face && x.distance != y.distance) return x.distance < y.distance;
     return x.feature < y.feature;
@@ -179,9 +179,9 @@ void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32
     }
     return true;
   };
-  for (std::size_t r = 0; r < raw_.size(); ++r) {
-    const MeshContact& m = raw_[r];
-    if (r > 0 && raw_[r - 1].feature == m.feature && raw_[r - 1].kind == m.kind) continue;
+  for (std::size_t r = 0; r < raw.size(); ++r) {
+    const MeshContact& m = raw[r];
+    if (r > 0 && raw[r - 1].feature == m.feature && raw[r - 1].kind == m.kind) continue;
     if (m.kind == MeshFeature::Face) {
       bool same_surface = false;
       for (const auto& a : out)

@@ -83,38 +83,70 @@ double MeshWall::drift_since_build(double time) const {
 long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mass, const PairCoefficients* coeffs,
                           int ntypes, double time, double dt, double* fx, double* fy, double* fz, double* tx,
                           double* ty, double* tz, std::int32_t* ncontact, double& max_overlap) {
+  add_forces_part(p, mass, coeffs, ntypes, time, dt, 0, p.size(), fx, fy, fz, tx, ty, tz, ncontact, serial_parts_[0]);
+  return finish_parts(serial_parts_, max_overlap);
+}
+
+long MeshWall::finish_parts(std::vector<ForcePart>& parts, double& max_overlap) {
   load_.fill(0.0);
   axial_torque_ = 0.0;
   records_.clear();
+  long count = 0;
+  for (ForcePart& part : parts) {  // block order: deterministic
+    for (std::size_t a = 0; a < 6; ++a) load_[a] += part.load[a];
+    axial_torque_ += part.axial_torque;
+    count += part.count;
+    overflow_ += part.overflow;
+    max_overlap = std::max(max_overlap, part.max_overlap);
+    records_.insert(records_.end(), part.records.begin(), part.records.end());
+  }
+  return count;
+}
+
+void MeshWall::add_forces_part(const ParticleStore& p, const std::vector<double>& mass, const PairCoefficients* coeffs,
+                               int ntypes, double time, double dt, std::size_t begin, std::size_t end, double* fx,
+                               double* fy, double* fz, double* tx, double* ty, double* tz, std::int32_t* ncontact,
+                               ForcePart& part) {
+  part.load.fill(0.0);
+  part.axial_torque = part.max_overlap = 0.0;
+  part.count = part.overflow = 0;
+  part.records.clear();
+  std::vector<MeshContact>& found = part.contacts;
+  std::vector<int>& slot_of = part.slot_of;
   const Pose pose = kin_.pose(time);
   const Vec3& axis = kin_.axis();
   const Vec3 axis_at{kin_.axis_point()[0] + pose.offset[0], kin_.axis_point()[1] + pose.offset[1],
                      kin_.axis_point()[2] + pose.offset[2]};
-  long count = 0;
-  for (std::size_t nk = 0; nk < near_.size(); ++nk) {
+  // near_ is in particle order: this part's entries are a contiguous range.
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(near_.begin(), near_.end(), static_cast<std::int32_t>(begin)) - near_.begin());
+  const auto last = static_cast<std::size_t>(
+      std::lower_bound(near_.begin(), near_.end(), static_cast<std::int32_t>(end)) - near_.begin());
+  for (std::size_t nk = first; nk < last; ++nk) {
     const std::int32_t ii = near_[nk];
     const auto i = static_cast<std::size_t>(ii);
     const double r = p.radius[i];
     const auto b = static_cast<std::size_t>(near_off_[nk]), e = static_cast<std::size_t>(near_off_[nk + 1]);
-    finder_->find_among(kin_.to_reference({p.x[i], p.y[i], p.z[i]}, pose), r, near_tri_.data() + b, e - b, contacts_);
+    finder_->find_among(kin_.to_reference({p.x[i], p.y[i], p.z[i]}, pose), r, near_tri_.data() + b, e - b, found,
+                        part.raw);
     std::int32_t* feat = &feature_[i * kSlots];
     std::uint8_t* touched = &touched_[i * kSlots];
     std::fill_n(touched, kSlots, std::uint8_t{0});
     const PairCoefficients& co = coeffs[static_cast<std::size_t>((p.type[i] - 1) * ntypes + (type_ - 1))];
     // Pass 1: contacts continuing on the same feature keep their slot.
-    slot_of_.assign(contacts_.size(), -1);
-    for (std::size_t c = 0; c < contacts_.size(); ++c)
+    slot_of.assign(found.size(), -1);
+    for (std::size_t c = 0; c < found.size(); ++c)
       for (int q = 0; q < kSlots; ++q)
-        if (feat[q] == contacts_[c].feature) {
-          slot_of_[c] = q;
+        if (feat[q] == found[c].feature) {
+          slot_of[c] = q;
           touched[q] = 1;
           break;
         }
     // Pass 2: a new feature takes over the history of an ended contact with a similar normal (the sphere
     // moved across a triangle boundary), else a free slot with a fresh history.
-    for (std::size_t c = 0; c < contacts_.size(); ++c) {
-      if (slot_of_[c] >= 0) continue;
-      const Vec3& nc = contacts_[c].normal;
+    for (std::size_t c = 0; c < found.size(); ++c) {
+      if (slot_of[c] >= 0) continue;
+      const Vec3& nc = found[c].normal;
       int best = -1;
       double best_dot = kInheritCosine;
       for (int q = 0; q < kSlots; ++q) {
@@ -132,14 +164,14 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
             break;
           }
       if (best >= 0) {
-        feat[best] = contacts_[c].feature;
+        feat[best] = found[c].feature;
         touched[best] = 1;
       }
-      slot_of_[c] = best;
+      slot_of[c] = best;
     }
-    for (std::size_t c = 0; c < contacts_.size(); ++c) {
-      const MeshContact& m = contacts_[c];
-      const int slot = slot_of_[c];
+    for (std::size_t c = 0; c < found.size(); ++c) {
+      const MeshContact& m = found[c];
+      const int slot = slot_of[c];
       double scratch_shear[3] = {0, 0, 0}, scratch_roll[3] = {0, 0, 0};
       double* shear = scratch_shear;
       double* roll = scratch_roll;
@@ -149,7 +181,7 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
         roll = &roll_[q];
         std::copy_n(m.normal.data(), 3, &slot_normal_[q]);
       } else {
-        ++overflow_;
+        ++part.overflow;
       }
       const Vec3 n = kin_.rotate(m.normal, pose.angle);
       const Vec3 cp = kin_.to_world(m.point, pose);
@@ -179,10 +211,10 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
       ty[i] += res.torque_i[1];
       tz[i] += res.torque_i[2];
       ++ncontact[i];
-      ++count;
-      max_overlap = std::max(max_overlap, k.overlap);
+      ++part.count;
+      part.max_overlap = std::max(part.max_overlap, k.overlap);
       const double fw[3] = {-res.force[0], -res.force[1], -res.force[2]};
-      if (record_) records_.push_back({ii, cp, {fw[0], fw[1], fw[2]}});
+      if (record_) part.records.push_back({ii, cp, {fw[0], fw[1], fw[2]}});
       const double cpw[3] = {cp[0], cp[1], cp[2]};
       double tw[3];
       cross(cpw, fw, tw);
@@ -190,15 +222,14 @@ long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mas
       double ta[3];
       cross(arm, fw, ta);
       for (std::size_t a = 0; a < 3; ++a) {
-        load_[a] += fw[a];
-        load_[3 + a] += tw[a] + res.torque_j[a];
-        axial_torque_ += (ta[a] + res.torque_j[a]) * axis[a];
+        part.load[a] += fw[a];
+        part.load[3 + a] += tw[a] + res.torque_j[a];
+        part.axial_torque += (ta[a] + res.torque_j[a]) * axis[a];
       }
     }
     for (int s = 0; s < kSlots; ++s)
       if (!touched[s]) feat[s] = -1;  // contact ended: its history goes
   }
-  return count;
 }
 
 }  // namespace sinter::granular

@@ -3,7 +3,10 @@
 // disc is carried at the disc's velocity, torque sensing, and checkpoint/resume with mesh history.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <numbers>
 #include <random>
 
@@ -46,8 +49,9 @@ PairParameters pair(double mu = 0.3, double mu_r = 0.0) {
   }
   return p;
 }
-DemSystem system(ParticleStore s, double dt, const PairParameters& p) {
+DemSystem system(ParticleStore s, double dt, const PairParameters& p, int threads = 1) {
   DemSettings set;
+  set.threads = threads;
   set.dt = dt;
   set.check_interval = 0;
   set.skin = 2e-4;
@@ -152,6 +156,27 @@ TEST(MeshDem, ParticleOnATurningDiscIsCarriedAtTheDiscsVelocity) {
   EXPECT_NEAR(std::hypot(p.x[0], p.y[0]), 0.03, 1e-3);  // friction holds it against the centrifugal pull
 }
 
+namespace {
+// n spheres against the tube's wall, among its blades, none overlapping the mesh or each other.
+ParticleStore spheres_in_tube(const TriangleMesh& tube, std::size_t n) {
+  ParticleStore s;
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), z(1.5e-3, 0.02);
+  const MeshContactFinder clear(tube, 4e-3);
+  std::vector<MeshContact> touching;
+  while (s.size() < n) {
+    const double x = 0.059 * u(rng), y = 0.059 * u(rng), zz = z(rng);
+    if (std::hypot(x, y) > 0.0589 || std::hypot(x, y) < 0.045) continue;  // against the wall, among the blades
+    clear.find({x, y, zz}, 1.05 * kR, touching);  // not inside the blades or the wall
+    bool free = touching.empty();
+    for (std::size_t i = 0; i < s.size() && free; ++i)
+      free = std::hypot(s.x[i] - x, s.y[i] - y, s.z[i] - zz) > 2.05 * kR;
+    if (free) s.push_back(x, y, zz, kR, 1);
+  }
+  return s;
+}
+}  // namespace
+
 TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
   // 300 spheres in the outer tube (with its screw blades) turning at 4 rev/s over a static floor, gravity
   // sideways so they press on the wall: the torque the tube reports about its axis equals sum(rho f_theta)
@@ -162,21 +187,8 @@ TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
   g.screw_top = 0.025;
   PartKinematics k({0, 0, 0}, {0, 0, 1});
   k.add({MotionKind::Rotation, {0, 0, 0}, 0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
-  ParticleStore s;
-  std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), z(1.5e-3, 0.02);
   const TriangleMesh tube = make_outer_tube(g);
-  const MeshContactFinder clear(tube, 4e-3);
-  std::vector<MeshContact> touching;
-  while (s.size() < 300) {
-    const double x = 0.059 * u(rng), y = 0.059 * u(rng), zz = z(rng);
-    if (std::hypot(x, y) > 0.0589 || std::hypot(x, y) < 0.045) continue;  // against the wall, among the blades
-    clear.find({x, y, zz}, 1.05 * kR, touching);  // not inside the blades or the wall
-    bool free = touching.empty();
-    for (std::size_t i = 0; i < s.size() && free; ++i)
-      free = std::hypot(s.x[i] - x, s.y[i] - y, s.z[i] - zz) > 2.05 * kR;
-    if (free) s.push_back(x, y, zz, kR, 1);
-  }
+  const ParticleStore s = spheres_in_tube(tube, 300);
   DemSystem d = system(s, 2e-6, pair(0.5));
   d.add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
   PlaneWall floor;
@@ -353,4 +365,54 @@ TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
   const double z_end = d.mesh(0).kinematics().pose(d.time()).offset[2];
   for (int k = 0; k < 1000; ++k) d.step();
   EXPECT_DOUBLE_EQ(d.mesh(0).kinematics().pose(d.time()).offset[2], z_end);
+}
+
+// With threads the mesh contacts run per block of particles (each block its own
+// particles' contacts, the load summed in block order). 2 and 4 threads share
+// the blocks: bitwise the same over 50,000 steps, the load included. One thread
+// sums in another order, and this flow (spheres thrown about by the blades) is
+// chaotic, so the 1-thread run is compared over one step from the same state:
+// round-off only, 1e-12 of the load's magnitude and 1e-15 m.
+TEST(MeshDem, ThreadedMeshPassIsBitwiseForTwoToFourThreadsAndRoundOffFromOne) {
+  ApparatusGeometry g;
+  g.height = 0.03;
+  g.screw_bottom = 0.004;
+  g.screw_top = 0.025;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
+  const TriangleMesh tube = make_outer_tube(g);
+  const ParticleStore s = spheres_in_tube(tube, 300);
+  auto make = [&](int threads) {
+    auto d = std::make_unique<DemSystem>(system(s, 2e-6, pair(0.5), threads));
+    d->add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
+    PlaneWall floor;
+    floor.type = 2;
+    d->add_plane(floor);
+    d->set_gravity(9.81, 0, -9.81);
+    return d;
+  };
+  const auto two = make(2), four = make(4);
+  two->run(50000);
+  four->run(50000);
+  ASSERT_GT(two->mesh(0).load()[0], 0.0);  // the powder presses on the tube (gravity along +x)
+  EXPECT_EQ(two->particles().x, four->particles().x);
+  EXPECT_EQ(two->particles().vy, four->particles().vy);
+  EXPECT_EQ(two->particles().wz, four->particles().wz);
+  EXPECT_EQ(two->mesh(0).load(), four->mesh(0).load());
+  EXPECT_EQ(two->mesh(0).axial_torque(), four->mesh(0).axial_torque());
+  const auto one = make(1);
+  one->restore(two->state());
+  one->step();
+  two->step();
+  double dmax = 0.0, fscale = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    dmax = std::max({dmax, std::abs(one->particles().x[i] - two->particles().x[i]),
+                     std::abs(one->particles().y[i] - two->particles().y[i])});
+  for (std::size_t a = 0; a < 3; ++a) fscale = std::max(fscale, std::abs(two->mesh(0).load()[a]));
+  std::printf("1 vs 2 threads, one step from the same state: %ld contacts, max |dx| %.3g m, load %.6g N\n",
+              two->contact_count(), dmax, fscale);
+  EXPECT_LT(dmax, 1e-15);
+  for (std::size_t a = 0; a < 6; ++a) EXPECT_NEAR(one->mesh(0).load()[a], two->mesh(0).load()[a], 1e-12 * fscale);
+  EXPECT_NEAR(one->mesh(0).axial_torque(), two->mesh(0).axial_torque(), 1e-12 * fscale * 0.06);
+  EXPECT_EQ(one->contact_count(), two->contact_count());
 }

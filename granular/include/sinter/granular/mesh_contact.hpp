@@ -40,7 +40,10 @@ public:
   void find(const Vec3& c, double reach, std::vector<MeshContact>& out) const;
   // The same among given triangles only (sorted ids, e.g. a particle's list kept between neighbour builds).
   void find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
-                  std::vector<MeshContact>& out) const;
+                  std::vector<MeshContact>& out) const { find_among(c, reach, triangles, count, out, raw_); }
+  // The same with the caller's scratch: safe from several threads at once.
+  void find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
+                  std::vector<MeshContact>& out, std::vector<MeshContact>& raw) const;
   // Triangles closer than `reach` to c (sorted ids).
   void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const;
   const TriangleMesh& mesh() const { return mesh_; }

@@ -43,11 +43,30 @@ public:
   // Upper bound of how far any point of the mesh has moved since the last build.
   double drift_since_build(double time) const;
 
+  struct ContactRecord { std::int32_t particle; Vec3 point; Vec3 force_on_wall; };
   // Adds the mesh's contact forces on the particles at `time`; coeffs is the pair table
   // (ntypes x ntypes, type ids from 1). Returns the number of contacts; raises max_overlap.
   long add_forces(const ParticleStore& p, const std::vector<double>& mass, const PairCoefficients* coeffs,
                   int ntypes, double time, double dt, double* fx, double* fy, double* fz, double* tx, double* ty,
                   double* tz, std::int32_t* ncontact, double& max_overlap);
+
+  // The same split over particle blocks for threads. Each block task calls add_forces_part on
+  // its own particles [begin, end) with its own ForcePart (they touch disjoint particles and
+  // history), then finish_parts(parts) sums the load in block order. The particles' forces are
+  // bitwise those of add_forces; the load differs from it by round-off.
+  struct ForcePart {
+    std::array<double, 6> load{};
+    double axial_torque = 0.0, max_overlap = 0.0;
+    long count = 0, overflow = 0;
+    std::vector<MeshContact> contacts, raw;  // scratch
+    std::vector<int> slot_of;                 // scratch
+    std::vector<ContactRecord> records;
+  };
+  void add_forces_part(const ParticleStore& p, const std::vector<double>& mass, const PairCoefficients* coeffs,
+                       int ntypes, double time, double dt, std::size_t begin, std::size_t end, double* fx, double* fy,
+                       double* fz, double* tx, double* ty, double* tz, std::int32_t* ncontact, ForcePart& part);
+  // Sums the parts into load(), axial_torque() and the overflow count; returns the contacts, raises max_overlap.
+  long finish_parts(std::vector<ForcePart>& parts, double& max_overlap);
 
   // Force exerted by the particles on the part, torque about the origin, at the last add_forces.
   const std::array<double, 6>& load() const { return load_; }
@@ -55,7 +74,6 @@ public:
   double axial_torque() const { return axial_torque_; }
   long overflowed_contacts() const { return overflow_; }  // contacts beyond kSlots (history not kept)
   // Keep every contact of the next add_forces calls (off by default): for diagnostics and tests.
-  struct ContactRecord { std::int32_t particle; Vec3 point; Vec3 force_on_wall; };
   void record_contacts(bool on) { record_ = on; }
   const std::vector<ContactRecord>& recorded_contacts() const { return records_; }
 
@@ -88,8 +106,7 @@ private:
   std::vector<double> shear_, roll_;   // 3 per slot
   std::vector<double> slot_normal_;    // 3 per slot: the contact normal at the last step (reference frame)
   std::vector<std::uint8_t> touched_;  // kSlots per particle, scratch
-  std::vector<MeshContact> contacts_;  // scratch
-  std::vector<int> slot_of_;           // scratch: the slot of each contact
+  std::vector<ForcePart> serial_parts_ = std::vector<ForcePart>(1);  // add_forces' one part: scratch and sums
   std::array<double, 6> load_{};
   double axial_torque_ = 0.0;
   long overflow_ = 0;
