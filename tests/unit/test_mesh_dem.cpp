@@ -175,12 +175,10 @@ ParticleStore spheres_in_tube(const TriangleMesh& tube, std::size_t n) {
   }
   return s;
 }
-}  // namespace
 
-TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
-  // 300 spheres in the outer tube (with its screw blades) turning at 4 rev/s over a static floor, gravity
-  // sideways so they press on the wall: the torque the tube reports about its axis equals sum(rho f_theta)
-  // over its contacts, and its load the sum of the contact forces.
+// 300 spheres in the outer tube (with its screw blades) turning at 4 rev/s over a static floor, gravity
+// sideways so they press on the wall.
+std::unique_ptr<DemSystem> turning_tube(int threads) {
   ApparatusGeometry g;
   g.height = 0.03;
   g.screw_bottom = 0.004;
@@ -188,15 +186,24 @@ TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
   PartKinematics k({0, 0, 0}, {0, 0, 1});
   k.add({MotionKind::Rotation, {0, 0, 0}, 0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
   const TriangleMesh tube = make_outer_tube(g);
-  const ParticleStore s = spheres_in_tube(tube, 300);
-  DemSystem d = system(s, 2e-6, pair(0.5));
-  d.add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
+  auto d = std::make_unique<DemSystem>(system(spheres_in_tube(tube, 300), 2e-6, pair(0.5), threads));
+  d->add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
   PlaneWall floor;
   floor.type = 2;
-  d.add_plane(floor);
-  d.set_gravity(9.81, 0, -9.81);
+  d->add_plane(floor);
+  d->set_gravity(9.81, 0, -9.81);
+  return d;
+}
+}  // namespace
+
+TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
+  // The turning tube: the torque it reports about its axis equals sum(rho f_theta) over its contacts, and
+  // its load the sum of the contact forces.
+  const auto owner = turning_tube(1);
+  DemSystem& d = *owner;
+  const std::size_t n = d.particles().size();
   d.run(50000);
-  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_LT(std::hypot(d.particles().x[i], d.particles().y[i]), 0.06) << i;
+  for (std::size_t i = 0; i < n; ++i) ASSERT_LT(std::hypot(d.particles().x[i], d.particles().y[i]), 0.06) << i;
   d.mesh(0).record_contacts(true);
   d.step();
   const auto& rec = d.mesh(0).recorded_contacts();
@@ -374,24 +381,7 @@ TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
 // chaotic, so the 1-thread run is compared over one step from the same state:
 // round-off only, 1e-12 of the load's magnitude and 1e-15 m.
 TEST(MeshDem, ThreadedMeshPassIsBitwiseForTwoToFourThreadsAndRoundOffFromOne) {
-  ApparatusGeometry g;
-  g.height = 0.03;
-  g.screw_bottom = 0.004;
-  g.screw_top = 0.025;
-  PartKinematics k({0, 0, 0}, {0, 0, 1});
-  k.add({MotionKind::Rotation, {0, 0, 0}, 0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
-  const TriangleMesh tube = make_outer_tube(g);
-  const ParticleStore s = spheres_in_tube(tube, 300);
-  auto make = [&](int threads) {
-    auto d = std::make_unique<DemSystem>(system(s, 2e-6, pair(0.5), threads));
-    d->add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
-    PlaneWall floor;
-    floor.type = 2;
-    d->add_plane(floor);
-    d->set_gravity(9.81, 0, -9.81);
-    return d;
-  };
-  const auto two = make(2), four = make(4);
+  const auto two = turning_tube(2), four = turning_tube(4);
   two->run(50000);
   four->run(50000);
   ASSERT_GT(two->mesh(0).load()[0], 0.0);  // the powder presses on the tube (gravity along +x)
@@ -400,12 +390,12 @@ TEST(MeshDem, ThreadedMeshPassIsBitwiseForTwoToFourThreadsAndRoundOffFromOne) {
   EXPECT_EQ(two->particles().wz, four->particles().wz);
   EXPECT_EQ(two->mesh(0).load(), four->mesh(0).load());
   EXPECT_EQ(two->mesh(0).axial_torque(), four->mesh(0).axial_torque());
-  const auto one = make(1);
+  const auto one = turning_tube(1);
   one->restore(two->state());
   one->step();
   two->step();
   double dmax = 0.0, fscale = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i)
+  for (std::size_t i = 0; i < one->particles().size(); ++i)
     dmax = std::max({dmax, std::abs(one->particles().x[i] - two->particles().x[i]),
                      std::abs(one->particles().y[i] - two->particles().y[i])});
   for (std::size_t a = 0; a < 3; ++a) fscale = std::max(fscale, std::abs(two->mesh(0).load()[a]));
