@@ -114,7 +114,7 @@ const FileSchema& dem_schema() {
          {number("dt", std::nullopt, "s", "time step").above(0.0),
           number("time", std::nullopt, "s", "simulated time").above(0.0),
           number("skin", 0.0, "m", "Verlet skin; 0 = 0.2 x largest radius").at_least(0.0),
-          integer("threads", 1, "threads of the force loop, a persistent team (same count, same result)").range(1, 1024),
+          integer("threads", 1, "threads of the step (a persistent team); the result depends only on the count and is the same for 2 to 8; 2 threads measured 1.3-1.5x on 20,736 spheres, 1.03x on 1,272 (docs/dem.md)").range(1, 1024),
           integer("reorder_interval", 10,
                   "sort the particle storage along a Morton curve every this many neighbour builds (0 = never); "
                   "outputs stay in input order").range(0, 1000000),
