@@ -524,7 +524,7 @@ void DemSystem::build_neighbours() {
   plane_points0_.clear();
   for (const auto& w : planes_) plane_points0_.insert(plane_points0_.end(), {w.point[0], w.point[1], w.point[2]});
   build_wall_lists();
-  for (auto& m : meshes_) m.build_near(p_, skin_, time_);
+  build_mesh_near();
   derive_live();
   setup_threads();
 }
@@ -1042,6 +1042,29 @@ void DemSystem::finish_forces() {
   }
   contacts_ += mesh_contacts_;
   max_overlap_ = std::max(max_overlap_, mesh_overlap_);
+}
+
+// The mesh walls' near lists at a build: with threads, in particle ranges on the
+// team (any range on any thread; concatenated in range order, so the lists are
+// those of the serial build).
+void DemSystem::build_mesh_near() {
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  if (nt == 1 || meshes_.empty()) {
+    for (auto& m : meshes_) m.build_near(p_, skin_, time_);
+    return;
+  }
+  const std::size_t n = p_.size(), parts = 4 * nt;
+  near_parts_.resize(meshes_.size());
+  for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    meshes_[m].begin_near(time_);
+    near_parts_[m].resize(parts);
+  }
+  auto part = [&](std::size_t k) {
+    for (std::size_t m = 0; m < meshes_.size(); ++m)
+      meshes_[m].build_near_part(p_, skin_, k * n / parts, (k + 1) * n / parts, near_parts_[m][k]);
+  };
+  team().run(part, parts);
+  for (std::size_t m = 0; m < meshes_.size(); ++m) meshes_[m].finish_near(near_parts_[m]);
 }
 
 // Mesh walls, after the particle forces and before the kick: their pose is a function of the current

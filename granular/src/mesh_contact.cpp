@@ -83,8 +83,8 @@ MeshContactFinder::MeshContactFinder(const TriangleMesh& mesh, double bin_size) 
   }
 }
 
-void MeshContactFinder::gather(const Vec3& c, double reach) const {
-  candidates_.clear();
+void MeshContactFinder::gather(const Vec3& c, double reach, std::vector<std::int32_t>& candidates) const {
+  candidates.clear();
   std::int64_t b0[3], b1[3];
   for (std::size_t a = 0; a < 3; ++a) {
     const double lo = (c[a] - reach - lo_[a]) / h_, hi = (c[a] + reach - lo_[a]) / h_;
@@ -96,16 +96,17 @@ void MeshContactFinder::gather(const Vec3& c, double reach) const {
     for (std::int64_t j = b0[1]; j <= b1[1]; ++j)
       for (std::int64_t k = b0[2]; k <= b1[2]; ++k) {
         const auto b = static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k);
-        candidates_.insert(candidates_.end(), bin_tri_.begin() + bin_off_[b], bin_tri_.begin() + bin_off_[b + 1]);
+        candidates.insert(candidates.end(), bin_tri_.begin() + bin_off_[b], bin_tri_.begin() + bin_off_[b + 1]);
       }
-  std::sort(candidates_.begin(), candidates_.end());
-  candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 }
 
-void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const {
-  gather(c, reach);
+void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out,
+                                         std::vector<std::int32_t>& candidates) const {
+  gather(c, reach, candidates);
   out.clear();
-  for (std::int32_t t : candidates_) {
+  for (std::int32_t t : candidates) {
     const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
     int region = 0;
     const Vec3 q = closest_point_on_triangle(c, mesh_.vertex(static_cast<std::size_t>(tri[0])),
@@ -117,7 +118,7 @@ void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vecto
 }
 
 void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContact>& out) const {
-  gather(c, reach);
+  gather(c, reach, candidates_);
   find_among(c, reach, candidates_.data(), candidates_.size(), out);
 }
 

@@ -54,21 +54,43 @@ void MeshWall::permute(const std::vector<std::int32_t>& order) {
 }
 
 void MeshWall::build_near(const ParticleStore& p, double skin, double time) {
+  begin_near(time);
+  near_parts_.resize(1);
+  build_near_part(p, skin, 0, p.size(), near_parts_[0]);
+  finish_near(near_parts_);
+}
+
+void MeshWall::begin_near(double time) {
   build_time_ = time;
   build_pose_ = kin_.pose(time);
-  near_.clear();
-  near_off_.assign(1, 0);
-  near_tri_.clear();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+}
+
+void MeshWall::build_near_part(const ParticleStore& p, double skin, std::size_t begin, std::size_t end,
+                               NearPart& part) {
+  part.near.clear();
+  part.tri.clear();
+  part.count.clear();
+  for (std::size_t i = begin; i < end; ++i) {
     const Vec3 c = kin_.to_reference({p.x[i], p.y[i], p.z[i]}, build_pose_);
-    finder_->triangles_within(c, p.radius[i] + skin, scratch_tri_);
-    if (!scratch_tri_.empty()) {
-      near_.push_back(static_cast<std::int32_t>(i));
-      near_tri_.insert(near_tri_.end(), scratch_tri_.begin(), scratch_tri_.end());
-      near_off_.push_back(static_cast<std::int64_t>(near_tri_.size()));
+    finder_->triangles_within(c, p.radius[i] + skin, part.scratch, part.candidates);
+    if (!part.scratch.empty()) {
+      part.near.push_back(static_cast<std::int32_t>(i));
+      part.tri.insert(part.tri.end(), part.scratch.begin(), part.scratch.end());
+      part.count.push_back(static_cast<std::int64_t>(part.scratch.size()));
     } else {
       std::fill_n(&feature_[i * kSlots], kSlots, -1);  // out of reach: any history ends
     }
+  }
+}
+
+void MeshWall::finish_near(const std::vector<NearPart>& parts) {
+  near_.clear();
+  near_off_.assign(1, 0);
+  near_tri_.clear();
+  for (const NearPart& part : parts) {
+    near_.insert(near_.end(), part.near.begin(), part.near.end());
+    near_tri_.insert(near_tri_.end(), part.tri.begin(), part.tri.end());
+    for (const std::int64_t c : part.count) near_off_.push_back(near_off_.back() + c);
   }
 }
 

@@ -256,6 +256,8 @@ private:
   std::vector<std::array<double, 6>> plane_load_, cylinder_load_;
   std::vector<MeshWall> meshes_;
   void mesh_forces();
+  void build_mesh_near();
+  std::vector<std::vector<MeshWall::NearPart>> near_parts_;  // per mesh, per particle range (threads)
   std::vector<std::vector<MeshWall::ForcePart>> mesh_parts_;  // per mesh, per block (threads)
   long mesh_contacts_ = 0;
   double mesh_overlap_ = 0.0;

@@ -45,7 +45,12 @@ public:
   void find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
                   std::vector<MeshContact>& out, std::vector<MeshContact>& raw) const;
   // Triangles closer than `reach` to c (sorted ids).
-  void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const;
+  void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const {
+    triangles_within(c, reach, out, candidates_);
+  }
+  // The same with the caller's scratch: safe from several threads at once.
+  void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out,
+                        std::vector<std::int32_t>& candidates) const;
   const TriangleMesh& mesh() const { return mesh_; }
 
 private:
@@ -57,7 +62,7 @@ private:
   std::vector<std::int32_t> bin_tri_;
   mutable std::vector<std::int32_t> candidates_;  // scratch (not thread-safe: one finder per thread)
   mutable std::vector<MeshContact> raw_;
-  void gather(const Vec3& c, double reach) const;  // candidates_ from the bins
+  void gather(const Vec3& c, double reach, std::vector<std::int32_t>& candidates) const;  // from the bins
 };
 
 }  // namespace sinter::granular

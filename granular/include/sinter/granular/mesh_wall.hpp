@@ -40,6 +40,16 @@ public:
   // Reorder per-particle state: new index k holds old particle order[k].
   void permute(const std::vector<std::int32_t>& order);
   void build_near(const ParticleStore& p, double skin, double time);
+  // The same split over particle ranges for threads: begin_near(time), then
+  // build_near_part on disjoint ranges [begin, end) with a NearPart each (any
+  // thread), then finish_near(parts) in range order: the same list as build_near.
+  struct NearPart {
+    std::vector<std::int32_t> near, tri, scratch, candidates;
+    std::vector<std::int64_t> count;  // triangles per near particle
+  };
+  void begin_near(double time);
+  void build_near_part(const ParticleStore& p, double skin, std::size_t begin, std::size_t end, NearPart& part);
+  void finish_near(const std::vector<NearPart>& parts);
   // Upper bound of how far any point of the mesh has moved since the last build.
   double drift_since_build(double time) const;
 
@@ -100,7 +110,8 @@ private:
   // For each near particle, the triangles within its radius + skin at the build (CSR): only they can
   // touch it before the next build, so the force pass tests them alone, without the bins.
   std::vector<std::int64_t> near_off_;
-  std::vector<std::int32_t> near_tri_, scratch_tri_;
+  std::vector<std::int32_t> near_tri_;
+  std::vector<NearPart> near_parts_;  // build_near's one part (reused)
   Pose build_pose_{};
   std::vector<std::int32_t> feature_;  // kSlots per particle, -1 = free
   std::vector<double> shear_, roll_;   // 3 per slot
