@@ -234,6 +234,21 @@ DemSystem::Team& DemSystem::team() {
   return *team_;
 }
 
+template <class F>
+void DemSystem::run_parts(F& f, std::size_t parts) {
+  if (settings_.threads <= 1) {
+    for (std::size_t k = 0; k < parts; ++k) f(k);
+    return;
+  }
+  team().run(f, parts);
+}
+
+// One range with one thread; else 4 per thread, a few thousand particles each.
+std::size_t DemSystem::build_part_count() const {
+  const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  return nt == 1 ? 1 : 4 * nt;
+}
+
 DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, DemSettings settings)
     : p_(std::move(particles)), types_(std::move(types)), ntypes_(static_cast<int>(types_.size())),
       settings_(settings) {
@@ -468,52 +483,65 @@ void DemSystem::build_neighbours() {
     cell_next_[ii] = static_cast<std::int32_t>(cell_head_[static_cast<std::size_t>(id)]);
     cell_head_[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(ii);
   }
+  // The rows, in particle ranges on the team: each range lists its rows'
+  // partners (sorted) and their counts; the ranges are joined in order.
   std::vector<std::int64_t> new_offset(n + 1, 0);
-  std::vector<std::int32_t> new_nbr;
-  new_nbr.reserve(nbr_.size() + n);
-  std::vector<std::int32_t> row;
-  for (std::size_t i = 0; i < n; ++i) {
-    long c[3];
-    cell_of(i, c);
-    row.clear();
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
-          if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2]) continue;
-          for (std::int64_t j = cell_head_[static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx)]; j >= 0;
-               j = cell_next_[static_cast<std::size_t>(j)]) {
-            if (static_cast<std::size_t>(j) <= i) continue;
-            const auto ju = static_cast<std::size_t>(j);
-            const double ddx = p_.x[i] - p_.x[ju], ddy = p_.y[i] - p_.y[ju], ddz = p_.z[i] - p_.z[ju];
-            const double cut = p_.radius[i] + p_.radius[ju] + skin_;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) row.push_back(static_cast<std::int32_t>(j));
+  const std::size_t parts = build_part_count();
+  build_rows_.resize(parts);
+  auto search = [&](std::size_t k) {
+    std::vector<std::int32_t>& out = build_rows_[k];
+    out.clear();
+    for (std::size_t i = k * n / parts, ie = (k + 1) * n / parts; i < ie; ++i) {
+      long c[3];
+      cell_of(i, c);
+      const std::size_t row_start = out.size();
+      for (long dz = -1; dz <= 1; ++dz)
+        for (long dy = -1; dy <= 1; ++dy)
+          for (long dx = -1; dx <= 1; ++dx) {
+            const long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
+            if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2]) continue;
+            for (std::int64_t j = cell_head_[static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx)]; j >= 0;
+                 j = cell_next_[static_cast<std::size_t>(j)]) {
+              if (static_cast<std::size_t>(j) <= i) continue;
+              const auto ju = static_cast<std::size_t>(j);
+              const double ddx = p_.x[i] - p_.x[ju], ddy = p_.y[i] - p_.y[ju], ddz = p_.z[i] - p_.z[ju];
+              const double cut = p_.radius[i] + p_.radius[ju] + skin_;
+              if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) out.push_back(static_cast<std::int32_t>(j));
+            }
           }
-        }
-    std::sort(row.begin(), row.end());
-    new_nbr.insert(new_nbr.end(), row.begin(), row.end());
-    new_offset[i + 1] = static_cast<std::int64_t>(new_nbr.size());
-  }
-  // Carry the contact history of pairs present in both lists (rows are sorted).
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_start), out.end());
+      new_offset[i + 1] = static_cast<std::int64_t>(out.size() - row_start);
+    }
+  };
+  run_parts(search, parts);
+  for (std::size_t i = 0; i < n; ++i) new_offset[i + 1] += new_offset[i];
+  std::vector<std::int32_t> new_nbr(static_cast<std::size_t>(new_offset[n]));
   std::vector<double> new_shear(3 * new_nbr.size(), 0.0), new_roll(3 * new_nbr.size(), 0.0);
-  if (!nbr_offset_.empty()) {
-    for (std::size_t i = 0; i < n; ++i) {
+  // Per range: its rows into the joined list, and the contact history of the
+  // pairs present in both lists carried (rows are sorted).
+  const bool carry = !nbr_offset_.empty();
+  auto join = [&](std::size_t k) {
+    const std::size_t i0 = k * n / parts, ie = (k + 1) * n / parts;
+    std::copy(build_rows_[k].begin(), build_rows_[k].end(), new_nbr.begin() + new_offset[i0]);
+    if (!carry) return;
+    for (std::size_t i = i0; i < ie; ++i) {
       std::int64_t a = nbr_offset_[i], b = new_offset[i];
       const std::int64_t ae = nbr_offset_[i + 1], be = new_offset[i + 1];
       while (a < ae && b < be) {
         if (nbr_[static_cast<std::size_t>(a)] < new_nbr[static_cast<std::size_t>(b)]) ++a;
         else if (nbr_[static_cast<std::size_t>(a)] > new_nbr[static_cast<std::size_t>(b)]) ++b;
         else {
-          for (int k = 0; k < 3; ++k) {
-            new_shear[static_cast<std::size_t>(3 * b + k)] = shear_[static_cast<std::size_t>(3 * a + k)];
-            new_roll[static_cast<std::size_t>(3 * b + k)] = roll_[static_cast<std::size_t>(3 * a + k)];
+          for (int q = 0; q < 3; ++q) {
+            new_shear[static_cast<std::size_t>(3 * b + q)] = shear_[static_cast<std::size_t>(3 * a + q)];
+            new_roll[static_cast<std::size_t>(3 * b + q)] = roll_[static_cast<std::size_t>(3 * a + q)];
           }
           ++a;
           ++b;
         }
       }
     }
-  }
+  };
+  run_parts(join, parts);
   nbr_offset_ = std::move(new_offset);
   nbr_ = std::move(new_nbr);
   shear_ = std::move(new_shear);
@@ -645,11 +673,15 @@ void DemSystem::reorder(const double lo[3], double h, const long dims[3]) {
 
 void DemSystem::derive_live() {
   live_.resize(nbr_.size());
-  for (std::size_t s = 0; s < nbr_.size(); ++s) {
-    const double* a = &shear_[3 * s];
-    const double* b = &roll_[3 * s];
-    live_[s] = (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0 || b[0] != 0.0 || b[1] != 0.0 || b[2] != 0.0) ? 1 : 0;
-  }
+  const std::size_t ns = nbr_.size(), parts = build_part_count();
+  auto part = [&](std::size_t k) {
+    for (std::size_t s = k * ns / parts, se = (k + 1) * ns / parts; s < se; ++s) {
+      const double* a = &shear_[3 * s];
+      const double* b = &roll_[3 * s];
+      live_[s] = (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0 || b[0] != 0.0 || b[1] != 0.0 || b[2] != 0.0) ? 1 : 0;
+    }
+  };
+  run_parts(part, parts);
 }
 
 // The (particle, wall) list from the build positions; the history of pairs in
@@ -740,25 +772,38 @@ void DemSystem::setup_threads() {
   ghost_in_.clear();
   if (nb > 1 && !nbr_offset_.empty()) {
     nbr_write_.resize(nbr_.size());
-    std::vector<std::int32_t> foreign;
-    for (std::size_t bl = 0; bl < nb; ++bl) {
-      const auto s0 = static_cast<std::size_t>(nbr_offset_[row_split_[bl]]);
-      const auto s1 = static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]]);
+    // Per block (on the team): its foreign partners, sorted; then, once every
+    // block's ghost base is known, where each of its slots writes.
+    build_rows_.resize(std::max(build_rows_.size(), nb));
+    auto slots_of = [&](std::size_t bl) {
+      return std::pair{static_cast<std::size_t>(nbr_offset_[row_split_[bl]]),
+                       static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]])};
+    };
+    auto find_foreign = [&](std::size_t bl) {
+      std::vector<std::int32_t>& foreign = build_rows_[bl];
       foreign.clear();
+      const auto [s0, s1] = slots_of(bl);
       for (std::size_t s = s0; s < s1; ++s)
         if (owner_[static_cast<std::size_t>(nbr_[s])] != static_cast<std::int32_t>(bl)) foreign.push_back(nbr_[s]);
       std::sort(foreign.begin(), foreign.end());
       foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
-      const std::size_t base = ghost_target_.size();
+    };
+    run_parts(find_foreign, nb);
+    for (std::size_t bl = 0; bl < nb; ++bl) ghost_split_[bl + 1] = ghost_split_[bl] + build_rows_[bl].size();
+    auto write_slots = [&](std::size_t bl) {
+      const std::vector<std::int32_t>& foreign = build_rows_[bl];
+      const auto [s0, s1] = slots_of(bl);
+      const std::size_t base = n + ghost_split_[bl];
       for (std::size_t s = s0; s < s1; ++s) {
         const std::int32_t j = nbr_[s];
         nbr_write_[s] = owner_[static_cast<std::size_t>(j)] == static_cast<std::int32_t>(bl)
                             ? j
-                            : static_cast<std::int32_t>(n + base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
+                            : static_cast<std::int32_t>(base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
       }
-      ghost_target_.insert(ghost_target_.end(), foreign.begin(), foreign.end());
-      ghost_split_[bl + 1] = ghost_target_.size();
-    }
+    };
+    run_parts(write_slots, nb);
+    ghost_target_.reserve(ghost_split_[nb]);
+    for (std::size_t bl = 0; bl < nb; ++bl) ghost_target_.insert(ghost_target_.end(), build_rows_[bl].begin(), build_rows_[bl].end());
     // Per block, the ghosts that add to its particles, in ghost order (so in
     // the order of the blocks that wrote them): a fixed summation order.
     for (const std::int32_t j : ghost_target_) ++ghost_in_offset_[static_cast<std::size_t>(owner_[static_cast<std::size_t>(j)]) + 1];

@@ -202,6 +202,13 @@ private:
   std::vector<double> x0_, y0_, z0_;     // positions at the last build
   std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
   std::vector<std::int32_t> cell_next_;
+  std::vector<std::vector<std::int32_t>> build_rows_;  // per particle range of a build: its rows' partners (reused)
+  // Runs f(0) .. f(parts - 1): on the team with threads, else in order. For the
+  // loops of a rebuild over particle ranges, whose results are put together in
+  // range order, so that they are those of the serial loop.
+  template <class F>
+  void run_parts(F& f, std::size_t parts);
+  std::size_t build_part_count() const;
 
   // Threads: the rows are cut into blocks [row_split_[b], row_split_[b+1]), the
   // tasks of every parallel phase. Block b owns its particles and writes their
