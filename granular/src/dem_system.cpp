@@ -469,19 +469,35 @@ void DemSystem::build_neighbours() {
   for (int a = 0; a < 3; ++a) dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
   if (settings_.reorder_interval > 0 && n > 1 && (builds_ - 1) % settings_.reorder_interval == 0) reorder(lo, h, dims);
   const long ncell = n > 0 ? dims[0] * dims[1] * dims[2] : 1;
-  cell_head_.assign(static_cast<std::size_t>(ncell), -1);
-  cell_next_.assign(n, -1);
   auto cell_of = [&](std::size_t i, long c[3]) {
     const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
     for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / h));
   };
-  // Insert in reverse so each cell's chain lists particles in increasing index.
-  for (std::size_t ii = n; ii-- > 0;) {
+  // A counting sort by cell; filled in increasing index, so each cell lists its
+  // particles in increasing index.
+  cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
+  cell_id_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     long c[3];
-    cell_of(ii, c);
-    const long id = (c[2] * dims[1] + c[1]) * dims[0] + c[0];
-    cell_next_[ii] = static_cast<std::int32_t>(cell_head_[static_cast<std::size_t>(id)]);
-    cell_head_[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(ii);
+    cell_of(i, c);
+    cell_id_[i] = static_cast<std::int32_t>((c[2] * dims[1] + c[1]) * dims[0] + c[0]);
+    ++cell_start_[static_cast<std::size_t>(cell_id_[i]) + 1];
+  }
+  for (std::size_t c = 0; c < static_cast<std::size_t>(ncell); ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_members_.resize(n);
+  cell_xyzr_.resize(4 * n);
+  {
+    std::vector<std::int64_t>& fill = cell_start_;  // advanced per cell, restored below
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id_[i])]++);
+      cell_members_[k] = static_cast<std::int32_t>(i);
+      cell_xyzr_[4 * k] = p_.x[i];
+      cell_xyzr_[4 * k + 1] = p_.y[i];
+      cell_xyzr_[4 * k + 2] = p_.z[i];
+      cell_xyzr_[4 * k + 3] = p_.radius[i];
+    }
+    for (std::size_t c = static_cast<std::size_t>(ncell); c > 0; --c) fill[c] = fill[c - 1];
+    fill[0] = 0;
   }
   // The rows, in particle ranges on the team: each range lists its rows'
   // partners (sorted) and their counts; the ranges are joined in order.
@@ -489,24 +505,32 @@ void DemSystem::build_neighbours() {
   const std::size_t parts = build_part_count();
   build_rows_.resize(parts);
   auto search = [&](std::size_t k) {
+    // Local copies of the pointers: the appends could alias the members, which the
+    // compiler would then reload on every candidate.
+    const std::int64_t* __restrict cstart = cell_start_.data();
+    const std::int32_t* __restrict cmem = cell_members_.data();
+    const double* __restrict cpos = cell_xyzr_.data();
+    const double skin = skin_;
     std::vector<std::int32_t>& out = build_rows_[k];
     out.clear();
     for (std::size_t i = k * n / parts, ie = (k + 1) * n / parts; i < ie; ++i) {
       long c[3];
       cell_of(i, c);
+      const double xi = p_.x[i], yi = p_.y[i], zi = p_.z[i], ri = p_.radius[i];
       const std::size_t row_start = out.size();
       for (long dz = -1; dz <= 1; ++dz)
         for (long dy = -1; dy <= 1; ++dy)
           for (long dx = -1; dx <= 1; ++dx) {
             const long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
             if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2]) continue;
-            for (std::int64_t j = cell_head_[static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx)]; j >= 0;
-                 j = cell_next_[static_cast<std::size_t>(j)]) {
+            const auto cell = static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx);
+            for (auto q = static_cast<std::size_t>(cstart[cell]), qe = static_cast<std::size_t>(cstart[cell + 1]); q < qe; ++q) {
+              const std::int32_t j = cmem[q];
               if (static_cast<std::size_t>(j) <= i) continue;
-              const auto ju = static_cast<std::size_t>(j);
-              const double ddx = p_.x[i] - p_.x[ju], ddy = p_.y[i] - p_.y[ju], ddz = p_.z[i] - p_.z[ju];
-              const double cut = p_.radius[i] + p_.radius[ju] + skin_;
-              if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) out.push_back(static_cast<std::int32_t>(j));
+              const double* pj = cpos + 4 * q;
+              const double ddx = xi - pj[0], ddy = yi - pj[1], ddz = zi - pj[2];
+              const double cut = ri + pj[3] + skin;
+              if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) out.push_back(j);
             }
           }
       std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_start), out.end());

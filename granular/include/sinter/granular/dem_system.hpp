@@ -200,8 +200,11 @@ private:
   std::vector<double> shear_, roll_;     // 3 per neighbour slot
   std::vector<std::uint8_t> live_;       // per slot: its history may be non-zero (derived, not state)
   std::vector<double> x0_, y0_, z0_;     // positions at the last build
-  std::vector<std::int64_t> cell_head_;  // work arrays for the cell list (reused)
-  std::vector<std::int32_t> cell_next_;
+  // The cell list of a build (work arrays, reused): particles sorted by cell (in
+  // increasing index within a cell), with their x, y, z, r packed in that order.
+  std::vector<std::int64_t> cell_start_;
+  std::vector<std::int32_t> cell_members_, cell_id_;
+  std::vector<double> cell_xyzr_;
   std::vector<std::vector<std::int32_t>> build_rows_;  // per particle range of a build: its rows' partners (reused)
   // Runs f(0) .. f(parts - 1): on the team with threads, else in order. For the
   // loops of a rebuild over particle ranges, whose results are put together in
