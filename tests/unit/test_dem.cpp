@@ -522,7 +522,8 @@ namespace {
 // A poured bed in a box with moving spheres and all contact terms (history,
 // epsd2, SJKR), built from randomly ordered insertion, so the Morton reordering
 // really permutes the storage; skin small so that the neighbours are rebuilt often.
-std::unique_ptr<DemSystem> reorder_bed(int reorder_interval, int threads = 1) {
+// start: these particles instead of the seeded insertion.
+std::unique_ptr<DemSystem> reorder_bed(int reorder_interval, int threads = 1, const ParticleStore* start = nullptr) {
   InsertionRequest r;
   r.region = BoxRegion{{0, 0, 0}, {10e-3, 10e-3, 30e-3}};
   r.radius = 1e-3;
@@ -534,7 +535,8 @@ std::unique_ptr<DemSystem> reorder_bed(int reorder_interval, int threads = 1) {
   set.skin = 0.05e-3;
   set.reorder_interval = reorder_interval;
   set.threads = threads;
-  auto d = std::make_unique<DemSystem>(insert_random(r), std::vector<MaterialType>{MaterialType{kRho, 5e6, kNu}}, set);
+  auto d = std::make_unique<DemSystem>(start ? *start : insert_random(r),
+                                       std::vector<MaterialType>{MaterialType{kRho, 5e6, kNu}}, set);
   PairParameters p = material(0.5, false, 0.3);
   p.rolling = RollingModel::EPSD2;
   p.rolling_friction = 0.1;
@@ -640,6 +642,27 @@ TEST(DemThreads, TwoToEightThreadsGiveBitwiseTheSameResult) {
   std::printf("1 thread vs 2 threads: max |dx| %.3g m\n", dmax);
   EXPECT_LT(dmax, 1e-12);
   EXPECT_EQ(one->contact_count(), two->contact_count());
+}
+
+// With threads the rebuild searches particle ranges on the team and joins them
+// in order: from the same positions, the neighbour list of 1, 3 and 8 threads
+// (1, 12 and 32 ranges) must be the serial one, slot for slot.
+TEST(DemThreads, ThreadedRebuildGivesTheSerialNeighbourList) {
+  auto settling = reorder_bed(2, 1);
+  settling->run(40000);  // 0.08 s: poured and landed, several pairs per row
+  const ParticleStore settled = settling->particles();
+  auto serial = reorder_bed(2, 1, &settled);
+  serial->step();  // the first build, from the settled positions
+  const DemState a = serial->state();
+  ASSERT_GT(a.nbr.size(), 300u);
+  for (int threads : {3, 8}) {
+    auto threaded = reorder_bed(2, threads, &settled);
+    threaded->step();
+    const DemState b = threaded->state();
+    EXPECT_EQ(a.nbr_offset, b.nbr_offset) << threads;
+    EXPECT_EQ(a.nbr, b.nbr) << threads;
+    EXPECT_EQ(a.particles.id, b.particles.id) << threads;  // the same storage order
+  }
 }
 
 // run(k) leaves each step's closing half kick to the next step's drift (one
