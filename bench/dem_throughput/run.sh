@@ -38,7 +38,9 @@ if [[ " $beds " == *" settling "* && ! -s "$out/settling_bed.csv" ]]; then
   mv "$out/settling_bed.csv.tmp" "$out/settling_bed.csv"
 fi
 if [[ " $beds " == *" settling "* ]]; then
-  "$py" "$here/bed_from_csv.py" "$out/settling_bed.csv" 1050 "$out/settling_bed.data"
+  # The box of make_bed.py's data file (24 x 1.998 mm + 0.02 mm square, 80 mm high); the walls are fixes in in.throughput.
+  "$py" "$root/bench/settling/make_liggghts_data.py" --velocities "$out/settling_bed.csv" 1050 \
+    0 0.047972 0 0.047972 0 0.08 "$out/settling_bed.data"
   echo "settling bed: sha256 $(sha256sum "$out/settling_bed.csv" | cut -c1-16)"
 fi
 results="$out/times.txt"
