@@ -437,7 +437,9 @@ int dem_command(const RunOptions& o) {
   }
   j["stability"] = {{"safe_dt", st.safe_dt}, {"limiting", st.limiting}, {"hertz_time", st.hertz_time},
                     {"rayleigh_time", st.rayleigh_time}, {"damping_limit", st.damping_limit},
-                    {"oscillation_limit", st.oscillation_limit}};
+                    {"oscillation_limit", st.oscillation_limit},
+                    {"tangential_damping_limit", st.tangential_damping_limit},
+                    {"tangential_oscillation_limit", st.tangential_oscillation_limit}};
   auto moves = nlohmann::ordered_json::array();
   for (const auto& r : scene.schedule.records()) {
     nlohmann::ordered_json m = {{"name", r.name}, {"start", std::isfinite(r.start) ? nlohmann::ordered_json(r.start) : nullptr},

@@ -379,6 +379,10 @@ StabilityReport DemSystem::stability() const {
   for (double r : p_.radius) rmin = std::min(rmin, r);
   if (!std::isfinite(rmin)) return best;
   const double v = settings_.max_impact_speed;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Every pair is estimated as two spheres of the smallest radius and the denser material (m* = m/2,
+  // R* = r/2), walls included: for a sphere on an aluminium wall that mass is 1.3x the sphere's, so the
+  // estimate of a wall contact's time is about 10 % long (docs/dem.md).
   for (int a = 1; a <= ntypes_; ++a)
     for (int b = a; b <= ntypes_; ++b) {
       const auto k = static_cast<std::size_t>((a - 1) * ntypes_ + (b - 1));
@@ -398,11 +402,22 @@ StabilityReport DemSystem::stability() const {
       const double dmax = hertz_max_overlap(meff, reff, y_equiv, v);
       const double klin = 1.5 * K * std::sqrt(dmax);
       s.oscillation_limit = 2.0 / std::sqrt(klin / meff);
-      double damping = 0.0;
-      if (p.normal == NormalModel::HertzPaper) damping = c.a_gn * std::pow(dmax, 0.25);
-      else if (p.normal == NormalModel::HertzStiffness) damping = c.a_gn * meff * std::sqrt(reff * dmax);
-      else damping = c.a_gn * std::sqrt(std::sqrt(reff * dmax) * meff);
-      s.damping_limit = damping > 0.0 ? 2.0 * meff / damping : std::numeric_limits<double>::infinity();
+      // The dashpot coefficient of each form at the maximum overlap; a is a_gn or a_gt.
+      auto dashpot = [&](double coefficient) {
+        if (p.normal == NormalModel::HertzPaper) return coefficient * std::pow(dmax, 0.25);
+        if (p.normal == NormalModel::HertzStiffness) return coefficient * meff * std::sqrt(reff * dmax);
+        return coefficient * std::sqrt(std::sqrt(reff * dmax) * meff);
+      };
+      const double damping = dashpot(c.a_gn);
+      s.damping_limit = damping > 0.0 ? 2.0 * meff / damping : inf;
+      s.tangential_damping_limit = s.tangential_oscillation_limit = inf;
+      if (p.tangential) {
+        const double mt = 2.0 / 7.0 * meff;
+        const double kt = c.a_kt * (p.normal == NormalModel::HertzPaper ? std::sqrt(dmax) : std::sqrt(reff * dmax));
+        const double ct = dashpot(c.a_gt);
+        if (kt > 0.0) s.tangential_oscillation_limit = 2.0 / std::sqrt(kt / mt);
+        if (ct > 0.0) s.tangential_damping_limit = 2.0 * mt / ct;
+      }
       if (p.normal == NormalModel::HertzMaterial) {
         const double nu = std::max(p.poisson_i, p.poisson_j);
         const double G = std::min(p.youngs_modulus_i, p.youngs_modulus_j) / (2.0 * (1.0 + nu));
@@ -411,12 +426,13 @@ StabilityReport DemSystem::stability() const {
       // Accuracy and stability bounds; the smallest sets the safe step.
       const std::pair<double, const char*> limits[] = {
           {s.hertz_time / 50.0, "Hertz contact time / 50 at the largest impact speed"},
-          {s.rayleigh_time > 0.0 ? 0.2 * s.rayleigh_time : std::numeric_limits<double>::infinity(),
-           "0.2 x Rayleigh time"},
+          {s.rayleigh_time > 0.0 ? 0.2 * s.rayleigh_time : inf, "0.2 x Rayleigh time"},
           {0.2 * s.oscillation_limit, "0.2 x 2/omega of the stiffest contact (explicit stability)"},
           {0.5 * s.damping_limit, "0.5 x 2 m*/c damping limit of the explicit scheme"},
+          {0.2 * s.tangential_oscillation_limit, "0.2 x 2/omega_t of the tangential spring (explicit stability)"},
+          {0.5 * s.tangential_damping_limit, "0.5 x 2 m_t/c_t tangential damping limit of the explicit scheme"},
       };
-      s.safe_dt = std::numeric_limits<double>::infinity();
+      s.safe_dt = inf;
       for (const auto& [dt, name] : limits)
         if (dt < s.safe_dt) { s.safe_dt = dt; s.limiting = name; }
       std::ostringstream tag;
@@ -433,7 +449,8 @@ void DemSystem::check_time_step() const {
     std::ostringstream o;
     o << "DEM time step dt = " << settings_.dt << " s is unstable or inaccurate: limited by " << s.limiting
       << "; use dt <= " << s.safe_dt << " s (Hertz time " << s.hertz_time << " s, damping limit " << s.damping_limit
-      << " s, oscillation limit " << s.oscillation_limit << " s";
+      << " s, oscillation limit " << s.oscillation_limit << " s, tangential damping limit "
+      << s.tangential_damping_limit << " s, tangential oscillation limit " << s.tangential_oscillation_limit << " s";
     if (s.rayleigh_time > 0.0) o << ", Rayleigh time " << s.rayleigh_time << " s";
     o << ")";
     throw std::invalid_argument(o.str());

@@ -238,6 +238,71 @@ TEST(DemStability, PaperStiffnessTableAtItsTimeStep) {
   EXPECT_GT(lig.stability().safe_dt, 5e-7);
 }
 
+// The tangential dashpot acts on the contact point's slip, which a force changes through both spheres'
+// translation and rotation: effective mass m_t = 2/7 m* for solid spheres. The explicit scheme (kicks on
+// half-step velocities) multiplies the slip by 1 - c_t dt / m_t each step, so it is stable for
+// dt < 2 m_t / c_t and not above. Two spheres held at the SJKR equilibrium overlap, sticking (mu = 10),
+// with a tangential dashpot only (kt = 0): per step the slip is multiplied by 1 - c_t dt / m_t, -0.8 at
+// 0.9 of the limit (decays) and -1.2 at 1.1 (grows), measured over steps 20-40 to 2 %.
+TEST(DemStability, TangentialDashpotIsStableExactlyBelowTwoMtOverCt) {
+  const double kn = 3.66e7, gt = 1e10, kappa = 3e5;
+  const double K = kn * std::sqrt(0.5 * kR);  // hertz/stiffness: F = kn sqrt(R* d) d
+  const double d_eq = std::pow(kappa * kPi * kR / K, 2.0);  // K d^1.5 = kappa pi R d (a^2 ~ R d)
+  const double meff = 0.5 * mass(), mt = 2.0 / 7.0 * meff;
+  const double ct = gt * meff * std::sqrt(0.5 * kR * d_eq);
+  const double limit = 2.0 * mt / ct;
+  auto slip_after = [&](double dt, long steps) {
+    ParticleStore s;
+    s.push_back(-kR + 0.5 * d_eq, 0, 0, kR, 1);
+    s.push_back(kR - 0.5 * d_eq, 0, 0, kR, 1);
+    s.vy[0] = -1e-4;
+    s.vy[1] = 1e-4;
+    DemSettings set;
+    set.dt = dt;
+    set.check_interval = 0;
+    DemSystem dem(s, {MaterialType{kRho, 5e7, kNu}}, set);
+    PairParameters p;
+    p.normal = NormalModel::HertzStiffness;
+    p.kn = kn; p.kt = 0.0; p.gn = 1e8; p.gt = gt;
+    p.friction = 10.0;
+    p.cohesion_energy_density = kappa;
+    p.cohesion_reduces_friction = false;  // the cap is mu times the contact force, which holds the cohesion
+    dem.set_pair(1, 1, p);
+    dem.run(steps);
+    const auto& q = dem.particles();
+    // slip of sphere 1's contact point against sphere 0's along y; the contact is halfway between the centres
+    const double arm = 0.5 * (q.x[1] - q.x[0]);
+    return (q.vy[1] - q.wz[1] * arm) - (q.vy[0] + q.wz[0] * arm);
+  };
+  for (const double f : {0.9, 1.1}) {
+    const double factor = std::pow(std::abs(slip_after(f * limit, 40) / slip_after(f * limit, 20)), 1.0 / 20.0);
+    EXPECT_NEAR(factor, std::abs(1.0 - 2.0 * f), 0.02) << "dt = " << f << " x 2 m_t/c_t = " << f * limit << " s";
+  }
+}
+
+// The stability report includes that limit, so a scene with strongly over-damped tangential contacts (the
+// paper's damping ratio at a coarse-grained scene's stiffness, bench/deposition/paper_damping.py) is refused
+// with the term named, not run into a blow-up.
+TEST(DemStability, OverDampedTangentialContactIsRefusedNamingItsLimit) {
+  ParticleStore s;
+  s.push_back(0, 0, 0, 3e-3, 1);
+  s.push_back(7e-3, 0, 0, 3e-3, 1);
+  DemSettings set;
+  set.dt = 2.6e-6;
+  set.max_impact_speed = 10.0;
+  PairParameters p;
+  p.normal = NormalModel::HertzStiffness;
+  p.kn = 3.663e7; p.kt = 4.525e7; p.gn = 2.487e8; p.gt = 6.785e8;
+  DemSystem dem(s, {MaterialType{1050.0, 5e7, 0.3}}, set);
+  dem.set_pair(1, 1, p);
+  const StabilityReport r = dem.stability();
+  EXPECT_NE(r.limiting.find("tangential damping"), std::string::npos) << r.limiting;
+  // 2 m_t / c_t with m_t = 2/7 m*, c_t = gt m* sqrt(R* d_max): independent of m*.
+  const double dmax = hertz_max_overlap(0.5 * 1050.0 * 4.0 / 3.0 * kPi * 27e-9, 1.5e-3, 0.75 * p.kn, 10.0);
+  EXPECT_NEAR(r.tangential_damping_limit, 4.0 / 7.0 / (p.gt * std::sqrt(1.5e-3 * dmax)), 1e-12 * r.tangential_damping_limit);
+  EXPECT_THROW(dem.check_time_step(), std::invalid_argument);
+}
+
 TEST(DemStability, BlowUpIsDetectedWithADiagnosis) {
   DemSettings set;
   set.dt = 1e-4;  // far above the contact time of a 5 GPa sphere

@@ -39,6 +39,10 @@ struct StabilityReport {
   double rayleigh_time = 0.0;    // s, 0 if not defined (stiffness forms)
   double damping_limit = 0.0;    // s, 2 m*/c at the expected maximum overlap
   double oscillation_limit = 0.0;// s, 2/omega of the linearised contact at that overlap
+  // The tangential spring and dashpot act on the contact point's sliding velocity, which the spheres'
+  // rotation makes respond to a force with 2/7 of m* (solid spheres): inf when the pair is frictionless.
+  double tangential_damping_limit = 0.0;      // s, 2 m_t/c_t at that overlap
+  double tangential_oscillation_limit = 0.0;  // s, 2/omega_t
   double safe_dt = 0.0;          // s
   std::string limiting;          // name of the term that sets safe_dt
 };
