@@ -136,6 +136,7 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     f.write("/mesh_roll", s.mesh_roll, "N m");
     f.write("/mesh_normals", s.mesh_normals, "1");
     f.write("/mesh_build_times", s.mesh_build_times, "s");
+    f.write("/mesh_builds", std::vector<std::int64_t>{s.mesh_builds}, "1");
     f.write("/moves", schedule.state(), "s, s, 1 (start, end, last measured value per move)");
     std::string reasons;
     for (const auto& r : schedule.reasons()) reasons += r + "\n";
@@ -190,6 +191,7 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
   s.mesh_roll = f.read_doubles("/mesh_roll");
   s.mesh_normals = f.read_doubles("/mesh_normals");
   s.mesh_build_times = f.read_doubles("/mesh_build_times");
+  if (f.exists("/mesh_builds")) s.mesh_builds = static_cast<long>(f.read_int64("/mesh_builds").at(0));
   moves = f.read_doubles("/moves");
   reasons.clear();
   const std::string joined = f.attribute_string("/moves", "reasons");
@@ -407,6 +409,7 @@ int dem_command(const RunOptions& o) {
       loop_seconds > 0 ? static_cast<double>(steps_here) * static_cast<double>(dem.particles().size()) / loop_seconds : 0.0;
   j["threads"] = std::get<std::int64_t>(*loaded.values.find("granular.threads"));
   j["neighbour_builds"] = dem.neighbour_builds();
+  j["mesh_list_builds"] = dem.mesh_list_builds();
   j["contacts"] = dem.contact_count();
   j["max_overlap"] = dem.max_overlap();
   j["kinetic_translational"] = dem.translational_energy();

@@ -118,6 +118,9 @@ const FileSchema& dem_schema() {
           integer("reorder_interval", 10,
                   "sort the particle storage along a Morton curve every this many neighbour builds (0 = never); "
                   "outputs stay in input order").range(0, 1000000),
+          boolean("mesh_lists_alone", true,
+                  "a moving mesh wall that drifted half a skin rebuilds only its own particle list; false: every "
+                  "such drift forces a full neighbour build (the forces are the same, docs/dem.md)"),
           number("max_impact_speed", 1.0, "m/s", "largest expected impact speed, for the stability check").above(0.0),
           boolean("check_time_step", true, "refuse a dt above the safe step"),
           number("max_overlap_fraction", 0.2, "", "stop with a diagnosis above this overlap / radius").above(0.0),
@@ -332,6 +335,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   set.skin = g.number("skin");
   set.threads = static_cast<int>(g.integer("threads"));
   set.reorder_interval = static_cast<int>(g.integer("reorder_interval"));
+  set.mesh_lists_alone = g.boolean("mesh_lists_alone");
   set.max_impact_speed = g.number("max_impact_speed");
   set.max_overlap_fraction = g.number("max_overlap_fraction");
   scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);

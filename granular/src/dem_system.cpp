@@ -1130,27 +1130,34 @@ void DemSystem::finish_forces() {
   max_overlap_ = std::max(max_overlap_, mesh_overlap_);
 }
 
-// The mesh walls' near lists at a build: with threads, in particle ranges on the
+// The mesh walls' near lists, at a build or for a mesh that drifted alone: with threads, in particle ranges on the
 // team (any range on any thread; concatenated in range order, so the lists are
 // those of the serial build).
-void DemSystem::build_mesh_near() {
+void DemSystem::build_mesh_near(const std::vector<char>* due) {
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
+  const std::size_t n = p_.size();
+  auto wanted = [&](std::size_t m) { return due == nullptr || (*due)[m] != 0; };
   if (nt == 1 || meshes_.empty()) {
-    for (auto& m : meshes_) m.build_near(p_, skin_, time_);
+    for (std::size_t m = 0; m < meshes_.size(); ++m)
+      if (wanted(m)) meshes_[m].build_near(x0_.data(), y0_.data(), z0_.data(), p_.radius.data(), n, skin_, time_);
     return;
   }
-  const std::size_t n = p_.size(), parts = 4 * nt;
+  const std::size_t parts = 4 * nt;
   near_parts_.resize(meshes_.size());
   for (std::size_t m = 0; m < meshes_.size(); ++m) {
+    if (!wanted(m)) continue;
     meshes_[m].begin_near(time_);
     near_parts_[m].resize(parts);
   }
   auto part = [&](std::size_t k) {
     for (std::size_t m = 0; m < meshes_.size(); ++m)
-      meshes_[m].build_near_part(p_, skin_, k * n / parts, (k + 1) * n / parts, near_parts_[m][k]);
+      if (wanted(m))
+        meshes_[m].build_near_part(x0_.data(), y0_.data(), z0_.data(), p_.radius.data(), skin_, k * n / parts,
+                                   (k + 1) * n / parts, near_parts_[m][k]);
   };
   team().run(part, parts);
-  for (std::size_t m = 0; m < meshes_.size(); ++m) meshes_[m].finish_near(near_parts_[m]);
+  for (std::size_t m = 0; m < meshes_.size(); ++m)
+    if (wanted(m)) meshes_[m].finish_near(near_parts_[m]);
 }
 
 // Mesh walls, after the particle forces and before the kick: their pose is a function of the current
@@ -1325,13 +1332,24 @@ void DemSystem::step(bool defer_kick) {
   }
   const double g0[3] = {g_[0], g_[1], g_[2]};
   bool wall_moved = advance_walls_and_time();
-  for (const auto& m : meshes_) wall_moved = wall_moved || m.drift_since_build(time_) > 0.5 * skin_;  // moving meshes
+  // A moving mesh that has drifted half a skin needs its own list rebuilt; the particles' lists only if
+  // the particles moved too (or mesh_lists_alone is off).
+  bool mesh_due = false;
+  mesh_due_.assign(meshes_.size(), 0);
+  for (std::size_t m = 0; m < meshes_.size(); ++m)
+    if (meshes_[m].drift_since_build(time_) > 0.5 * skin_) mesh_due_[m] = 1, mesh_due = true;
+  if (!settings_.mesh_lists_alone) wall_moved = wall_moved || mesh_due;
+  auto rebuild_meshes_alone = [&] {
+    build_mesh_near(&mesh_due_);
+    mesh_builds_ += std::count(mesh_due_.begin(), mesh_due_.end(), 1);
+  };
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   if (nt == 1) {
     const bool moved = kick_drift(0, n, g0);
     kick_deferred_ = false;
     if (moved || wall_moved) build_neighbours();
+    else if (mesh_due) rebuild_meshes_alone();
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
     thread_forces(0, false);
     mesh_forces();
@@ -1353,6 +1371,7 @@ void DemSystem::step(bool defer_kick) {
     tm.run(drift, nb);
     kick_deferred_ = ghosts_deferred_ = false;
     if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
+    else if (mesh_due) rebuild_meshes_alone();
     nb = row_split_.size() - 1;
     if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
     auto forces = [&](std::size_t bl) { thread_forces(bl, false); };
@@ -1502,6 +1521,7 @@ DemState DemSystem::state() const {
     s.mesh_normals.insert(s.mesh_normals.end(), m.slot_normals().begin(), m.slot_normals().end());
     s.mesh_build_times.push_back(m.build_time());
   }
+  s.mesh_builds = mesh_builds_;
   return s;
 }
 
@@ -1529,6 +1549,7 @@ void DemSystem::restore(const DemState& s) {
   time_ = s.time;
   steps_ = s.steps;
   builds_ = s.builds;
+  mesh_builds_ = s.mesh_builds;
   for (int a = 0; a < 3; ++a) g_[a] = s.gravity[a];
   gravity_schedule_.clear();
   for (std::size_t k = 0; k + 3 < s.gravity_schedule.size(); k += 4)
@@ -1565,15 +1586,10 @@ void DemSystem::restore(const DemState& s) {
   for (std::size_t w = 0; w < meshes_.size(); ++w) {
     MeshWall& m = meshes_[w];
     const auto off = static_cast<std::ptrdiff_t>(w * slots);
-    // The near list is a function of the build positions and the mesh pose at the build: rebuild it
+    // The near list is a function of the build positions and the mesh pose at its own build: rebuild it
     // exactly as it was, then put the history back.
-    if (!nbr_offset_.empty()) {
-      ParticleStore at_build = p_;
-      at_build.x = x0_;
-      at_build.y = y0_;
-      at_build.z = z0_;
-      m.build_near(at_build, skin_, s.mesh_build_times[w]);
-    }
+    if (!nbr_offset_.empty())
+      m.build_near(x0_.data(), y0_.data(), z0_.data(), p_.radius.data(), n, skin_, s.mesh_build_times[w]);
     std::copy(s.mesh_features.begin() + off, s.mesh_features.begin() + off + static_cast<std::ptrdiff_t>(slots),
               m.slot_features().begin());
     std::copy(s.mesh_shear.begin() + 3 * off, s.mesh_shear.begin() + 3 * off + static_cast<std::ptrdiff_t>(3 * slots),

@@ -53,10 +53,11 @@ void MeshWall::permute(const std::vector<std::int32_t>& order) {
   near_tri_.clear();
 }
 
-void MeshWall::build_near(const ParticleStore& p, double skin, double time) {
+void MeshWall::build_near(const double* x, const double* y, const double* z, const double* radius, std::size_t n,
+                          double skin, double time) {
   begin_near(time);
   near_parts_.resize(1);
-  build_near_part(p, skin, 0, p.size(), near_parts_[0]);
+  build_near_part(x, y, z, radius, skin, 0, n, near_parts_[0]);
   finish_near(near_parts_);
 }
 
@@ -65,14 +66,14 @@ void MeshWall::begin_near(double time) {
   build_pose_ = kin_.pose(time);
 }
 
-void MeshWall::build_near_part(const ParticleStore& p, double skin, std::size_t begin, std::size_t end,
-                               NearPart& part) {
+void MeshWall::build_near_part(const double* x, const double* y, const double* z, const double* radius, double skin,
+                               std::size_t begin, std::size_t end, NearPart& part) {
   part.near.clear();
   part.tri.clear();
   part.count.clear();
   for (std::size_t i = begin; i < end; ++i) {
-    const Vec3 c = kin_.to_reference({p.x[i], p.y[i], p.z[i]}, build_pose_);
-    finder_->triangles_within(c, p.radius[i] + skin, part.scratch, part.candidates);
+    const Vec3 c = kin_.to_reference({x[i], y[i], z[i]}, build_pose_);
+    finder_->triangles_within(c, radius[i] + skin, part.scratch, part.candidates);
     if (!part.scratch.empty()) {
       part.near.push_back(static_cast<std::int32_t>(i));
       part.tri.insert(part.tri.end(), part.scratch.begin(), part.scratch.end());

@@ -49,9 +49,12 @@ PairParameters pair(double mu = 0.3, double mu_r = 0.0) {
   }
   return p;
 }
-DemSystem system(ParticleStore s, double dt, const PairParameters& p, int threads = 1) {
+DemSystem system(ParticleStore s, double dt, const PairParameters& p, int threads = 1, bool mesh_lists_alone = true,
+                 int reorder_interval = 10) {
   DemSettings set;
   set.threads = threads;
+  set.mesh_lists_alone = mesh_lists_alone;
+  set.reorder_interval = reorder_interval;
   set.dt = dt;
   set.check_interval = 0;
   set.skin = 2e-4;
@@ -178,7 +181,7 @@ ParticleStore spheres_in_tube(const TriangleMesh& tube, std::size_t n) {
 
 // 300 spheres in the outer tube (with its screw blades) turning at 4 rev/s over a static floor, gravity
 // sideways so they press on the wall.
-std::unique_ptr<DemSystem> turning_tube(int threads) {
+std::unique_ptr<DemSystem> turning_tube(int threads, bool mesh_lists_alone = true, int reorder_interval = 10) {
   ApparatusGeometry g;
   g.height = 0.03;
   g.screw_bottom = 0.004;
@@ -186,7 +189,8 @@ std::unique_ptr<DemSystem> turning_tube(int threads) {
   PartKinematics k({0, 0, 0}, {0, 0, 1});
   k.add({MotionKind::Rotation, {0, 0, 0}, 0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
   const TriangleMesh tube = make_outer_tube(g);
-  auto d = std::make_unique<DemSystem>(system(spheres_in_tube(tube, 300), 2e-6, pair(0.5), threads));
+  auto d = std::make_unique<DemSystem>(
+      system(spheres_in_tube(tube, 300), 2e-6, pair(0.5), threads, mesh_lists_alone, reorder_interval));
   d->add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
   PlaneWall floor;
   floor.type = 2;
@@ -219,6 +223,29 @@ TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
   EXPECT_NEAR(d.mesh(0).axial_torque(), torque, 1e-12 * scale);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.mesh(0).load()[static_cast<std::size_t>(a)], fsum[a], 1e-12 * scale / 0.05);
   EXPECT_LT(d.mesh(0).axial_torque(), 0.0);  // the powder brakes the turning tube
+}
+
+TEST(MeshDem, AMeshRebuildingItsListAloneGivesBitwiseTheSameRun) {
+  // The turning tube rebuilds its own list every half skin of drift; the particles' lists stay. A list is
+  // a superset of the contacts either way, and the rows are sorted, so the forces are the same sums in
+  // the same order: without reordering (whose schedule counts full builds) the runs agree bit for bit,
+  // with fewer full builds.
+  const auto alone = turning_tube(1, true, 0), full = turning_tube(1, false, 0);
+  alone->run(20000);
+  full->run(20000);
+  const auto& a = alone->particles();
+  const auto& b = full->particles();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.x[i], b.x[i]) << i;
+    ASSERT_EQ(a.vy[i], b.vy[i]) << i;
+    ASSERT_EQ(a.wz[i], b.wz[i]) << i;
+  }
+  EXPECT_EQ(alone->mesh(0).axial_torque(), full->mesh(0).axial_torque());
+  EXPECT_GT(alone->mesh_list_builds(), 0);
+  EXPECT_EQ(full->mesh_list_builds(), 0);
+  EXPECT_LT(2 * alone->neighbour_builds(), full->neighbour_builds())
+      << alone->neighbour_builds() << " full builds (and " << alone->mesh_list_builds() << " of the tube alone) against "
+      << full->neighbour_builds();
 }
 
 TEST(MeshDem, CheckpointWithMeshHistoryResumesBitwise) {

@@ -69,6 +69,7 @@ struct DemState {
   std::vector<std::int32_t> mesh_features;
   std::vector<double> mesh_shear, mesh_roll, mesh_normals;
   std::vector<double> mesh_build_times;  // one per mesh wall
+  long mesh_builds = 0;                   // rebuilds of one mesh's list alone
 };
 
 struct DemSettings {
@@ -86,6 +87,10 @@ struct DemSettings {
   // so that spatial neighbours are neighbours in memory; 0 = never. Outputs
   // (particles(), forces, snapshots, CSV) stay in id order.
   int reorder_interval = 10;
+  // A moving mesh wall that has drifted by half the skin rebuilds its own particle list alone, from the
+  // positions of the last neighbour build (the particle lists stay valid: the particles have not moved
+  // that far); false: it forces a full neighbour build, as before. The forces are the same either way.
+  bool mesh_lists_alone = true;
 };
 
 class DemSystem {
@@ -154,6 +159,7 @@ public:
   PlaneWall& plane(std::size_t w) { return planes_.at(w); }
   CylinderWall& cylinder(std::size_t w) { return cylinders_.at(w); }
   long neighbour_builds() const { return builds_; }
+  long mesh_list_builds() const { return mesh_builds_; }  // a mesh's list rebuilt alone (mesh_lists_alone)
   double mass(std::size_t id) const { return mass_[static_cast<std::size_t>(index_of_id_[id])]; }
 
 private:
@@ -270,7 +276,11 @@ private:
   std::vector<std::array<double, 6>> plane_load_, cylinder_load_;
   std::vector<MeshWall> meshes_;
   void mesh_forces();
-  void build_mesh_near();
+  // The near lists of the meshes (all, or those flagged in due) from the build positions x0_ at their
+  // current pose.
+  void build_mesh_near(const std::vector<char>* due = nullptr);
+  std::vector<char> mesh_due_;  // per mesh: drifted by half the skin this step
+  long mesh_builds_ = 0;
   std::vector<std::vector<MeshWall::NearPart>> near_parts_;  // per mesh, per particle range (threads)
   std::vector<std::vector<MeshWall::ForcePart>> mesh_parts_;  // per mesh, per block (threads)
   long mesh_contacts_ = 0;

@@ -39,7 +39,15 @@ public:
   void resize(std::size_t particles);
   // Reorder per-particle state: new index k holds old particle order[k].
   void permute(const std::vector<std::int32_t>& order);
-  void build_near(const ParticleStore& p, double skin, double time);
+  // The particles within reach of the mesh at its pose at `time`: radius + skin from the positions
+  // x, y, z (the particles' positions at their last neighbour build, whose drift the engine bounds by
+  // skin/2; the mesh's own drift since this build is bounded by skin/2 too, so the list holds every
+  // contact until either has moved that far).
+  void build_near(const double* x, const double* y, const double* z, const double* radius, std::size_t n,
+                  double skin, double time);
+  void build_near(const ParticleStore& p, double skin, double time) {
+    build_near(p.x.data(), p.y.data(), p.z.data(), p.radius.data(), p.size(), skin, time);
+  }
   // The same split over particle ranges for threads: begin_near(time), then
   // build_near_part on disjoint ranges [begin, end) with a NearPart each (any
   // thread), then finish_near(parts) in range order: the same list as build_near.
@@ -48,7 +56,8 @@ public:
     std::vector<std::int64_t> count;  // triangles per near particle
   };
   void begin_near(double time);
-  void build_near_part(const ParticleStore& p, double skin, std::size_t begin, std::size_t end, NearPart& part);
+  void build_near_part(const double* x, const double* y, const double* z, const double* radius, double skin,
+                       std::size_t begin, std::size_t end, NearPart& part);
   void finish_near(const std::vector<NearPart>& parts);
   // Upper bound of how far any point of the mesh has moved since the last build.
   double drift_since_build(double time) const;
