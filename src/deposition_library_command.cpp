@@ -13,7 +13,6 @@
 #include <set>
 #include <sstream>
 #include <fstream>
-#include <toml++/toml.h>
 
 #include "commands.hpp"
 #include "deposition_library.hpp"
@@ -33,125 +32,21 @@ struct LibraryScene {
   coupling::DemLayerRegion region;
 };
 
-class TomlReader {
-public:
-  TomlReader(const fs::path& file, const toml::table& t) : file_(file.string()), t_(t) {}
-  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
-    std::string where = file_;
-    if (n && n->source().begin.line > 0) where += fmt::format(":{}:{}", n->source().begin.line, n->source().begin.column);
-    throw InputError(fmt::format("{}: key 'library.{}': {}", where, key, what));
-  }
-  const toml::node* get(const std::string& key) const { return t_.get(key); }
-  double number(const std::string& key, std::optional<double> def) const {
-    const auto* n = get(key);
-    if (!n) {
-      if (!def) fail(&t_, key, "required key is missing (number)");
-      return *def;
-    }
-    if (!n->is_number()) fail(n, key, "expected a number");
-    const double v = *n->value<double>();
-    if (!std::isfinite(v)) fail(n, key, "expected a finite number");
-    return v;
-  }
-  std::string text(const std::string& key, std::optional<std::string> def) const {
-    const auto* n = get(key);
-    if (!n) {
-      if (!def) fail(&t_, key, "required key is missing (string)");
-      return *def;
-    }
-    if (!n->is_string()) fail(n, key, "expected a string");
-    return n->as_string()->get();
-  }
-  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi) const {
-    const auto* n = get(key);
-    if (!n) return def;
-    if (!n->is_integer()) fail(n, key, "expected an integer");
-    const auto v = n->as_integer()->get();
-    if (v < lo || v > hi) fail(n, key, fmt::format("value {} is out of range, expected >= {} and <= {}", v, lo, hi));
-    return v;
-  }
-  std::vector<double> numbers(const std::string& key, std::optional<std::vector<double>> def) const {
-    const auto* n = get(key);
-    if (!n) {
-      if (!def) fail(&t_, key, "required key is missing (list of numbers)");
-      return *def;
-    }
-    const auto* a = n->as_array();
-    if (!a || a->empty()) fail(n, key, "expected a non-empty list of numbers");
-    std::vector<double> out;
-    for (const auto& e : *a) {
-      if (!e.is_number() || !std::isfinite(*e.value<double>())) fail(&e, key, "expected a finite number");
-      out.push_back(*e.value<double>());
-    }
-    return out;
-  }
-  std::vector<std::string> strings(const std::string& key) const {
-    const auto* n = get(key);
-    if (!n) return {};
-    const auto* a = n->as_array();
-    if (!a) fail(n, key, "expected a list of strings");
-    std::vector<std::string> out;
-    for (const auto& e : *a) {
-      if (!e.is_string()) fail(&e, key, "expected a string");
-      out.push_back(e.as_string()->get());
-    }
-    return out;
-  }
-
-private:
-  std::string file_;
-  const toml::table& t_;
-};
-
 LibraryScene read_library_scene(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open file", path.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  toml::table doc;
-  try {
-    doc = toml::parse(ss.str(), path.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", path.string(), e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
-  for (const auto& [k, n] : doc)
-    if (k.str() != "library" && k.str() != "scene")
-      throw InputError(fmt::format("{}:{}: unknown table '{}' (a library scene has [library])", path.string(),
-                                   n.source().begin.line, k.str()));
-  const auto* lt = doc.get("library") ? doc.get("library")->as_table() : nullptr;
-  if (!lt) throw InputError(fmt::format("{}: key 'library': required table is missing", path.string()));
-  static const std::set<std::string> known = {"dem_scene", "powder_kind", "kappa", "g_levels", "kappa_pairs",
-                                              "layers", "bins", "region_radius", "region_height", "region_bottom",
-                                              "axis_x", "axis_y", "container_radius"};
-  TomlReader r(path, *lt);
-  for (const auto& [k, n] : *lt)
-    if (!known.count(std::string(k.str())))
-      r.fail(&n, std::string(k.str()), "unknown key (expected one of dem_scene, powder_kind, kappa, g_levels, "
-                                       "kappa_pairs, layers, bins, region_*, axis_x, axis_y, container_radius)");
+  const coupling::ParameterValues values = load_library_scene(path);
+  const coupling::ParameterView v(values, "library");
   LibraryScene s;
-  const std::string dem = r.text("dem_scene", std::nullopt);
-  s.dem_scene = fs::absolute(fs::path(dem).is_absolute() ? fs::path(dem) : path.parent_path() / dem).lexically_normal();
+  s.dem_scene = v.text("dem_scene");
   if (!fs::is_regular_file(s.dem_scene))
-    r.fail(r.get("dem_scene"), "dem_scene", fmt::format("DEM scene file '{}' does not exist", s.dem_scene.string()));
-  s.powder_kind = r.text("powder_kind", std::nullopt);
-  s.kappa = r.numbers("kappa", std::vector<double>{0.0});
-  for (double k : s.kappa)
-    if (k < 0.0) r.fail(r.get("kappa"), "kappa", fmt::format("{} J/m^3 is negative", k));
-  s.g_levels = r.numbers("g_levels", std::vector<double>{1.0});
-  s.kappa_pairs = r.strings("kappa_pairs");
-  s.layers = r.integer("layers", 1, 1, 10000);
-  s.bins = r.integer("bins", 10, 1, 1000);
-  s.region.radius = r.number("region_radius", 0.03);
-  s.region.height = r.number("region_height", 0.01);
-  s.region.z_bottom = r.number("region_bottom", 0.0);
-  s.region.axis_x = r.number("axis_x", 0.0);
-  s.region.axis_y = r.number("axis_y", 0.0);
-  s.region.container_radius = r.number("container_radius", 0.0);
-  if (!(s.region.radius > 0.0)) r.fail(r.get("region_radius"), "region_radius", "expected > 0 m");
-  if (!(s.region.height > 0.0)) r.fail(r.get("region_height"), "region_height", "expected > 0 m");
-  if (s.region.container_radius < 0.0) r.fail(r.get("container_radius"), "container_radius", "expected >= 0 m");
-  s.region.bins = static_cast<std::size_t>(s.bins);
+    throw InputError(fmt::format("{}: key 'library.dem_scene': DEM scene file '{}' does not exist", path.string(),
+                                 s.dem_scene.string()));
+  s.powder_kind = v.text("powder_kind");
+  s.kappa = v.number_list("kappa");
+  s.g_levels = v.number_list("g_levels");
+  s.kappa_pairs = v.text_list("kappa_pairs");
+  s.layers = v.integer("layers");
+  s.bins = v.integer("bins");
+  s.region = coupling::library_region(values);
   return s;
 }
 

@@ -227,6 +227,26 @@ private:
         }
         return out;
       }
+      case ParameterType::NumberList: {
+        const auto* arr = n.as_array();
+        if (!arr) fail_at(&n, key, "expected a list of numbers");
+        coupling::Numbers out;
+        for (const auto& x : *arr) {
+          if (!x.is_number() || !std::isfinite(*x.value<double>())) fail_at(&x, key, "expected a finite number");
+          out.push_back(*x.value<double>());
+        }
+        return out;
+      }
+      case ParameterType::StringList: {
+        const auto* arr = n.as_array();
+        if (!arr) fail_at(&n, key, "expected a list of strings");
+        coupling::Texts out;
+        for (const auto& x : *arr) {
+          if (!x.is_string()) fail_at(&x, key, "expected a string");
+          out.push_back(x.as_string()->get());
+        }
+        return out;
+      }
       case ParameterType::Curve: {
         if (n.is_number()) return coupling::Table2{{0.0, *n.value<double>()}};
         const auto* arr = n.as_array();
@@ -261,6 +281,22 @@ private:
     } else if (const auto* t = std::get_if<coupling::Table2>(&v)) {
       for (const auto& [px, py] : *t)
         if (!std::isfinite(px) || !std::isfinite(py)) fail_at(n, key, "curve points must be finite");
+      return;
+    } else if (const auto* list = std::get_if<coupling::Numbers>(&v)) {
+      if (list->size() < spec.min_items) fail_at(n, key, fmt::format("expected at least {} number(s)", spec.min_items));
+      for (std::size_t k = 0; k < list->size(); ++k) {
+        coupling::ParameterSpec one = spec;
+        one.type = ParameterType::Number;
+        const auto* item = n && n->as_array() ? n->as_array()->get(k) : n;
+        check_range(one, (*list)[k], item, key);
+      }
+      return;
+    } else if (const auto* names = std::get_if<coupling::Texts>(&v)) {
+      if (names->size() < spec.min_items) fail_at(n, key, fmt::format("expected at least {} string(s)", spec.min_items));
+      for (std::size_t k = 0; k < names->size(); ++k) {
+        const auto* item = n && n->as_array() ? n->as_array()->get(k) : n;
+        check_range(spec, (*names)[k], item, key);
+      }
       return;
     } else {
       return;
@@ -367,6 +403,10 @@ toml::table to_toml(const ParameterValues& values) {
             toml::array arr;
             for (const auto& [a, b] : x) arr.push_back(toml::array{a, b});
             t->insert_or_assign(parts.back(), std::move(arr));
+          } else if constexpr (std::is_same_v<T, coupling::Numbers> || std::is_same_v<T, coupling::Texts>) {
+            toml::array arr;
+            for (const auto& v : x) arr.push_back(v);
+            t->insert_or_assign(parts.back(), std::move(arr));
           } else if constexpr (std::is_same_v<T, coupling::Rows>) {
             toml::array arr;
             for (const auto& row : x) {
@@ -430,6 +470,16 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   out.resolved_toml = s.str();
   out.hash = fnv1a64(s.str());
   return out;
+}
+
+coupling::ParameterValues load_library_scene(const std::filesystem::path& path) {
+  toml::table doc = parse_file(path);
+  Validator check(coupling::library_schema(), doc, path.string(), {});
+  coupling::ParameterValues values = check.run();
+  const auto& dem = std::get<std::string>(*values.find("library.dem_scene"));
+  if (std::filesystem::path(dem).is_relative())
+    values.set("library.dem_scene", std::filesystem::absolute(path.parent_path() / dem).lexically_normal().string());
+  return values;
 }
 
 namespace {

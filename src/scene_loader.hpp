@@ -52,4 +52,7 @@ struct LoadedDemScene {
 };
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
+// A deposition library scene: validated against coupling::library_schema(); library.dem_scene made absolute.
+coupling::ParameterValues load_library_scene(const std::filesystem::path& path);
+
 }  // namespace sinter::app

@@ -120,3 +120,46 @@ const std::vector<std::string>& deposition_file_keys() {
 }
 
 }  // namespace sinter::coupling
+
+namespace sinter::coupling {
+
+const FileSchema& library_schema() {
+  static const FileSchema s = [] {
+    FileSchema f;
+    f.name = "library";
+    f.tables = {
+        {"scene", "What the library scene is.", {text("name", "", "free-form name"), text("description", "", "free-form")}, "", "", true},
+        {"library", "A deposition library: the DEM scene run for every (kappa, g-level, layer), each layer coarse-grained.",
+         {text("dem_scene", std::nullopt, "the DEM scene (relative to this file) every run starts from"),
+          text("powder_kind", std::nullopt, "powder kind the layers are stored under (a [powders.*] name of the builds)"),
+          number_list("kappa", Numbers{0.0}, "J/m^3", "SJKR cohesion energy densities, set on kappa_pairs").non_empty().at_least(0.0),
+          number_list("g_levels", Numbers{1.0}, "", "gravity in units of the DEM scene's (its z and z_changes scaled)").non_empty(),
+          text_list("kappa_pairs", Texts{}, "[granular.pairs.*] of the DEM scene that kappa sets; empty: every pair"),
+          integer("layers", 1, "DEM runs per (kappa, g): the insertion seed offset by layer - 1").range(1, 10000),
+          integer("bins", 10, "bins of the coarse-grained layer (= build.cells_per_layer of the builds that use it)").range(1, 1000),
+          number("region_radius", 0.03, "m", "radius of the coarse-graining region").above(0.0),
+          number("region_height", 0.01, "m", "height of the region").above(0.0),
+          number("region_bottom", 0.0, "m", "z of the region's bottom"),
+          number("axis_x", 0.0, "m", "x of the region's axis"),
+          number("axis_y", 0.0, "m", "y of the region's axis"),
+          number("container_radius", 0.0, "m", "cylinder wall about the axis given to voro++; 0 = none").at_least(0.0)}},
+    };
+    return f;
+  }();
+  return s;
+}
+
+DemLayerRegion library_region(const ParameterValues& values) {
+  const ParameterView v(values, "library");
+  DemLayerRegion r;
+  r.radius = v.number("region_radius");
+  r.height = v.number("region_height");
+  r.z_bottom = v.number("region_bottom");
+  r.axis_x = v.number("axis_x");
+  r.axis_y = v.number("axis_y");
+  r.container_radius = v.number("container_radius");
+  r.bins = static_cast<std::size_t>(v.integer("bins"));
+  return r;
+}
+
+}  // namespace sinter::coupling

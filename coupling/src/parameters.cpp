@@ -13,6 +13,8 @@ const char* type_name(ParameterType t) {
     case ParameterType::String: return "string";
     case ParameterType::Curve: return "curve";
     case ParameterType::RowList: return "rows";
+    case ParameterType::NumberList: return "number list";
+    case ParameterType::StringList: return "string list";
   }
   return "?";
 }
@@ -90,6 +92,26 @@ ParameterSpec rows(std::string key, std::size_t columns, std::string unit, std::
   return s;
 }
 
+ParameterSpec number_list(std::string key, std::optional<Numbers> def, std::string unit, std::string doc) {
+  ParameterSpec s;
+  s.key = std::move(key);
+  s.type = ParameterType::NumberList;
+  if (def) s.default_value = *def;
+  s.unit = std::move(unit);
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec text_list(std::string key, std::optional<Texts> def, std::string doc) {
+  ParameterSpec s;
+  s.key = std::move(key);
+  s.type = ParameterType::StringList;
+  if (def) s.default_value = *def;
+  s.unit = "-";
+  s.doc = std::move(doc);
+  return s;
+}
+
 const Value* ParameterValues::find(const std::string& full_key) const {
   auto it = values_.find(full_key);
   return it == values_.end() ? nullptr : &it->second;
@@ -142,6 +164,18 @@ const Rows& ParameterView::rows(const std::string& key) const {
   const Value& v = get(key);
   if (auto* t = std::get_if<Rows>(&v)) return *t;
   throw std::logic_error("parameter '" + prefix_ + "." + key + "' is not a list of rows");
+}
+
+const Numbers& ParameterView::number_list(const std::string& key) const {
+  const Value& v = get(key);
+  if (auto* t = std::get_if<Numbers>(&v)) return *t;
+  throw std::logic_error("parameter '" + prefix_ + "." + key + "' is not a list of numbers");
+}
+
+const Texts& ParameterView::text_list(const std::string& key) const {
+  const Value& v = get(key);
+  if (auto* t = std::get_if<Texts>(&v)) return *t;
+  throw std::logic_error("parameter '" + prefix_ + "." + key + "' is not a list of strings");
 }
 
 const Table2& ParameterView::curve(const std::string& key) const {

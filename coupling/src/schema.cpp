@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "sinter/coupling/context.hpp"
+#include "sinter/coupling/dem_layer.hpp"
 #include "sinter/coupling/dem_scene.hpp"
 #include "sinter/coupling/registry.hpp"
 #include "sinter/coupling/stages.hpp"
@@ -114,6 +115,15 @@ std::string format_value(const Value& v) {
         else if constexpr (std::is_same_v<T, std::string>) o << '"' << x << '"';
         else if constexpr (std::is_same_v<T, Table2>) o << "(curve, " << x.size() << " points)";
         else if constexpr (std::is_same_v<T, Rows>) o << (x.empty() ? "none" : "(" + std::to_string(x.size()) + " rows)");
+        else if constexpr (std::is_same_v<T, Numbers>) {
+          o << '[';
+          for (std::size_t i = 0; i < x.size(); ++i) o << (i ? ", " : "") << x[i];
+          o << ']';
+        } else if constexpr (std::is_same_v<T, Texts>) {
+          o << '[';
+          for (std::size_t i = 0; i < x.size(); ++i) o << (i ? ", " : "") << '"' << x[i] << '"';
+          o << ']';
+        }
         else o << x;
       },
       v);
@@ -122,6 +132,8 @@ std::string format_value(const Value& v) {
 
 std::string format_range(const ParameterSpec& p) {
   std::ostringstream o;
+  if (p.min_items > 0) o << "at least " << p.min_items << (p.min_items == 1 ? " entry" : " entries")
+                         << (p.choices.empty() && !std::isfinite(p.min) && !std::isfinite(p.max) ? "" : "; each ");
   if (!p.choices.empty()) {
     for (std::size_t i = 0; i < p.choices.size(); ++i) o << (i ? ", " : "one of ") << '`' << p.choices[i] << '`';
     return o.str();
@@ -172,6 +184,8 @@ std::string schema_markdown() {
   file_markdown(o, materials_schema());
   o << "## DEM scenes (`sinter dem SCENE`)\n\nA `*` stands for any name, e.g. `[granular.types.PS]`.\n\n";
   file_markdown(o, dem_schema());
+  o << "## Deposition library scenes (`sinter deposition-library SCENE --out LIB.h5`)\n\n";
+  file_markdown(o, library_schema());
   return o.str();
 }
 

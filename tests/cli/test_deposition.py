@@ -143,6 +143,12 @@ bad = {
     "bad_pair": ('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\nkappa_pairs = ["PS_Al"]\n',
                  ["library.kappa_pairs", "PS_Al", "PS_PS"]),
     "no_kind": ('[library]\ndem_scene = "dem_layer_small.toml"\n', ["library.powder_kind", "required"]),
+    "negative_kappa": ('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\nkappa = [0.0, -1.0]\n',
+                       [":4:", "library.kappa", "out of range", ">= 0"]),
+    "kappa_not_list": ('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\nkappa = 1e3\n',
+                       ["library.kappa", "expected a list of numbers"]),
+    "empty_g": ('[library]\ndem_scene = "dem_layer_small.toml"\npowder_kind = "SS"\ng_levels = []\n',
+                ["library.g_levels", "at least 1"]),
     "layers_without_insert": ('[library]\ndem_scene = "listed.toml"\npowder_kind = "SS"\nlayers = 2\n',
                               ["library.layers", "[granular.insert]"]),
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sinter/coupling/parameters.hpp"
+#include "sinter/coupling/schema.hpp"
 #include "sinter/granular/particle_store.hpp"
 
 namespace sinter::coupling {
@@ -56,6 +57,12 @@ DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::
 
 // One stored layer of a deposition library, keyed by powder kind, SJKR
 // cohesion energy density kappa and g-level.
+// The library scene of `sinter deposition-library` ([library]): which DEM scene, which cohesion energy
+// densities and g-levels, and the region each layer is coarse-grained over.
+const FileSchema& library_schema();
+// The region of a validated library scene.
+DemLayerRegion library_region(const ParameterValues& library_scene);
+
 struct DemLibraryEntry {
   std::string powder_kind;
   double kappa = 0.0;    // J/m^3

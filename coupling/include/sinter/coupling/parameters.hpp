@@ -16,9 +16,11 @@ namespace sinter::coupling {
 
 using Table2 = std::vector<std::pair<double, double>>;  // e.g. k(T) as [[T, k], ...]
 using Rows = std::vector<std::vector<double>>;           // e.g. particles as [[x, y, z, ...], ...]
-using Value = std::variant<bool, std::int64_t, double, std::string, Table2, Rows>;
+using Numbers = std::vector<double>;                      // e.g. kappa = [0.0, 1e3]
+using Texts = std::vector<std::string>;                   // e.g. kappa_pairs = ["PS_PS"]
+using Value = std::variant<bool, std::int64_t, double, std::string, Table2, Rows, Numbers, Texts>;
 
-enum class ParameterType { Boolean, Integer, Number, String, Curve, RowList };
+enum class ParameterType { Boolean, Integer, Number, String, Curve, RowList, NumberList, StringList };
 const char* type_name(ParameterType t);
 
 struct ParameterSpec {
@@ -34,6 +36,7 @@ struct ParameterSpec {
   std::vector<std::string> choices;       // for strings; empty = any
   std::string reference;                  // for strings: must name an entry of this materials-file group
   std::size_t columns = 0;                // for rows: numbers per row
+  std::size_t min_items = 0;              // for lists: fewest entries
 
   // Fluent helpers keep schema tables readable.
   ParameterSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }
@@ -42,6 +45,7 @@ struct ParameterSpec {
   ParameterSpec& below(double hi) { max = hi; max_exclusive = true; return *this; }
   ParameterSpec& one_of(std::vector<std::string> c) { choices = std::move(c); return *this; }
   ParameterSpec& refers_to(std::string group) { reference = std::move(group); return *this; }
+  ParameterSpec& non_empty() { min_items = 1; return *this; }
 };
 
 ParameterSpec number(std::string key, std::optional<double> def, std::string unit, std::string doc);
@@ -50,6 +54,9 @@ ParameterSpec text(std::string key, std::optional<std::string> def, std::string 
 ParameterSpec boolean(std::string key, std::optional<bool> def, std::string doc);
 ParameterSpec curve(std::string key, std::optional<Table2> def, std::string unit, std::string doc);
 ParameterSpec rows(std::string key, std::size_t columns, std::string unit, std::string doc);  // default: none
+// Lists of numbers and of strings; range() and one_of() apply to every entry.
+ParameterSpec number_list(std::string key, std::optional<Numbers> def, std::string unit, std::string doc);
+ParameterSpec text_list(std::string key, std::optional<Texts> def, std::string doc);
 
 // A validated, fully resolved set of values keyed by their full dotted path.
 class ParameterValues {
@@ -77,6 +84,8 @@ public:
   bool boolean(const std::string& key) const;
   const Table2& curve(const std::string& key) const;
   const Rows& rows(const std::string& key) const;
+  const Numbers& number_list(const std::string& key) const;
+  const Texts& text_list(const std::string& key) const;
   bool has(const std::string& key) const;
   ParameterView sub(const std::string& key) const;
   const std::string& prefix() const { return prefix_; }
