@@ -409,14 +409,18 @@ StabilityReport DemSystem::stability() const {
         return coefficient * std::sqrt(std::sqrt(reff * dmax) * meff);
       };
       const double damping = dashpot(c.a_gn);
-      s.damping_limit = damping > 0.0 ? 2.0 * meff / damping : inf;
+      // In a packed bed a sphere's dashpots act in parallel, and in the mode where neighbours move opposite
+      // ways each adds 2c to m dv/dt: the half-step velocity is multiplied by 1 - z c dt / m* for z contacts.
+      // z = 6, the mean coordination of a random packing of equal spheres (a pair alone has z = 1).
+      constexpr double z = 6.0;
+      s.damping_limit = damping > 0.0 ? 2.0 * meff / (z * damping) : inf;
       s.tangential_damping_limit = s.tangential_oscillation_limit = inf;
       if (p.tangential) {
         const double mt = 2.0 / 7.0 * meff;
         const double kt = c.a_kt * (p.normal == NormalModel::HertzPaper ? std::sqrt(dmax) : std::sqrt(reff * dmax));
         const double ct = dashpot(c.a_gt);
         if (kt > 0.0) s.tangential_oscillation_limit = 2.0 / std::sqrt(kt / mt);
-        if (ct > 0.0) s.tangential_damping_limit = 2.0 * mt / ct;
+        if (ct > 0.0) s.tangential_damping_limit = 2.0 * mt / (z * ct);
       }
       if (p.normal == NormalModel::HertzMaterial) {
         const double nu = std::max(p.poisson_i, p.poisson_j);
@@ -428,9 +432,10 @@ StabilityReport DemSystem::stability() const {
           {s.hertz_time / 50.0, "Hertz contact time / 50 at the largest impact speed"},
           {s.rayleigh_time > 0.0 ? 0.2 * s.rayleigh_time : inf, "0.2 x Rayleigh time"},
           {0.2 * s.oscillation_limit, "0.2 x 2/omega of the stiffest contact (explicit stability)"},
-          {0.5 * s.damping_limit, "0.5 x 2 m*/c damping limit of the explicit scheme"},
+          {0.5 * s.damping_limit, "0.5 x 2 m*/(6 c) damping limit of the explicit scheme (6 contacts per sphere)"},
           {0.2 * s.tangential_oscillation_limit, "0.2 x 2/omega_t of the tangential spring (explicit stability)"},
-          {0.5 * s.tangential_damping_limit, "0.5 x 2 m_t/c_t tangential damping limit of the explicit scheme"},
+          {0.5 * s.tangential_damping_limit,
+           "0.5 x 2 m_t/(6 c_t) tangential damping limit of the explicit scheme (6 contacts per sphere)"},
       };
       s.safe_dt = inf;
       for (const auto& [dt, name] : limits)

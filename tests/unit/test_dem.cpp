@@ -280,6 +280,42 @@ TEST(DemStability, TangentialDashpotIsStableExactlyBelowTwoMtOverCt) {
   }
 }
 
+// In a bed the dashpots of a sphere act in parallel. A chain of spheres held at the SJKR equilibrium
+// overlap (z = 2 contacts each) with a normal dashpot dominating its spring, started in the mode where
+// neighbours move opposite ways: per step the velocity is multiplied by 1 - z c dt / m*, so the chain is
+// stable only below 2 m* / (z c), half the limit of a lone pair. Measured at the middle of 41 spheres.
+TEST(DemStability, ChainDashpotsInParallelHalveTheStableStep) {
+  const double kn = 3.66e7, gn = 2e11, kappa = 3e5;  // zeta ~ 100: omega dt ~ 0.004 at the limit
+  const double K = kn * std::sqrt(0.5 * kR);
+  const double d_eq = std::pow(kappa * kPi * kR / K, 2.0);
+  const double meff = 0.5 * mass();
+  const double c = gn * meff * std::sqrt(0.5 * kR * d_eq);
+  const double limit = 2.0 * meff / (2.0 * c);
+  auto velocity_after = [&](double dt, long steps) {
+    ParticleStore s;
+    for (int i = 0; i < 41; ++i) {
+      s.push_back(i * (2 * kR - d_eq), 0, 0, kR, 1);
+      s.vx[static_cast<std::size_t>(i)] = (i % 2 ? 1e-5 : -1e-5);
+    }
+    DemSettings set;
+    set.dt = dt;
+    set.check_interval = 0;
+    DemSystem dem(s, {MaterialType{kRho, 5e7, kNu}}, set);
+    PairParameters p;
+    p.normal = NormalModel::HertzStiffness;
+    p.kn = kn; p.kt = 0.0; p.gn = gn; p.gt = 0.0;
+    p.tangential = false;
+    p.cohesion_energy_density = kappa;
+    dem.set_pair(1, 1, p);
+    dem.run(steps);
+    return dem.particles().vx[20];
+  };
+  for (const double f : {0.9, 1.1}) {
+    const double factor = std::pow(std::abs(velocity_after(f * limit, 30) / velocity_after(f * limit, 15)), 1.0 / 15.0);
+    EXPECT_NEAR(factor, std::abs(1.0 - 2.0 * f), 0.03) << "dt = " << f << " x 2 m*/(2 c) = " << f * limit << " s";
+  }
+}
+
 // The stability report includes that limit, so a scene with strongly over-damped tangential contacts (the
 // paper's damping ratio at a coarse-grained scene's stiffness, bench/deposition/paper_damping.py) is refused
 // with the term named, not run into a blow-up.
@@ -297,9 +333,10 @@ TEST(DemStability, OverDampedTangentialContactIsRefusedNamingItsLimit) {
   dem.set_pair(1, 1, p);
   const StabilityReport r = dem.stability();
   EXPECT_NE(r.limiting.find("tangential damping"), std::string::npos) << r.limiting;
-  // 2 m_t / c_t with m_t = 2/7 m*, c_t = gt m* sqrt(R* d_max): independent of m*.
+  // 2 m_t / (6 c_t) with m_t = 2/7 m*, c_t = gt m* sqrt(R* d_max): independent of m*.
   const double dmax = hertz_max_overlap(0.5 * 1050.0 * 4.0 / 3.0 * kPi * 27e-9, 1.5e-3, 0.75 * p.kn, 10.0);
-  EXPECT_NEAR(r.tangential_damping_limit, 4.0 / 7.0 / (p.gt * std::sqrt(1.5e-3 * dmax)), 1e-12 * r.tangential_damping_limit);
+  EXPECT_NEAR(r.tangential_damping_limit, 4.0 / 7.0 / (6.0 * p.gt * std::sqrt(1.5e-3 * dmax)),
+              1e-12 * r.tangential_damping_limit);
   EXPECT_THROW(dem.check_time_step(), std::invalid_argument);
 }
 

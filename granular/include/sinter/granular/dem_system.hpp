@@ -37,11 +37,11 @@ struct GravityChange {
 struct StabilityReport {
   double hertz_time = 0.0;       // s, contact duration at the largest expected impact speed
   double rayleigh_time = 0.0;    // s, 0 if not defined (stiffness forms)
-  double damping_limit = 0.0;    // s, 2 m*/c at the expected maximum overlap
+  double damping_limit = 0.0;    // s, 2 m*/(z c) at the expected maximum overlap, z = 6 contacts per sphere
   double oscillation_limit = 0.0;// s, 2/omega of the linearised contact at that overlap
   // The tangential spring and dashpot act on the contact point's sliding velocity, which the spheres'
   // rotation makes respond to a force with 2/7 of m* (solid spheres): inf when the pair is frictionless.
-  double tangential_damping_limit = 0.0;      // s, 2 m_t/c_t at that overlap
+  double tangential_damping_limit = 0.0;      // s, 2 m_t/(z c_t) at that overlap
   double tangential_oscillation_limit = 0.0;  // s, 2/omega_t
   double safe_dt = 0.0;          // s
   std::string limiting;          // name of the term that sets safe_dt
