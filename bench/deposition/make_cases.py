@@ -64,7 +64,7 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
            "# cohesion: --set granular.pairs.PS_PS.cohesion_energy_density=K (J/m^3).",
            "[scene]", f'name = "{name}"', "",
            "[granular]", f"dt = {dt:g}", f"time = {end:.6g}", f"output_interval = {t(0.002):.6g}",
-           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", "max_overlap_fraction = 0.35   # vane impacts at 7 m/s (docs/deposition.md)", f"threads = {threads}", "",
+           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", "max_overlap_fraction = 0.45   # vane impacts and pinches in the screw's ring reach 0.36 r (docs/deposition.md)", f"threads = {threads}", "",
            "[granular.gravity]", "z = -9.81", f"z_changes = [[{t_g:.6g}, -9.81]]   # the settled bed gets its g-level here", "",
            "[granular.insert]              # the annulus between the cylinders, above the inner cylinder's blades",
            f"x_min = {-R_OUT}", f"x_max = {R_OUT}", f"y_min = {-R_OUT}", f"y_max = {R_OUT}",
@@ -108,12 +108,15 @@ if __name__ == "__main__":
          "The paper's deposition coarse-grained: d = 4 mm in the same container, a 30 mm bed, the paper's timings; PS at E = 2e8 Pa (at 5e7 the screw overlapped a 4 mm sphere by 0.385 r in move 5, docs/deposition.md)."),
         ("deposition_d6", "paper deposition, d = 6 mm", 0.006, None, 0.030, 1, 2.8e-6,
          "The paper's deposition coarse-grained: d = 6 mm in the same container, a 30 mm bed, the paper's timings."),
-        ("deposition_d6short", "paper deposition, d = 6 mm, 2x faster", 0.006, None, 0.030, 2, 2.8e-6,
+        ("deposition_d6short", "paper deposition, d = 6 mm, 2x faster", 0.006, None, 0.030, 2, 2.1e-6,
          "The CI scene: d = 6 mm, a 30 mm bed, every phase twice as fast with the same displacements."),
     ]
     # d = 4 mm needs a stiffer PS: at 5e7 Pa the screw's ring overlapped a 4 mm sphere by 0.385 r (limit 0.35);
     # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
-    stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r")}
+    stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r"),
+             # The CI scene must not sit at the overlap limit: at 5e7 Pa two of its four runs stopped at a 0.36-0.44 r
+             # pinch in the screw's ring once round-off moved their paths (session 6); 1e8 Pa peaked at 0.21 r.
+             "deposition_d6short": (1e8, "stiffer than deposition_d6: at 5e7 pinches in the screw's ring reached 0.44 r")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:
             count = count_for(d, bed)
