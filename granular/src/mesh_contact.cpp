@@ -155,11 +155,13 @@ void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32
     }
     raw.push_back(m);
   }
-  // Faces first (deepest first), then edges, then vertices; each feature once.
-  std::stable_sort(raw.begin(), raw.end(), [](const MeshContact& x, const MeshContact& y) {
+  // Faces first (deepest first), then edges, then vertices; each feature once, from its lowest
+  // triangle (raw is in triangle order, so this is the order a stable sort gives, without its buffer).
+  std::sort(raw.begin(), raw.end(), [](const MeshContact& x, const MeshContact& y) {
     if (x.kind != y.kind) return x.kind < y.kind;
     if (x.kind == MeshFeature::Face && x.distance != y.distance) return x.distance < y.distance;
-    return x.feature < y.feature;
+    if (x.feature != y.feature) return x.feature < y.feature;
+    return x.triangle < y.triangle;
   });
   const auto face_taken = [&](std::int32_t t) {
     for (const auto& m : out)

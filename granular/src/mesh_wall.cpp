@@ -206,7 +206,7 @@ void MeshWall::add_forces_part(const ParticleStore& p, const std::vector<double>
       } else {
         ++part.overflow;
       }
-      const Vec3 n = kin_.rotate(m.normal, pose.angle);
+      const Vec3 n = kin_.rotate(m.normal, pose.cos_angle, pose.sin_angle);
       const Vec3 cp = kin_.to_world(m.point, pose);
       const Vec3 vw = kin_.velocity_at(cp, pose);
       ContactKinematics k{};

@@ -68,25 +68,29 @@ Pose PartKinematics::pose(double t) const {
       }
     }
   }
+  p.cos_angle = std::cos(p.angle);
+  p.sin_angle = std::sin(p.angle);
   return p;
 }
 
-Vec3 PartKinematics::rotate(const Vec3& d, double angle) const {
-  const double c = std::cos(angle), s = std::sin(angle);
+Vec3 PartKinematics::rotate(const Vec3& d, double angle) const { return rotate(d, std::cos(angle), std::sin(angle)); }
+
+// cos and sin are even and odd exactly (glibc), so rotating by -angle with (c, -s) gives the bits of rotate(d, -angle).
+Vec3 PartKinematics::rotate(const Vec3& d, double c, double s) const {
   const Vec3 kd = cross(axis_, d);
   const double k = dot(axis_, d) * (1.0 - c);
   return {d[0] * c + kd[0] * s + axis_[0] * k, d[1] * c + kd[1] * s + axis_[1] * k, d[2] * c + kd[2] * s + axis_[2] * k};
 }
 
 Vec3 PartKinematics::to_world(const Vec3& ref, const Pose& p) const {
-  const Vec3 r = rotate({ref[0] - point_[0], ref[1] - point_[1], ref[2] - point_[2]}, p.angle);
+  const Vec3 r = rotate({ref[0] - point_[0], ref[1] - point_[1], ref[2] - point_[2]}, p.cos_angle, p.sin_angle);
   return {r[0] + point_[0] + p.offset[0], r[1] + point_[1] + p.offset[1], r[2] + point_[2] + p.offset[2]};
 }
 
 Vec3 PartKinematics::to_reference(const Vec3& world, const Pose& p) const {
   const Vec3 r = rotate({world[0] - point_[0] - p.offset[0], world[1] - point_[1] - p.offset[1],
                          world[2] - point_[2] - p.offset[2]},
-                        -p.angle);
+                        p.cos_angle, -p.sin_angle);
   return {r[0] + point_[0], r[1] + point_[1], r[2] + point_[2]};
 }
 

@@ -32,6 +32,7 @@ struct Pose {
   double angle = 0.0;    // rad about the axis
   Vec3 velocity{0, 0, 0};
   double omega = 0.0;    // rad/s
+  double cos_angle = 1.0, sin_angle = 0.0;  // of angle, computed once by pose(): the contact pass maps every contact with them
 };
 
 class PartKinematics {
@@ -48,6 +49,7 @@ public:
   Vec3 to_reference(const Vec3& world, const Pose& p) const;
   // Rotate a direction by the pose's angle (reference -> world), and back.
   Vec3 rotate(const Vec3& d, double angle) const;
+  Vec3 rotate(const Vec3& d, double cos_angle, double sin_angle) const;
   // Velocity of the part's material point at world position x.
   Vec3 velocity_at(const Vec3& x, const Pose& p) const;
   const Vec3& axis() const { return axis_; }
