@@ -474,7 +474,8 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
 
 coupling::ParameterValues load_library_scene(const std::filesystem::path& path) {
   toml::table doc = parse_file(path);
-  Validator check(coupling::library_schema(), doc, path.string(), {});
+  const std::map<std::string, std::string> no_overrides;  // the validator keeps a reference
+  Validator check(coupling::library_schema(), doc, path.string(), no_overrides);
   coupling::ParameterValues values = check.run();
   const auto& dem = std::get<std::string>(*values.find("library.dem_scene"));
   if (std::filesystem::path(dem).is_relative())

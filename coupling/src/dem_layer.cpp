@@ -123,6 +123,30 @@ const std::vector<std::string>& deposition_file_keys() {
 
 namespace sinter::coupling {
 
+std::vector<ParameterSpec> dem_region_parameters() {
+  return {number("region_radius", 0.03, "m", "printing region: disc radius about the axis (the paper: 15 d, d = 2 mm)")
+              .above(0.0),
+          number("region_height", 0.01, "m", "printing region: height above region_bottom (the paper: 5 d)").above(0.0),
+          number("region_bottom", 0.0, "m", "printing region: z of its bottom (the container bottom in the cases' scenes)"),
+          number("axis_x", 0.0, "m", "printing region axis, x"),
+          number("axis_y", 0.0, "m", "printing region axis, y"),
+          number("container_radius", 0.0, "m",
+                 "radius of the container's z-cylinder wall about the axis, given to voro++; 0 = none (box from the particles)")
+              .at_least(0.0)};
+}
+
+DemLayerRegion dem_region(const ParameterView& p, std::size_t bins) {
+  DemLayerRegion r;
+  r.radius = p.number("region_radius");
+  r.height = p.number("region_height");
+  r.z_bottom = p.number("region_bottom");
+  r.axis_x = p.number("axis_x");
+  r.axis_y = p.number("axis_y");
+  r.container_radius = p.number("container_radius");
+  r.bins = bins;
+  return r;
+}
+
 const FileSchema& library_schema() {
   static const FileSchema s = [] {
     FileSchema f;
@@ -136,14 +160,9 @@ const FileSchema& library_schema() {
           number_list("g_levels", Numbers{1.0}, "", "gravity in units of the DEM scene's (its z and z_changes scaled)").non_empty(),
           text_list("kappa_pairs", Texts{}, "[granular.pairs.*] of the DEM scene that kappa sets; empty: every pair"),
           integer("layers", 1, "DEM runs per (kappa, g): the insertion seed offset by layer - 1").range(1, 10000),
-          integer("bins", 10, "bins of the coarse-grained layer (= build.cells_per_layer of the builds that use it)").range(1, 1000),
-          number("region_radius", 0.03, "m", "radius of the coarse-graining region").above(0.0),
-          number("region_height", 0.01, "m", "height of the region").above(0.0),
-          number("region_bottom", 0.0, "m", "z of the region's bottom"),
-          number("axis_x", 0.0, "m", "x of the region's axis"),
-          number("axis_y", 0.0, "m", "y of the region's axis"),
-          number("container_radius", 0.0, "m", "cylinder wall about the axis given to voro++; 0 = none").at_least(0.0)}},
+          integer("bins", 10, "bins of the coarse-grained layer (= build.cells_per_layer of the builds that use it)").range(1, 1000)}},
     };
+    for (auto& p : dem_region_parameters()) f.tables[1].parameters.push_back(std::move(p));
     return f;
   }();
   return s;
@@ -151,15 +170,7 @@ const FileSchema& library_schema() {
 
 DemLayerRegion library_region(const ParameterValues& values) {
   const ParameterView v(values, "library");
-  DemLayerRegion r;
-  r.radius = v.number("region_radius");
-  r.height = v.number("region_height");
-  r.z_bottom = v.number("region_bottom");
-  r.axis_x = v.number("axis_x");
-  r.axis_y = v.number("axis_y");
-  r.container_radius = v.number("container_radius");
-  r.bins = static_cast<std::size_t>(v.integer("bins"));
-  return r;
+  return dem_region(v, static_cast<std::size_t>(v.integer("bins")));
 }
 
 }  // namespace sinter::coupling

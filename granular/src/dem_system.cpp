@@ -402,7 +402,7 @@ StabilityReport DemSystem::stability() const {
       const double dmax = hertz_max_overlap(meff, reff, y_equiv, v);
       const double klin = 1.5 * K * std::sqrt(dmax);
       s.oscillation_limit = 2.0 / std::sqrt(klin / meff);
-      // The dashpot coefficient of each form at the maximum overlap; a is a_gn or a_gt.
+      // The dashpot coefficient of each form at the maximum overlap, from a_gn or a_gt.
       auto dashpot = [&](double coefficient) {
         if (p.normal == NormalModel::HertzPaper) return coefficient * std::pow(dmax, 0.25);
         if (p.normal == NormalModel::HertzStiffness) return coefficient * meff * std::sqrt(reff * dmax);

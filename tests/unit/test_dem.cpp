@@ -238,6 +238,26 @@ TEST(DemStability, PaperStiffnessTableAtItsTimeStep) {
   EXPECT_GT(lig.stability().safe_dt, 5e-7);
 }
 
+namespace {
+// A hertz/stiffness pair law on PS spheres at time step dt, no health checks (the dashpot tests drive
+// the scheme beyond its limit on purpose).
+DemSystem dashpot_system(ParticleStore s, double dt, double kn, double gn, double gt, double kappa, double mu) {
+  DemSettings set;
+  set.dt = dt;
+  set.check_interval = 0;
+  DemSystem dem(std::move(s), {MaterialType{kRho, 5e7, kNu}}, set);
+  PairParameters p;
+  p.normal = NormalModel::HertzStiffness;
+  p.kn = kn; p.kt = 0.0; p.gn = gn; p.gt = gt;
+  p.tangential = gt > 0.0;
+  p.friction = mu;
+  p.cohesion_energy_density = kappa;
+  p.cohesion_reduces_friction = false;  // the cap is mu times the contact force, which holds the cohesion
+  dem.set_pair(1, 1, p);
+  return dem;
+}
+}  // namespace
+
 // The tangential dashpot acts on the contact point's slip, which a force changes through both spheres'
 // translation and rotation: effective mass m_t = 2/7 m* for solid spheres. The explicit scheme (kicks on
 // half-step velocities) multiplies the slip by 1 - c_t dt / m_t each step, so it is stable for
@@ -257,17 +277,7 @@ TEST(DemStability, TangentialDashpotIsStableExactlyBelowTwoMtOverCt) {
     s.push_back(kR - 0.5 * d_eq, 0, 0, kR, 1);
     s.vy[0] = -1e-4;
     s.vy[1] = 1e-4;
-    DemSettings set;
-    set.dt = dt;
-    set.check_interval = 0;
-    DemSystem dem(s, {MaterialType{kRho, 5e7, kNu}}, set);
-    PairParameters p;
-    p.normal = NormalModel::HertzStiffness;
-    p.kn = kn; p.kt = 0.0; p.gn = 1e8; p.gt = gt;
-    p.friction = 10.0;
-    p.cohesion_energy_density = kappa;
-    p.cohesion_reduces_friction = false;  // the cap is mu times the contact force, which holds the cohesion
-    dem.set_pair(1, 1, p);
+    DemSystem dem = dashpot_system(s, dt, kn, 1e8, gt, kappa, 10.0);
     dem.run(steps);
     const auto& q = dem.particles();
     // slip of sphere 1's contact point against sphere 0's along y; the contact is halfway between the centres
@@ -297,16 +307,7 @@ TEST(DemStability, ChainDashpotsInParallelHalveTheStableStep) {
       s.push_back(i * (2 * kR - d_eq), 0, 0, kR, 1);
       s.vx[static_cast<std::size_t>(i)] = (i % 2 ? 1e-5 : -1e-5);
     }
-    DemSettings set;
-    set.dt = dt;
-    set.check_interval = 0;
-    DemSystem dem(s, {MaterialType{kRho, 5e7, kNu}}, set);
-    PairParameters p;
-    p.normal = NormalModel::HertzStiffness;
-    p.kn = kn; p.kt = 0.0; p.gn = gn; p.gt = 0.0;
-    p.tangential = false;
-    p.cohesion_energy_density = kappa;
-    dem.set_pair(1, 1, p);
+    DemSystem dem = dashpot_system(s, dt, kn, gn, 0.0, kappa, 0.5);
     dem.run(steps);
     return dem.particles().vx[20];
   };

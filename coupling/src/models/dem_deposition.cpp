@@ -5,29 +5,6 @@
 
 namespace sinter::coupling {
 
-std::vector<ParameterSpec> dem_region_parameters() {
-  return {number("region_radius", 0.03, "m", "printing region: disc radius about the axis (the paper: 15 d, d = 2 mm)")
-              .above(0.0),
-          number("region_height", 0.01, "m", "printing region: height above region_bottom (the paper: 5 d)").above(0.0),
-          number("region_bottom", 0.0, "m", "printing region: z of its bottom (the container bottom in the cases' scenes)"),
-          number("axis_x", 0.0, "m", "printing region axis, x"),
-          number("axis_y", 0.0, "m", "printing region axis, y"),
-          number("container_radius", 0.0, "m",
-                 "radius of the container's z-cylinder wall about the axis, given to voro++; 0 = none (box from the particles)")
-              .at_least(0.0)};
-}
-
-DemLayerRegion dem_region(const ParameterView& p, std::size_t bins) {
-  DemLayerRegion r;
-  r.radius = p.number("region_radius");
-  r.height = p.number("region_height");
-  r.z_bottom = p.number("region_bottom");
-  r.axis_x = p.number("axis_x");
-  r.axis_y = p.number("axis_y");
-  r.container_radius = p.number("container_radius");
-  r.bins = bins;
-  return r;
-}
 
 ModelDescription DemDeposition::description() {
   std::vector<ParameterSpec> ps = {

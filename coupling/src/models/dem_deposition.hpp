@@ -39,8 +39,4 @@ private:
 // Throws std::invalid_argument naming `what` for an empty bin or a packing >= 1.
 FreshLayer fresh_layer_from_dem(const DemLayer& dem, FreshLayer proto, const std::string& what);
 
-// Region keys shared by the dem model and the deposition library scene.
-std::vector<ParameterSpec> dem_region_parameters();
-DemLayerRegion dem_region(const ParameterView& p, std::size_t bins);
-
 }  // namespace sinter::coupling

@@ -57,6 +57,11 @@ DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::
 
 // One stored layer of a deposition library, keyed by powder kind, SJKR
 // cohesion energy density kappa and g-level.
+// The printing region's keys (region_radius, region_height, region_bottom, axis_x, axis_y,
+// container_radius), shared by deposition.model = "dem" and the library scene, and the region they give.
+std::vector<ParameterSpec> dem_region_parameters();
+DemLayerRegion dem_region(const ParameterView& p, std::size_t bins);
+
 // The library scene of `sinter deposition-library` ([library]): which DEM scene, which cohesion energy
 // densities and g-levels, and the region each layer is coarse-grained over.
 const FileSchema& library_schema();
