@@ -36,7 +36,10 @@ std::vector<std::string> timeseries_header(const coupling::DemScene& s) {
                                 "contacts[-]", "max_overlap[m]"};
   for (const auto& w : s.walls) {
     for (const char* c : {"fx[N]", "fy[N]", "fz[N]", "tx[N m]", "ty[N m]", "tz[N m]"}) h.push_back(w.name + "_" + c);
-    if (w.kind == coupling::DemWallInfo::Kind::Mesh) h.push_back(w.name + "_torque_axis[N m]");
+    if (w.kind == coupling::DemWallInfo::Kind::Mesh)
+      // Where the part is: its displacement from the scene's position, its angle about its axis and turning rate.
+      for (const char* c : {"torque_axis[N m]", "offset_x[m]", "offset_y[m]", "offset_z[m]", "angle[rad]", "omega[rad/s]"})
+        h.push_back(w.name + "_" + c);
   }
   return h;
 }
@@ -50,7 +53,11 @@ std::vector<double> timeseries_row(const coupling::DemScene& s) {
     const auto l = w.kind == K::Plane ? d.plane_load(w.index)
                    : w.kind == K::Cylinder ? d.cylinder_load(w.index) : d.mesh(w.index).load();
     r.insert(r.end(), l.begin(), l.end());
-    if (w.kind == K::Mesh) r.push_back(d.mesh(w.index).axial_torque());
+    if (w.kind == K::Mesh) {
+      const auto& mesh = d.mesh(w.index);
+      const granular::Pose pose = mesh.kinematics().pose(d.time());
+      r.insert(r.end(), {mesh.axial_torque(), pose.offset[0], pose.offset[1], pose.offset[2], pose.angle, pose.omega});
+    }
   }
   return r;
 }
@@ -286,9 +293,9 @@ int dem_command(const RunOptions& o) {
   try {
     scene = coupling::make_dem_scene(loaded.values, loaded.path.parent_path());
   } catch (const std::invalid_argument& e) {
-    throw InputError(loaded.path.string() + ": " + e.what());
+    throw InputError(locate_scene_error(loaded, e.what()));
   } catch (const std::runtime_error& e) {  // unreadable particle file, insertion that cannot succeed
-    throw InputError(loaded.path.string() + ": " + e.what());
+    throw InputError(locate_scene_error(loaded, e.what()));
   }
   auto& dem = *scene.system;
   std::vector<std::vector<double>> rows;
@@ -303,6 +310,10 @@ int dem_command(const RunOptions& o) {
       dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves, reasons,
                                       analyses));
       if (!scene.schedule.empty()) scene.schedule.restore(moves, reasons, dem);
+      if (!rows.empty() && rows.front().size() != timeseries_header(scene).size())
+        throw InputError(fmt::format("{}: its timeseries has {} columns, this sinter writes {}: resume it with the sinter "
+                                     "that started it", (o.out / "checkpoint.h5").string(), rows.front().size(),
+                                     timeseries_header(scene).size()));
       for (std::size_t k = 0; k < times.size(); ++k) snaps.emplace_back(times[k], snapshot_name(k));
     }
   } else {

@@ -461,6 +461,7 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   for (const auto& o : overrides) apply_override(doc, o, set_keys);
   Validator check(coupling::dem_schema(), doc, path.string(), set_keys);
   out.values = check.run();
+  out.set_keys = set_keys;
   // The resolved copy is read from the output directory on resume: make the particle file absolute.
   const auto& file = std::get<std::string>(*out.values.find("granular.particles_file"));
   if (!file.empty() && std::filesystem::path(file).is_relative())
@@ -470,6 +471,31 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   out.resolved_toml = s.str();
   out.hash = fnv1a64(s.str());
   return out;
+}
+
+std::string locate_scene_error(const LoadedDemScene& scene, const std::string& message) {
+  const std::string file = scene.path.string();
+  const auto colon = message.find(": ");
+  const std::string key = colon == std::string::npos ? "" : message.substr(0, colon);
+  if (key.empty() || key.find(' ') != std::string::npos || key.find('.') == std::string::npos) return file + ": " + message;
+  if (const auto o = scene.set_keys.find(key); o != scene.set_keys.end())
+    return fmt::format("{} (from --set {}): {}", file, o->second, message);
+  // The deepest table or key of the path that the file spells (a defaulted key: its table).
+  int line = 0, column = 0;
+  try {
+    const toml::table doc = parse_file(scene.path);
+    const toml::node* n = &doc;
+    for (const auto& part : split_key(key)) {
+      const auto* t = n->as_table();
+      if (!t || !(n = t->get(part))) break;
+      if (n->source().begin.line > 0) {
+        line = static_cast<int>(n->source().begin.line);
+        column = static_cast<int>(n->source().begin.column);
+      }
+    }
+  } catch (const InputError&) {
+  }
+  return line > 0 ? fmt::format("{}:{}:{}: {}", file, line, column, message) : file + ": " + message;
 }
 
 coupling::ParameterValues load_library_scene(const std::filesystem::path& path) {

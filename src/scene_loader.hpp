@@ -4,6 +4,7 @@
 // required keys, out-of-range values and dangling material references are
 // reported with file, line, key and what was expected.
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,8 +50,12 @@ struct LoadedDemScene {
   coupling::ParameterValues values;
   std::string resolved_toml;
   std::string hash;
+  std::map<std::string, std::string> set_keys;  // key -> the --set that gave it
 };
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+// A message from building the scene ("granular.moves.6.ramp_up: ...") located like a schema error:
+// "file:line:col: message", or "file (from --set k=v): message"; the file alone when the key is not found.
+std::string locate_scene_error(const LoadedDemScene& scene, const std::string& message);
 
 // A deposition library scene: validated against coupling::library_schema(); library.dem_scene made absolute.
 coupling::ParameterValues load_library_scene(const std::filesystem::path& path);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -183,6 +184,9 @@ const FileSchema& dem_schema() {
           number("velocity_x", 0.0, "m/s", "translate: velocity"), number("velocity_y", 0.0, "m/s", "translate: velocity"),
           number("velocity_z", 0.0, "m/s", "translate: velocity"),
           number("period", 0.0, "s", "rotate: period about the part's axis (negative: clockwise)"),
+          number("ramp_up", 0.0, "s", "translate, rotate: the speed rises linearly from 0 over this time (a motor's start)").at_least(0.0),
+          number("ramp_down", 0.0, "s", "translate, rotate: the speed falls linearly to 0 over this time before the duration "
+                 "ends (a condition that ends the move earlier stops it where it is)").at_least(0.0),
           number("amplitude", 0.0, "rad or m", "oscillate: angle amplitude; shake: displacement amplitude").at_least(0.0),
           number("frequency", 0.0, "Hz", "oscillate, shake: frequency").at_least(0.0),
           number("direction_x", 1.0, "", "shake: direction"), number("direction_y", 0.0, "", "shake: direction"),
@@ -205,6 +209,14 @@ const FileSchema& dem_schema() {
   }();
   return s;
 }
+
+namespace {
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
 
 DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
   const ParameterView g(values, "granular");
@@ -428,6 +440,11 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
                                             : granular::MotionKind::Shaking;
     s.motion.velocity = {m.number("velocity_x"), m.number("velocity_y"), m.number("velocity_z")};
     s.motion.period = m.number("period");
+    s.motion.ramp_up = m.number("ramp_up");
+    s.motion.ramp_down = m.number("ramp_down");
+    if ((s.motion.ramp_up > 0.0 || s.motion.ramp_down > 0.0) && motion != "translate" && motion != "rotate")
+      throw std::invalid_argument(m.prefix() + (s.motion.ramp_up > 0.0 ? ".ramp_up" : ".ramp_down") +
+                                  ": only a translate or rotate move ramps its speed; this one is '" + motion + "'");
     s.motion.amplitude = m.number("amplitude");
     s.motion.frequency = m.number("frequency");
     s.motion.direction = {m.number("direction_x"), m.number("direction_y"), m.number("direction_z")};
@@ -435,6 +452,11 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     s.after = m.text("after");
     s.delay = m.number("delay");
     s.duration = m.number("duration") >= 1e29 ? std::numeric_limits<double>::infinity() : m.number("duration");
+    if (s.motion.ramp_down > 0.0 && !std::isfinite(s.duration))
+      throw std::invalid_argument(m.prefix() + ".ramp_down: a ramp-down ends with the move: give its duration");
+    if (s.motion.ramp_up + s.motion.ramp_down > s.duration)
+      throw std::invalid_argument(m.prefix() + ".ramp_up: ramp_up + ramp_down (" + short_number(s.motion.ramp_up + s.motion.ramp_down) +
+                                  " s) exceed the duration (" + short_number(s.duration) + " s)");
     const std::string until = m.text("until");
     s.until = until == "time" ? granular::MoveEnd::Duration
               : until == "coverage" ? granular::MoveEnd::Coverage

@@ -74,10 +74,11 @@ MoveSchedule::MoveSchedule(std::vector<MoveSpec> moves, DemSystem& dem) : spec_(
     mo.start = kInf;  // inactive until its window is resolved
     mo.end = kInf;
     auto& kin = dem.mesh(spec_[k].mesh).kinematics();
-    // add() validates the motion's own parameters with a finite window
+    // add() validates the motion's own parameters on the move's own duration
     Motion probe = spec_[k].motion;
     probe.start = 0.0;
-    probe.end = 1.0;
+    probe.end = spec_[k].duration;  // may be infinite
+    probe.planned_end = spec_[k].duration;
     try {
       PartKinematics check = kin;
       check.add(probe);
@@ -96,6 +97,7 @@ void MoveSchedule::set_window(std::size_t k, double start, double end, DemSystem
   Motion& mo = dem.mesh(spec_[k].mesh).kinematics().motions()[motion_index_[k]];
   mo.start = start;
   mo.end = end;
+  mo.planned_end = start + spec_[k].duration;  // a conditional stop moves end, not the ramp-down
 }
 
 void MoveSchedule::update(DemSystem& dem) {

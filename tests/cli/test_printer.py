@@ -45,6 +45,39 @@ resting = [float(r["bottom_fz[N]"]) for r in rows if 0.14 < float(r["time[s]"]) 
 checks += 1
 expect(len(resting) > 20 and abs(-sum(resting) / len(resting) / weight - 1.0) < 0.10,
        f"bottom disc load before the shake: {sum(resting) / max(1, len(resting))} N, weight {weight} N")
+# Ramps: a ramped compression (move 8: 0.05 m/s down for 0.01 s, 2 ms up and 3 ms down) travels
+# v (D - (up + down)/2) = 0.05 (0.01 - 0.0025) = 0.375 mm instead of 0.5 mm: the platform ends 0.125 mm
+# higher than without the ramps (the timeseries' part offsets; their other moves are the same).
+# A ramp on a shake, or longer than its move, is refused naming the file, its line and the key.
+base = open(os.path.join(CASES, "printer_reduced.toml")).read()
+ramped = base.replace('velocity_z = -0.05\nafter = "7"\nduration = 0.01',
+                      'velocity_z = -0.05\nafter = "7"\nduration = 0.01\nramp_up = 0.002\nramp_down = 0.003')
+expect(ramped != base, "printer_reduced.toml's move 8 changed: update the ramp check")
+ramped_path = os.path.join(d, "ramped.toml")
+with open(ramped_path, "w") as f:
+    f.write(ramped)
+run("dem", ramped_path, "--out", os.path.join(d, "ramped"), "-q", "--set", "granular.moves.6.threshold=0.12", check=0)
+with open(os.path.join(d, "ramped", "timeseries.csv")) as f:
+    ramped_end = list(csv.DictReader(f))[-1]
+checks += 1
+rise = float(ramped_end["inner_offset_z[m]"]) - float(rows[-1]["inner_offset_z[m]"])
+expect(abs(rise - 1.25e-4) < 1e-12 and float(ramped_end["inner_offset_z[m]"]) != 0.0,
+       f"the ramped compression ends {rise} m higher, expected 1.25e-4 m")
+bad = ramped.replace("ramp_down = 0.003", "ramp_down = 0.009")
+line = bad.splitlines().index("ramp_up = 0.002") + 1
+bad_path = os.path.join(d, "bad_ramp.toml")
+with open(bad_path, "w") as f:
+    f.write(bad)
+checks += 1
+r = run("dem", bad_path, "--out", os.path.join(d, "bad_ramp"), "-q")
+expect(r.returncode == 2 and f"{bad_path}:{line}:" in r.stderr and "granular.moves.8.ramp_up" in r.stderr and
+       "exceed the duration" in r.stderr and not os.path.exists(os.path.join(d, "bad_ramp")), f"long ramp: {r.stderr}")
+checks += 1
+r = run("dem", os.path.join(CASES, "printer_reduced.toml"), "--out", os.path.join(d, "shake_ramp"), "-q",
+        "--set", "granular.moves.6.ramp_up=0.01")
+expect(r.returncode == 2 and "--set granular.moves.6.ramp_up=0.01" in r.stderr and "only a translate or rotate" in r.stderr,
+       f"ramped shake: {r.stderr}")
+
 # An STL wall from a scene: the mesh-peer bench's floor (ASCII STL of 4,608 triangles) under its 3,456 spheres.
 import shutil
 import subprocess

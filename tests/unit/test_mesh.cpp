@@ -229,6 +229,55 @@ TEST(PartKinematics, VelocityIsTheTimeDerivativeOfTheSuperposedPose) {
   EXPECT_THROW(k.add({MotionKind::Rotation, {0, 0, 0}, 0.0, 0, 0, {1, 0, 0}, 0.0, 1.0}), std::invalid_argument);
 }
 
+TEST(PartKinematics, ARampedMoveFollowsItsTrapezoidalProfile) {
+  // A rotation of period 0.1 s from 0.01 s to 0.11 s, ramping up over 0.02 s and down over 0.03 s.
+  // Exact: angle = w (s^2 / 2 a) in the ramp-up, w (s - a/2) at full speed, and at the end
+  // w (D - a/2 - b/2); the speed rises and falls linearly.
+  const double w = 2 * std::numbers::pi / 0.1, a = 0.02, b = 0.03, t0 = 0.01, D = 0.1;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  Motion m{MotionKind::Rotation, {0, 0, 0}, 0.1, 0, 0, {1, 0, 0}, t0, t0 + D};
+  m.ramp_up = a;
+  m.ramp_down = b;
+  k.add(m);
+  EXPECT_NEAR(k.pose(t0 + 0.01).angle, w * 0.01 * 0.01 / (2 * a), 1e-14);
+  EXPECT_NEAR(k.pose(t0 + 0.01).omega, w * 0.5, 1e-12);
+  EXPECT_NEAR(k.pose(t0 + 0.05).angle, w * (0.05 - a / 2), 1e-14);
+  EXPECT_NEAR(k.pose(t0 + 0.05).omega, w, 1e-12);
+  const double q = 0.02;  // into the ramp-down
+  EXPECT_NEAR(k.pose(t0 + D - b + q).angle, w * (D - b - a / 2 + q - q * q / (2 * b)), 1e-14);
+  EXPECT_NEAR(k.pose(t0 + D - b + q).omega, w * (1 - q / b), 1e-12);
+  EXPECT_NEAR(k.pose(1.0).angle, w * (D - a / 2 - b / 2), 1e-14);
+  EXPECT_EQ(k.pose(1.0).omega, 0.0);
+  // Continuity: the speed is the derivative of the angle, also across the profile's corners.
+  for (double t : {t0 + 1e-4, t0 + a - 1e-6, t0 + a + 1e-6, t0 + D - b, t0 + D - 1e-6}) {
+    const double h = 1e-8;
+    EXPECT_NEAR(k.pose(t).omega, (k.pose(t + h).angle - k.pose(t - h).angle) / (2 * h), 1e-5 * w) << "t " << t;
+  }
+
+  // A translation stopped early by a condition (end moved, planned end kept) stops where it is.
+  PartKinematics lift({0, 0, 0}, {0, 0, 1});
+  Motion up{MotionKind::Translation, {0, 0, 0.2}, 0, 0, 0, {1, 0, 0}, 0.0, 0.05};
+  up.ramp_up = 0.01;
+  up.ramp_down = 0.01;
+  up.planned_end = 0.1;
+  lift.add(up);
+  EXPECT_NEAR(lift.pose(0.2).offset[2], 0.2 * (0.05 - 0.005), 1e-15);
+
+  // A ramp longer than the move, or on an oscillation, or down without an end is refused.
+  Motion bad = m;
+  bad.ramp_down = 0.09;
+  EXPECT_THROW(k.add(bad), std::invalid_argument);
+  Motion shake{MotionKind::Shaking, {0, 0, 0}, 0, 1e-3, 20.0, {1, 0, 0}, 0.0, 1.0};
+  shake.ramp_up = 0.01;
+  EXPECT_THROW(k.add(shake), std::invalid_argument);
+  Motion forever{MotionKind::Rotation, {0, 0, 0}, 0.1, 0, 0, {1, 0, 0}, 0.0};
+  forever.ramp_down = 0.01;
+  EXPECT_THROW(k.add(forever), std::invalid_argument);
+  forever.ramp_down = 0.0;
+  forever.ramp_up = 0.01;
+  EXPECT_NO_THROW(k.add(forever));
+}
+
 // ---- The printer's parts ----------------------------------------------------------------------------
 
 

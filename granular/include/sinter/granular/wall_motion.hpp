@@ -8,6 +8,11 @@
 //   oscillating rotation: angle  += A sin(2 pi f (t - t0))
 //   shaking:              offset += A e sin(2 pi f (t - t0))
 // with t clamped to the window, so a finished move keeps its displacement.
+// A translation or rotation may ramp its speed linearly from 0 over ramp_up
+// and back to 0 over ramp_down before its planned end (a motor's trapezoidal
+// profile); (t - t0) above is then replaced by the integral of the speed
+// factor, so position and speed stay continuous. A move stopped early by a
+// condition stops where it is, its ramp-down unused.
 #include <limits>
 #include <vector>
 
@@ -25,7 +30,19 @@ struct Motion {
   double frequency = 0.0;   // Hz (oscillating rotation, shaking)
   Vec3 direction{1, 0, 0};  // unit (shaking)
   double start = 0.0, end = std::numeric_limits<double>::infinity();  // s
+  double ramp_up = 0.0, ramp_down = 0.0;  // s (translation, rotation)
+  // When the ramp-down reaches zero speed; the schedule sets it to the planned end, which a
+  // conditional stop does not move (end does). Infinite: no ramp-down.
+  double planned_end = std::numeric_limits<double>::infinity();
 };
+
+// The trapezoidal profile of a ramped move, s seconds after its start: the elapsed time at full
+// speed that gives the same displacement, and the speed as a fraction of full.
+struct RampProgress {
+  double elapsed = 0.0;  // s
+  double speed = 1.0;    // 1
+};
+RampProgress ramp_progress(const Motion& m, double s);
 
 struct Pose {
   Vec3 offset{0, 0, 0};  // m
