@@ -363,10 +363,14 @@ TEST(MoveSchedule, MovesChainOverlapAndAClosedLoopShakeEndsOnCoverageBeforeItsCa
   EXPECT_EQ(again.records()[0].end, r[0].end);
 }
 
-TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
-  // 16 spheres resting on the floor (tops at 2 mm); a plate 2 mm above them descends at 0.05 m/s and
-  // must stop when the bed pushes back with 7e-3 N along its axis, which needs contact: after 0.04 s,
-  // and before its 0.2 s cap.
+namespace {
+// 16 spheres resting on the floor (tops at 2 mm); a plate 2 mm above them descends at 0.05 m/s (with
+// the given ramps) until the bed pushes back with 7e-3 N along its axis, or its 0.2 s cap.
+struct PlateDescent {
+  MoveRecord record;
+  double load = 0.0, z_end = 0.0, z_later = 0.0;  // N; m, at the stop and 1,000 steps later
+};
+PlateDescent descend_until_force(double ramp_up, double ramp_down) {
   ParticleStore s;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) s.push_back(0.002 + 0.003 * i, 0.002 + 0.003 * j, kR, kR, 1);
@@ -381,6 +385,8 @@ TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
   down.mesh = 0;
   down.motion.kind = MotionKind::Translation;
   down.motion.velocity = {0, 0, -0.05};
+  down.motion.ramp_up = ramp_up;
+  down.motion.ramp_down = ramp_down;
   down.duration = 0.2;
   down.until = MoveEnd::Force;
   down.threshold = 7e-3;
@@ -389,16 +395,35 @@ TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
     d.step();
     if (d.steps_done() % 100 == 0) sched.update(d);
   }
-  const auto& r = sched.records()[0];
-  EXPECT_EQ(r.reason.rfind("force", 0), 0u) << r.reason;
-  EXPECT_GT(r.end, 0.04);
-  EXPECT_LT(r.end, 0.045);
-  EXPECT_GE(std::abs(d.mesh(0).load()[2]), 7e-3);
-  EXPECT_DOUBLE_EQ(r.measured, std::abs(d.mesh(0).load()[2]));
-  // It stopped: the plate stays where the move ended.
-  const double z_end = d.mesh(0).kinematics().pose(d.time()).offset[2];
+  PlateDescent out{sched.records()[0], std::abs(d.mesh(0).load()[2]), d.mesh(0).kinematics().pose(d.time()).offset[2]};
   for (int k = 0; k < 1000; ++k) d.step();
-  EXPECT_DOUBLE_EQ(d.mesh(0).kinematics().pose(d.time()).offset[2], z_end);
+  out.z_later = d.mesh(0).kinematics().pose(d.time()).offset[2];
+  return out;
+}
+}  // namespace
+
+TEST(MoveSchedule, ADescendingPlateEndsOnTheBedsForceOnceItTouches) {
+  // Contact needs 2 mm of travel: after 0.04 s, and before the cap.
+  const PlateDescent p = descend_until_force(0.0, 0.0);
+  EXPECT_EQ(p.record.reason.rfind("force", 0), 0u) << p.record.reason;
+  EXPECT_GT(p.record.end, 0.04);
+  EXPECT_LT(p.record.end, 0.045);
+  EXPECT_GE(p.load, 7e-3);
+  EXPECT_DOUBLE_EQ(p.record.measured, p.load);
+  // It stopped: the plate stays where the move ended.
+  EXPECT_DOUBLE_EQ(p.z_later, p.z_end);
+}
+
+TEST(MoveSchedule, ARampedPlateStoppedByTheForceStopsWhereItIs) {
+  // Ramping up over 10 ms delays the plate by 5 ms; the ramp-down (the last 50 ms of the 0.2 s cap) is
+  // never reached, so at the stop the plate has moved v (t - 5 ms) and stays there: the early end does
+  // not pull the ramp-down forward (which would jump it back by v 25 ms = 1.25 mm).
+  const PlateDescent p = descend_until_force(0.01, 0.05);
+  EXPECT_EQ(p.record.reason.rfind("force", 0), 0u) << p.record.reason;
+  EXPECT_GT(p.record.end, 0.045);
+  EXPECT_LT(p.record.end, 0.05);
+  EXPECT_NEAR(p.z_end, -0.05 * (p.record.end - p.record.start - 0.005), 1e-12);
+  EXPECT_DOUBLE_EQ(p.z_later, p.z_end);
 }
 
 // With threads the mesh contacts run per block of particles (each block its own
