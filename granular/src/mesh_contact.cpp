@@ -76,11 +76,29 @@ MeshContactFinder::MeshContactFinder(const TriangleMesh& mesh, double bin_size) 
         for (std::int64_t k = b0[2]; k <= b1[2]; ++k)
           bins[static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k)].push_back(static_cast<std::int32_t>(t));
   }
+  plane_.resize(mesh.triangle_count(), {0.0, 0.0, 0.0, 0.0});
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const auto& tri = mesh.triangle(t);
+    const Vec3 &a = mesh.vertex(static_cast<std::size_t>(tri[0])), &b = mesh.vertex(static_cast<std::size_t>(tri[1])),
+               &c = mesh.vertex(static_cast<std::size_t>(tri[2]));
+    const Vec3 ab = sub(b, a), ac = sub(c, a);
+    const Vec3 n{ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
+    const double l = std::sqrt(dot(n, n));
+    if (l > 0.0) plane_[t] = {n[0] / l, n[1] / l, n[2] / l, dot(n, a) / l};
+  }
   bin_off_.assign(1, 0);
   for (const auto& b : bins) {
     bin_tri_.insert(bin_tri_.end(), b.begin(), b.end());
     bin_off_.push_back(static_cast<std::int64_t>(bin_tri_.size()));
   }
+}
+
+// The point-to-plane distance is a lower bound of the point-to-triangle distance. The margin (1e-9 of the
+// reach, ~1e-12 m) is far above the round-off of either, so a triangle is skipped only where the exact
+// test would skip it too: the contacts found are bitwise those without this test.
+bool MeshContactFinder::beyond_plane(std::int32_t t, const Vec3& c, double reach) const {
+  const auto& p = plane_[static_cast<std::size_t>(t)];
+  return std::abs(p[0] * c[0] + p[1] * c[1] + p[2] * c[2] - p[3]) > reach * (1.0 + 1e-9);
 }
 
 void MeshContactFinder::gather(const Vec3& c, double reach, std::vector<std::int32_t>& candidates) const {
@@ -107,6 +125,7 @@ void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vecto
   gather(c, reach, candidates);
   out.clear();
   for (std::int32_t t : candidates) {
+    if (beyond_plane(t, c, reach)) continue;
     const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
     int region = 0;
     const Vec3 q = closest_point_on_triangle(c, mesh_.vertex(static_cast<std::size_t>(tri[0])),
@@ -130,6 +149,7 @@ void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32
   raw.clear();
   for (std::size_t ci = 0; ci < count; ++ci) {
     const std::int32_t t = triangles[ci];
+    if (beyond_plane(t, c, reach)) continue;
     const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
     int region = 0;
     const Vec3 q = closest_point_on_triangle(c, mesh_.vertex(static_cast<std::size_t>(tri[0])),

@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 // Sphere-triangle-mesh contact detection: the closest point of every nearby
 // triangle, classified as a face, edge or vertex contact, each mesh feature
 // counted once. An edge or vertex contact is kept only where that feature is
@@ -60,6 +61,10 @@ private:
   std::int64_t n_[3] = {1, 1, 1};
   std::vector<std::int64_t> bin_off_;
   std::vector<std::int32_t> bin_tri_;
+  // Each triangle's plane (unit normal, offset; zero for a degenerate triangle): a centre farther from the
+  // plane than the reach is farther from the triangle, found with one dot product instead of its Voronoi regions.
+  std::vector<std::array<double, 4>> plane_;
+  bool beyond_plane(std::int32_t t, const Vec3& c, double reach) const;
   mutable std::vector<std::int32_t> candidates_;  // scratch (not thread-safe: one finder per thread)
   mutable std::vector<MeshContact> raw_;
   void gather(const Vec3& c, double reach, std::vector<std::int32_t>& candidates) const;  // from the bins
