@@ -125,6 +125,9 @@ const FileSchema& dem_schema() {
           number("max_impact_speed", 1.0, "m/s", "largest expected impact speed, for the stability check").above(0.0),
           boolean("check_time_step", true, "refuse a dt above the safe step"),
           number("max_overlap_fraction", 0.2, "", "stop with a diagnosis above this overlap / radius").above(0.0),
+          number("runaway_speed_factor", 10.0, "",
+                 "stop with a diagnosis when a sphere moves faster than this many times the fastest speed the scene "
+                 "accounts for (max_impact_speed, walls, free fall, initial speeds); 0 = off").at_least(0.0),
           number("output_interval", 1e-3, "s", "timeseries interval").above(0.0),
           number("snapshot_interval", 0.0, "s", "HDF5 particle snapshot interval, 0 = final only").at_least(0.0),
           number("checkpoint_interval", 0.0, "s", "checkpoint interval, 0 = none").at_least(0.0),
@@ -350,6 +353,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   set.mesh_lists_alone = g.boolean("mesh_lists_alone");
   set.max_impact_speed = g.number("max_impact_speed");
   set.max_overlap_fraction = g.number("max_overlap_fraction");
+  set.runaway_speed_factor = g.number("runaway_speed_factor");
   scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);
   auto& dem = *scene.system;
 

@@ -261,6 +261,7 @@ DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, D
       throw std::invalid_argument("DEM: particle " + std::to_string(i) + " has type " + std::to_string(p_.type[i]) +
                                   ", but only " + std::to_string(ntypes_) + " material types are defined");
     rmax = std::max(rmax, p_.radius[i]);
+    initial_speed_ = std::max(initial_speed_, std::sqrt(p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]));
   }
   skin_ = settings_.skin > 0.0 ? settings_.skin : 0.2 * rmax;
   p_.id.resize(n);  // the given order is the id order
@@ -364,9 +365,11 @@ void DemSystem::set_gravity(double gx, double gy, double gz) {
   g_[0] = gx;
   g_[1] = gy;
   g_[2] = gz;
+  g_peak_ = std::max(g_peak_, std::sqrt(gx * gx + gy * gy + gz * gz));
 }
 
 void DemSystem::schedule_gravity(const GravityChange& c) {
+  g_peak_ = std::max(g_peak_, std::sqrt(c.g[0] * c.g[0] + c.g[1] * c.g[1] + c.g[2] * c.g[2]));
   gravity_schedule_.push_back(c);
   std::sort(gravity_schedule_.begin(), gravity_schedule_.end(),
             [](const GravityChange& a, const GravityChange& b) { return a.time < b.time; });
@@ -1195,18 +1198,34 @@ void DemSystem::compute_forces() {
   finish_forces();
 }
 
+DemSystem::ReferenceSpeed DemSystem::reference_speed() const {
+  ReferenceSpeed r;
+  for (const PlaneWall& w : planes_)
+    r.walls = std::max(r.walls, std::sqrt(w.velocity[0] * w.velocity[0] + w.velocity[1] * w.velocity[1] +
+                                          w.velocity[2] * w.velocity[2]));
+  for (const CylinderWall& w : cylinders_) r.walls = std::max(r.walls, std::abs(w.omega_z) * w.radius);
+  for (const MeshWall& m : meshes_) r.walls = std::max(r.walls, m.max_point_speed(time_));
+  r.free_fall = g_peak_ * time_;  // what gravity alone can have given a sphere since t = 0
+  r.total = std::max({settings_.max_impact_speed, r.walls, r.free_fall, initial_speed_});
+  return r;
+}
+
 void DemSystem::check_health() {
   const double peak = std::max(peak_overlap_, max_overlap_);
   peak_overlap_ = 0.0;
   const std::size_t n = p_.size();
+  double v2max = 0.0;
+  std::size_t fastest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double s = p_.x[i] + p_.y[i] + p_.z[i] + p_.vx[i] + p_.vy[i] + p_.vz[i] + p_.wx[i] + p_.wy[i] + p_.wz[i];
     if (!std::isfinite(s)) {
       std::ostringstream o;
-      o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): particle " << i
+      o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): particle " << p_.id[i]
         << " has a non-finite position or velocity; reduce dt (safe dt " << stability().safe_dt << " s)";
       throw DemBlowUp(o.str());
     }
+    const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    if (v2 > v2max) { v2max = v2; fastest = i; }
   }
   double rmin = 1e300;
   for (double r : p_.radius) rmin = std::min(rmin, r);
@@ -1216,6 +1235,27 @@ void DemSystem::check_health() {
       << settings_.max_overlap_fraction << " of the smallest radius; contacts are too soft for the loading or dt is too "
       << "large (safe dt " << stability().safe_dt << " s)";
     throw DemBlowUp(o.str());
+  }
+  // After the overlap: when both fail at one check, the overlap is usually the cause and the speed its result.
+  if (settings_.runaway_speed_factor > 0.0 && n > 0) {
+    const ReferenceSpeed ref = reference_speed();
+    const double v = std::sqrt(v2max);
+    if (v > settings_.runaway_speed_factor * ref.total) {
+      const StabilityReport st = stability();
+      std::ostringstream o;
+      o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): particle " << p_.id[fastest] << " at ("
+        << p_.x[fastest] << ", " << p_.y[fastest] << ", " << p_.z[fastest] << ") m moves at " << v << " m/s, more than "
+        << settings_.runaway_speed_factor << " x the fastest speed the scene accounts for (" << ref.total
+        << " m/s: max_impact_speed " << settings_.max_impact_speed << ", walls " << ref.walls << ", free fall "
+        << ref.free_fall << " since t = 0, initial " << initial_speed_ << "); the integration has run away";
+      if (settings_.dt > st.safe_dt)
+        o << ": dt = " << settings_.dt << " s is " << settings_.dt / st.safe_dt << " x the safe dt " << st.safe_dt
+          << " s (" << st.limiting << ")";
+      else
+        o << " (dt = " << settings_.dt << " s is within the safe dt " << st.safe_dt
+          << " s; if such speeds are real, raise max_impact_speed)";
+      throw DemBlowUp(o.str());
+    }
   }
   const double ke = translational_energy() + rotational_energy();
   if (last_ke_ > 0.0 && ke > settings_.kinetic_jump_factor * last_ke_ && ke > 1e-9) {

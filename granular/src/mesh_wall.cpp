@@ -103,6 +103,12 @@ double MeshWall::drift_since_build(double time) const {
   return std::sqrt(dx * dx + dy * dy + dz * dz) + max_extent_ * std::abs(now.angle - build_pose_.angle);
 }
 
+double MeshWall::max_point_speed(double time) const {
+  const Pose now = kin_.pose(time);
+  return std::sqrt(now.velocity[0] * now.velocity[0] + now.velocity[1] * now.velocity[1] +
+                   now.velocity[2] * now.velocity[2]) + max_extent_ * std::abs(now.omega);
+}
+
 long MeshWall::add_forces(const ParticleStore& p, const std::vector<double>& mass, const PairCoefficients* coeffs,
                           int ntypes, double time, double dt, double* fx, double* fy, double* fz, double* tx,
                           double* ty, double* tz, std::int32_t* ncontact, double& max_overlap) {

@@ -374,6 +374,87 @@ TEST(DemStability, BlowUpIsDetectedWithADiagnosis) {
   }
 }
 
+// A dashpot run with dt far above its limit (check_time_step off, as a scene can ask) gains a factor
+// c dt / m - 1 of speed per step. The guard stops it on its speed, naming the step's excess over the safe
+// dt, before it flings the sphere away or into the wall.
+TEST(DemStability, ARunawayDashpotIsStoppedOnItsSpeedNamingTheTimeStep) {
+  auto make = [](double factor) {
+    ParticleStore s;
+    s.push_back(0, 0, kR - 1e-5, kR, 1);  // 1 % of its radius into the wall, moving in
+    s.vz[0] = -0.5;
+    DemSettings set;
+    set.dt = 1e-6;
+    set.check_interval = 1;
+    set.runaway_speed_factor = factor;
+    auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+    PairParameters p;
+    p.normal = NormalModel::HertzStiffness;
+    p.kn = 1e8; p.kt = 1e8;
+    p.gn = 2e11; p.gt = 0.0;  // c dt / m = gn sqrt(R d) dt = 20 at d = 1e-5 m: 10x the dashpot's limit
+    dem->set_pair(1, 1, p);
+    dem->add_plane(PlaneWall{});
+    return dem;
+  };
+  auto guarded = make(10.0);
+  EXPECT_THROW(guarded->check_time_step(), std::invalid_argument);
+  long stopped = 0;
+  try {
+    guarded->run(200);
+    FAIL() << "expected a blow-up";
+  } catch (const DemBlowUp& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("moves at"), std::string::npos) << m;
+    EXPECT_NE(m.find("x the safe dt"), std::string::npos) << m;
+    EXPECT_NE(m.find("damping"), std::string::npos) << m;
+    stopped = guarded->steps_done();
+  }
+  // The reference is max_impact_speed (1 m/s): the sphere is stopped above 10 m/s and within one step's
+  // growth of it (29 m/s, at the first step).
+  const auto& q = guarded->particles();
+  const double v = std::abs(q.vz[0]);
+  EXPECT_GT(v, 10.0);
+  EXPECT_LT(v, 20.0 * 10.0 * 1.5);
+  EXPECT_LE(stopped, 10);
+  // Without the guard nothing stops it: the sphere is flung off the wall at over 1,000 m/s (3,184 m/s
+  // here) and flies on, with no overlap or non-finite value for the other checks to see.
+  auto unguarded = make(0.0);
+  EXPECT_NO_THROW(unguarded->run(200));
+  EXPECT_GT(unguarded->particles().vz[0], 1000.0);
+  EXPECT_GT(unguarded->particles().z[0], 0.1);
+}
+
+// Fast motion the scene accounts for is not a runaway: a long free fall (gravity x time), and a sphere
+// thrown by a wall moving at 20 times max_impact_speed.
+TEST(DemStability, FastMotionTheSceneExplainsIsNotARunaway) {
+  {
+    ParticleStore s;
+    s.push_back(0, 0, 0, kR, 1);
+    DemSettings set;
+    set.dt = 1e-4;
+    set.check_interval = 1;
+    set.max_impact_speed = 0.1;  // the bound without gravity's share would be 1 m/s
+    DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+    dem.set_pair(1, 1, material(0.9, false));
+    dem.set_gravity(0, 0, -9.81);
+    EXPECT_NO_THROW(dem.run(5000));
+    EXPECT_NEAR(dem.particles().vz[0], -9.81 * 0.5, 1e-9);  // 4.9 m/s, 49 x max_impact_speed
+  }
+  {
+    ParticleStore s;
+    s.push_back(0, 0, kR + 5e-4, kR, 1);
+    DemSettings set;
+    set.dt = 1e-7;  // ~80 steps per contact at 20 m/s
+    set.check_interval = 1;
+    DemSystem dem(s, {MaterialType{kRho, 5e9, kNu}}, set);
+    dem.set_pair(1, 1, material(0.9, false));
+    PlaneWall w;
+    w.velocity[2] = 20.0;
+    dem.add_plane(w);
+    EXPECT_NO_THROW(dem.run(2000));
+    EXPECT_GT(dem.particles().vz[0], 30.0);  // (1 + e) x 20 m/s: 38 m/s, 38 x the bound without the wall
+  }
+}
+
 TEST(DemDeterminism, SameInputSameResultAndRebuildsKeepHistory) {
   auto make = [](double skin, int threads = 1) {
     ParticleStore s;

@@ -77,6 +77,10 @@ struct DemSettings {
   double skin = 0.0;                   // m; 0 = 0.1 * largest diameter
   double max_overlap_fraction = 0.2;   // blow-up if overlap / radius exceeds it
   double kinetic_jump_factor = 1e6;    // blow-up if KE grows by this factor within one check
+  // Blow-up if a sphere moves faster than this many times the fastest speed the scene accounts for
+  // (max_impact_speed, the walls' fastest points, the largest gravity times the time since t = 0, the
+  // fastest given initial speed); 0 = off. A runaway dashpot or spring gains speed long before it overlaps.
+  double runaway_speed_factor = 10.0;
   int check_interval = 100;            // steps between blow-up checks
   double max_impact_speed = 1.0;       // m/s, for the stability analysis
   // Threads of the step; the result depends only on this count, and is the
@@ -169,6 +173,9 @@ private:
   bool ghosts_deferred_ = false;  // and, with threads and no mesh walls, its ghosts
   void build_neighbours();
   void check_health();
+  // The fastest speed the scene accounts for now (runaway_speed_factor), with its parts named.
+  struct ReferenceSpeed { double total = 0.0, walls = 0.0, free_fall = 0.0; };
+  ReferenceSpeed reference_speed() const;
   // Sorts the storage along the Morton curve of the cell grid of a build
   // (origin lo, cell size h, dims cells), carrying every per-particle array and
   // the contact history; ties keep the current order, so it is deterministic.
@@ -203,6 +210,8 @@ private:
   std::vector<std::int32_t> ncontact_;
   double g_[3] = {0, 0, 0};
   std::vector<GravityChange> gravity_schedule_;
+  double initial_speed_ = 0.0;  // fastest given speed at construction (a resume rebuilds the same system)
+  double g_peak_ = 0.0;         // largest |g| set or scheduled (set up the same way on a resume)
 
   // Neighbour list (half list, CSR) and its contact history, contiguous.
   std::vector<std::int64_t> nbr_offset_;

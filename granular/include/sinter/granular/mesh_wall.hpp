@@ -61,6 +61,8 @@ public:
   void finish_near(const std::vector<NearPart>& parts);
   // Upper bound of how far any point of the mesh has moved since the last build.
   double drift_since_build(double time) const;
+  // Upper bound of the speed of any point of the mesh at `time`.
+  double max_point_speed(double time) const;
 
   struct ContactRecord { std::int32_t particle; Vec3 point; Vec3 force_on_wall; };
   // Adds the mesh's contact forces on the particles at `time`; coeffs is the pair table
