@@ -15,12 +15,14 @@ which sets how often the neighbour lists are rebuilt (the turning parts' drift b
 end of its settling (`sinter dem cases/deposition_full.toml -o RUN --set granular.time=0.440842`), whose
 final particles (positions and velocities) the probes load, with the closing disc where move 0 stopped it.
 The fill and move 0 are then not probed: RUN's own summary gives their wall time.
-Prints a table (Markdown) and writes DIR/probe_full.json.
+Prints a table (Markdown) and writes DIR/probe_full.json. A probe already finished in DIR with the same steps
+and threads is kept, not rerun: an interrupted sweep resumes (delete DIR to measure again).
 """
 import argparse
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import tomllib
@@ -97,6 +99,16 @@ def probe_scene(text, moves, steps, bed=None):
     return "\n".join(out) + "\n"
 
 
+def kept_probe(run, steps, threads):
+    """The summary of a finished probe already in RUN with the same steps and threads, else None: an
+    interrupted sweep resumes where it stopped (delete DIR to measure again)."""
+    path = os.path.join(run, "summary.json")
+    if not os.path.exists(path):
+        return None
+    s = json.load(open(path))
+    return s if s.get("steps") == steps and s.get("threads", threads) == threads else None
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=10000)
@@ -106,6 +118,9 @@ def main():
     ap.add_argument("--only", help="run only the phases whose name starts with this")
     ap.add_argument("--bed", help="a fill run of the full case: probe moves 1-8 on its packed bed")
     a = ap.parse_args()
+    # A killed sweep still removes its probe scene from cases/ and stops its sinter (subprocess.run kills the
+    # child when SystemExit unwinds through it).
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     bed = bed_of(a.bed) if a.bed else None
     os.makedirs(a.out, exist_ok=True)
     text = open(SCENE).read()
@@ -122,18 +137,20 @@ def main():
         if bed and moves in ([], ["0"]):
             continue
         tag = name.split()[0]
-        scene = os.path.join(ROOT, "cases", f".probe_full_{tag}.toml")  # beside the case: its STL paths resolve
-        with open(scene, "w") as f:
-            f.write(probe_scene(text, moves, a.steps, bed))
         run = os.path.join(a.out, tag)
-        try:
-            p = subprocess.run([a.sinter, "dem", scene, "-o", run, "-q", "--set", f"granular.threads={a.threads}"],
-                               capture_output=True, text=True)
-        finally:
-            os.remove(scene)
-        if p.returncode != 0:
-            sys.exit(f"probe {name}: sinter failed ({p.returncode}): {p.stderr.strip()}")
-        s = json.load(open(os.path.join(run, "summary.json")))
+        s = kept_probe(run, a.steps, a.threads)
+        if s is None:
+            scene = os.path.join(ROOT, "cases", f".probe_full_{tag}.toml")  # beside the case: its STL paths resolve
+            with open(scene, "w") as f:
+                f.write(probe_scene(text, moves, a.steps, bed))
+            try:
+                p = subprocess.run([a.sinter, "dem", scene, "-o", run, "-q", "--set", f"granular.threads={a.threads}"],
+                                   capture_output=True, text=True)
+            finally:
+                os.remove(scene)
+            if p.returncode != 0:
+                sys.exit(f"probe {name}: sinter failed ({p.returncode}): {p.stderr.strip()}")
+            s = json.load(open(os.path.join(run, "summary.json")))
         pss = s["particle_steps_per_second"]
         full_steps = round(seconds / DT)
         wall = full_steps * s["particles"] / pss
