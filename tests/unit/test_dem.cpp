@@ -409,7 +409,8 @@ TEST(DemStability, ARunawayDashpotIsStoppedOnItsSpeedNamingTheTimeStep) {
     stopped = guarded->steps_done();
   }
   // The reference is max_impact_speed (1 m/s): the sphere is stopped above 10 m/s and within one step's
-  // growth of it (29 m/s, at the first step).
+  // growth of it. One step multiplies the speed by at most c dt / m - 1 = 19 at d = 1e-5 m (more as d
+  // grows, hence the 1.5 margin on 10 x 20 m/s); it stops at the first step, at 29 m/s.
   const auto& q = guarded->particles();
   const double v = std::abs(q.vz[0]);
   EXPECT_GT(v, 10.0);
