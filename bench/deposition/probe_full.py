@@ -2,7 +2,7 @@
 """Cost of the full-scale deposition (cases/deposition_full.toml: 76,000 spheres, d = 2 mm, dt = 5e-7 s),
 measured on the full case itself, one probe per phase: each probe is the full scene with only that phase's
 moves, started at t = 0 on the inserted bed and run for STEPS steps; its loop time per step, times the
-phase's steps in the paper's schedule, is the phase's projected wall time. A full run takes about 7 h
+phase's steps in the paper's schedule, is the phase's projected wall time. A full run takes about 6.7 h
 on 2 threads here (docs/deposition.md, "Cost"); the probes take minutes.
 
   python3 bench/deposition/probe_full.py [--steps N] [--threads T] [--sinter BIN] [--out DIR] [--bed RUN]
