@@ -145,7 +145,7 @@ int analyze_command(const AnalyzeOptions& o) {
                    {"particles", rs.particles}, {"used", rs.used}, {"phi_mean", rs.mean}, {"phi_std", rs.std},
                    {"solid_volume", rs.solid_volume}, {"solid_fraction", rep.solid_fraction}};
     auto ring_rows = nlohmann::ordered_json::array();
-    std::string csv = "r_inner[m],r_outer[m],particles,used,phi_mean[1],phi_std[1],solid_fraction[1]\n";
+    std::string csv = "r_inner[m],r_outer[m],particles[-],used[-],phi_mean[1],phi_std[1],solid_fraction[1]\n";
     for (const auto& q : rep.rings) {
       ring_rows.push_back({{"r_inner", q.r_inner}, {"r_outer", q.r_outer}, {"particles", q.stats.particles},
                            {"used", q.stats.used}, {"phi_mean", q.stats.mean}, {"phi_std", q.stats.std},

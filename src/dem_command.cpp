@@ -164,9 +164,12 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
                              std::vector<std::string>& reasons, nlohmann::ordered_json& analyses) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-dem-checkpoint-1")
-    throw std::runtime_error(path.string() + ": not a sinter DEM checkpoint");
-  if (f.attribute_string("/", "scene_hash") != hash)
-    throw std::runtime_error(path.string() + ": checkpoint belongs to another scene");
+    throw InputError(path.string() + ": not a sinter DEM checkpoint (format attribute is not sinter-dem-checkpoint-1)");
+  if (const std::string was = f.attribute_string("/", "scene_hash"); was != hash)
+    throw InputError(fmt::format("{}: cannot resume: the checkpoint is of scene {} but the resolved scene is {} (the "
+                                 "scene.resolved.toml beside it changed, or this sinter resolves the scene differently, "
+                                 "e.g. a new key with its default): resume it with the sinter that started it",
+                                 path.string(), was, hash));
   DemState s;
   s.time = f.attribute_double("/", "time");
   s.steps = static_cast<long>(f.attribute_int("/", "steps"));
@@ -384,9 +387,11 @@ int dem_command(const RunOptions& o) {
                                                 scene.schedule, analyses);
     });
   } catch (const granular::DemBlowUp& e) {
-    granular::write_particles_csv((o.out / "particles_last_good.csv").string(), last_good);
+    write_atomic(o.out / "particles_last_good.csv",
+                 [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), last_good); });
     // The state that failed, for diagnosis (where the overlap is, which part pinched it).
-    granular::write_particles_csv((o.out / "particles_failed.csv").string(), dem.particles());
+    write_atomic(o.out / "particles_failed.csv",
+                 [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
     // What was computed up to the last good output stays: the timeseries and the packing records.
     write_timeseries(o.out / "timeseries.csv", scene, rows);
     if (scene.analysis) write_packing_tables(o.out, analyses);

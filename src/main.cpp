@@ -100,6 +100,11 @@ int main(int argc, char** argv) {
     install_deposition_input();  // the dem and library deposition models read their files through the app
     if (*run_cmd) {
       if (!resume_dir.empty()) {
+        if (!run.scene.empty() || !run.out.empty()) {  // the run's own resolved scene is what resumes
+          fmt::print(stderr, "sinter run: --resume DIR continues the run in DIR with its own scene.resolved.toml: "
+                             "give no SCENE or --out with it\n");
+          return 2;
+        }
         run.resume = true;
         run.out = resume_dir;
       } else if (run.scene.empty() || run.out.empty()) {
@@ -111,6 +116,11 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check_command(check_scene, check_overrides);
     if (*dem_cmd) {
       if (!dem_resume.empty()) {
+        if (!dem.scene.empty() || !dem.out.empty()) {  // the run's own resolved scene is what resumes
+          fmt::print(stderr, "sinter dem: --resume DIR continues the run in DIR with its own scene.resolved.toml: "
+                             "give no SCENE or --out with it\n");
+          return 2;
+        }
         dem.resume = true;
         dem.out = dem_resume;
       } else if (dem.scene.empty() || dem.out.empty()) {

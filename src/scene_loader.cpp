@@ -279,8 +279,17 @@ private:
         fail_at(n, key, fmt::format("'{}' is not allowed, expected one of {}", *s, fmt::join(spec.choices, ", ")));
       return;
     } else if (const auto* t = std::get_if<coupling::Table2>(&v)) {
-      for (const auto& [px, py] : *t)
+      // The range applies to the curve's values (a conductivity is positive at every temperature).
+      for (const auto& [px, py] : *t) {
         if (!std::isfinite(px) || !std::isfinite(py)) fail_at(n, key, "curve points must be finite");
+        const bool lo = spec.min_exclusive ? !(py > spec.min) : !(py >= spec.min);
+        const bool hi = spec.max_exclusive ? !(py < spec.max) : !(py <= spec.max);
+        if (lo || hi)
+          fail_at(n, key, fmt::format("curve value {} (at x = {}) is out of range, expected {} {}{}{}", py, px,
+                                      lo ? (spec.min_exclusive ? ">" : ">=") : (spec.max_exclusive ? "<" : "<="),
+                                      lo ? spec.min : spec.max, spec.unit.empty() || spec.unit == "-" ? "" : " ",
+                                      spec.unit == "-" ? "" : spec.unit));
+      }
       return;
     } else if (const auto* list = std::get_if<coupling::Numbers>(&v)) {
       if (list->size() < spec.min_items) fail_at(n, key, fmt::format("expected at least {} number(s)", spec.min_items));
@@ -453,6 +462,28 @@ std::set<std::string> group_names(const ParameterValues& v, const std::string& g
 }
 }  // namespace
 
+std::string scene_key_unit(const std::string& key) {
+  const auto want = split_key(key);
+  // A table's own keys may hold dots (the thermal models' "lamp.power"): match the table on the key's head
+  // and the parameter on the rest.
+  for (const auto& t : coupling::scene_schema().tables) {
+    const auto have = split_key(t.path);
+    if (have.size() >= want.size()) continue;
+    bool same = true;
+    for (std::size_t k = 0; k < have.size() && same; ++k) same = have[k] == "*" || have[k] == want[k];
+    if (!same) continue;
+    std::string name;
+    for (std::size_t k = have.size(); k < want.size(); ++k) name += (name.empty() ? "" : ".") + want[k];
+    for (const auto& p : t.parameters)
+      if (p.key == name) return p.unit;
+    if (!t.model_registry.empty())
+      for (const auto& m : coupling::registry_models(t.model_registry))
+        for (const auto& p : m.parameters)
+          if (p.key == name) return p.unit;
+  }
+  return "";
+}
+
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   LoadedDemScene out;
   out.path = path;
@@ -466,6 +497,15 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   const auto& file = std::get<std::string>(*out.values.find("granular.particles_file"));
   if (!file.empty() && std::filesystem::path(file).is_relative())
     out.values.set("granular.particles_file", std::filesystem::absolute(path.parent_path() / file).lexically_normal().string());
+  // And the STL walls' files, for the same reason.
+  for (const auto& name : out.values.children("granular.walls")) {
+    const std::string key = "granular.walls." + name + ".file";
+    const auto* v = out.values.find(key);
+    if (!v || !std::holds_alternative<std::string>(*v)) continue;
+    const std::string stl = std::get<std::string>(*v);
+    if (!stl.empty() && std::filesystem::path(stl).is_relative())
+      out.values.set(key, std::filesystem::absolute(path.parent_path() / stl).lexically_normal().string());
+  }
   std::ostringstream s;
   s << "# Resolved DEM scene: every key with its value, as run. Written by sinter.\n" << to_toml(out.values) << "\n";
   out.resolved_toml = s.str();

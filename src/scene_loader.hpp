@@ -44,6 +44,10 @@ struct LoadedScene {
 // relative to the scene file, so the resolved scene names them from anywhere.
 LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
+// The unit of a build-scene key as the schema gives it ("W" for thermal.lamp.power; "" if unknown or
+// dimensionless), for output headers.
+std::string scene_key_unit(const std::string& key);
+
 // A DEM scene (no material file): validated against coupling::dem_schema().
 struct LoadedDemScene {
   std::filesystem::path path;

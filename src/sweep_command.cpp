@@ -45,7 +45,9 @@ Axis parse_vary(const std::string& spec) {
     if (c2 == std::string::npos) throw InputError(fmt::format("--vary {}: expected start:stop:count", spec));
     const double lo = num(rhs.substr(0, c1)), hi = num(rhs.substr(c1 + 1, c2 - c1 - 1));
     const double n = num(rhs.substr(c2 + 1));
-    if (n < 1 || std::floor(n) != n) throw InputError(fmt::format("--vary {}: count must be a whole number >= 1", spec));
+    constexpr double kMaxPoints = 100000;  // a grid axis; larger is a typo, and would not fit an int
+    if (!(n >= 1 && n <= kMaxPoints) || std::floor(n) != n)
+      throw InputError(fmt::format("--vary {}: count must be a whole number from 1 to {}", spec, kMaxPoints));
     const int count = static_cast<int>(n);
     for (int i = 0; i < count; ++i) {
       const double v = count == 1 ? lo : lo + (hi - lo) * i / (count - 1);
@@ -132,7 +134,10 @@ int sweep_command(const SweepOptions& o) {
   for (auto& t : pool) t.join();
 
   std::string csv = "point[-]";
-  for (const auto& a : axes) csv += "," + a.key;
+  for (const auto& a : axes) {  // key[unit], as every column
+    const std::string unit = scene_key_unit(a.key);
+    csv += "," + a.key + "[" + (unit.empty() || unit == "1" ? "-" : unit) + "]";
+  }
   csv += ",density_mean[-],density_std[-],max_temperature[K],part_height[m],wall_seconds[s],status\n";
   int failures = 0;
   for (std::size_t p = 0; p < points; ++p) {

@@ -13,7 +13,9 @@ fig, ax = plt.subplots(figsize=(6.0, 4.0), dpi=120)
 for arg in sys.argv[2:]:
     label, path = arg.split("=", 1)
     rows = list(csv.DictReader(open(path)))
-    p = [float(r["sintering.pressure.value"]) for r in rows]
+    # The axis column is key[unit] (sweep.csv before session 9: the key alone).
+    col = next(k for k in rows[0] if k == "sintering.pressure.value" or k.startswith("sintering.pressure.value["))
+    p = [float(r[col]) for r in rows]
     rho = [float(r["density_mean[-]"]) for r in rows]
     sd = [float(r["density_std[-]"]) for r in rows]
     print(f"\n{label}\n\n| pressure [kPa] | part density mean | std |\n|---|---|---|")

@@ -16,7 +16,7 @@ if len(args) != 9:
 src, rho, *box, out = args
 lo, hi = [float(b) for b in box[0::2]], [float(b) for b in box[1::2]]
 with open(src) as f:
-    rows = list(csv.DictReader(f))
+    rows = [{k.split("[")[0]: v for k, v in r.items()} for r in csv.DictReader(f)]  # x[m] or x
 for r in rows:
     c = [float(r[k]) for k in ("x", "y", "z")]
     if any(not (l <= v <= h) for v, l, h in zip(c, lo, hi)):

@@ -21,8 +21,10 @@ def load(path):
         data = np.array([l.split() for l in lines[i + 1:]], dtype=float)
         c = {k: data[:, cols.index(k)] for k in ("x", "y", "z", "radius")}
     else:
-        data = np.genfromtxt(path, delimiter=",", names=True)
-        c = {k: data[k] for k in ("x", "y", "z", "radius")}
+        # sinter's particle CSV: x[m],...,radius[m],type[-] (or the header without units)
+        names = [k.split("[")[0] for k in first.strip().split(",")]
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        c = {k: data[:, names.index(k)] for k in ("x", "y", "z", "radius")}
     return np.column_stack([c["x"], c["y"], c["z"]]), c["radius"]
 
 

@@ -128,10 +128,14 @@ const FileSchema& dem_schema() {
           number("runaway_speed_factor", 10.0, "",
                  "stop with a diagnosis when a sphere moves faster than this many times the fastest speed the scene "
                  "accounts for (max_impact_speed, walls, free fall, initial speeds); 0 = off").at_least(0.0),
+          integer("check_interval", 100,
+                  "steps between the blow-up checks (non-finite values, overlap, runaway speed, kinetic-energy jump); "
+                  "every output, snapshot and checkpoint is checked as well; 0 = only those")
+              .range(0, 100000000),
           number("output_interval", 1e-3, "s", "timeseries interval").above(0.0),
           number("snapshot_interval", 0.0, "s", "HDF5 particle snapshot interval, 0 = final only").at_least(0.0),
           number("checkpoint_interval", 0.0, "s", "checkpoint interval, 0 = none").at_least(0.0),
-          text("particles_file", "", "CSV x,y,z,vx,vy,vz,wx,wy,wz,radius,type (relative to the scene)"),
+          text("particles_file", "", "CSV x,y,z,vx,vy,vz,wx,wy,wz,radius,type in SI units, the header with or without [m], [m/s], [rad/s] (as sinter writes it); relative to the scene"),
           rows("particles", 11, "SI", "particles listed in the scene: [x, y, z, vx, vy, vz, wx, wy, wz, radius, type]")}},
         {"granular.gravity", "Gravity; its z component may change at given times (+1 g, 0 g, -1 g).",
          {number("x", 0.0, "m/s^2", "x component"), number("y", 0.0, "m/s^2", "y component"),
@@ -354,6 +358,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   set.max_impact_speed = g.number("max_impact_speed");
   set.max_overlap_fraction = g.number("max_overlap_fraction");
   set.runaway_speed_factor = g.number("runaway_speed_factor");
+  set.check_interval = static_cast<int>(g.integer("check_interval"));
   scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);
   auto& dem = *scene.system;
 
@@ -552,6 +557,9 @@ void step_dem_scene(DemScene& scene, const DemStepping& st, const std::function<
     if (next == st.end_step) dem.record_contact_forces(true);
     dem.run(next - s0);
     const long s = dem.steps_done();
+    // Every state kept (an output, a snapshot, a checkpoint, the end) passes the blow-up checks first: the
+    // last check in step() may be up to check_interval - 1 steps back, and a runaway grows in a few steps.
+    dem.require_healthy();
     if ((s % st.out_every == 0 || s == st.end_step) && !scene.schedule.empty()) scene.schedule.update(dem);
     if (at_event) at_event(s);
   }

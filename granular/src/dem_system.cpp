@@ -1210,9 +1210,8 @@ DemSystem::ReferenceSpeed DemSystem::reference_speed() const {
   return r;
 }
 
-void DemSystem::check_health() {
+std::string DemSystem::health_problem() const {
   const double peak = std::max(peak_overlap_, max_overlap_);
-  peak_overlap_ = 0.0;
   const std::size_t n = p_.size();
   double v2max = 0.0;
   std::size_t fastest = 0;
@@ -1222,7 +1221,7 @@ void DemSystem::check_health() {
       std::ostringstream o;
       o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): particle " << p_.id[i]
         << " has a non-finite position or velocity; reduce dt (safe dt " << stability().safe_dt << " s)";
-      throw DemBlowUp(o.str());
+      return o.str();
     }
     const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
     if (v2 > v2max) { v2max = v2; fastest = i; }
@@ -1234,7 +1233,7 @@ void DemSystem::check_health() {
     o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): overlap " << peak << " m exceeds "
       << settings_.max_overlap_fraction << " of the smallest radius; contacts are too soft for the loading or dt is too "
       << "large (safe dt " << stability().safe_dt << " s)";
-    throw DemBlowUp(o.str());
+    return o.str();
   }
   // After the overlap: when both fail at one check, the overlap is usually the cause and the speed its result.
   if (settings_.runaway_speed_factor > 0.0 && n > 0) {
@@ -1254,9 +1253,19 @@ void DemSystem::check_health() {
       else
         o << " (dt = " << settings_.dt << " s is within the safe dt " << st.safe_dt
           << " s; if such speeds are real, raise max_impact_speed)";
-      throw DemBlowUp(o.str());
+      return o.str();
     }
   }
+  return {};
+}
+
+void DemSystem::require_healthy() const {
+  if (std::string problem = health_problem(); !problem.empty()) throw DemBlowUp(problem);
+}
+
+void DemSystem::check_health() {
+  require_healthy();
+  peak_overlap_ = 0.0;
   const double ke = translational_energy() + rotational_energy();
   if (last_ke_ > 0.0 && ke > settings_.kinetic_jump_factor * last_ke_ && ke > 1e-9) {
     std::ostringstream o;

@@ -1,6 +1,7 @@
 #include "sinter/granular/particle_csv.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -9,7 +10,11 @@
 
 namespace sinter::granular {
 namespace {
-constexpr std::string_view kHeader = "x,y,z,vx,vy,vz,wx,wy,wz,radius,type";
+// SI units in the header, as every output; a file without them (written by hand, or by sinter before
+// session 9) is read the same.
+constexpr std::string_view kHeader =
+    "x[m],y[m],z[m],vx[m/s],vy[m/s],vz[m/s],wx[rad/s],wy[rad/s],wz[rad/s],radius[m],type[-]";
+constexpr std::string_view kHeaderWithoutUnits = "x,y,z,vx,vy,vz,wx,wy,wz,radius,type";
 
 [[noreturn]] void fail(const std::string& path, std::size_t line, const std::string& what) {
   throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
@@ -21,10 +26,12 @@ ParticleStore read_particles_csv(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open particle file");
   std::string line;
   std::size_t lineno = 0;
-  if (!std::getline(in, line)) fail(path, 1, "empty file, expected header '" + std::string(kHeader) + "'");
+  const std::string expected =
+      "header '" + std::string(kHeader) + "' (or without the units: '" + std::string(kHeaderWithoutUnits) + "')";
+  if (!std::getline(in, line)) fail(path, 1, "empty file, expected " + expected);
   ++lineno;
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != kHeader) fail(path, 1, "expected header '" + std::string(kHeader) + "', got '" + line + "'");
+  if (line != kHeader && line != kHeaderWithoutUnits) fail(path, 1, "expected " + expected + ", got '" + line + "'");
   ParticleStore p;
   while (std::getline(in, line)) {
     ++lineno;
@@ -41,6 +48,8 @@ ParticleStore read_particles_csv(const std::string& path) {
         auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v[c]);
         if (ec != std::errc() || ptr != field.data() + field.size())
           fail(path, lineno, "column " + std::to_string(c + 1) + " ('" + std::string(field) + "') is not a number");
+        if (!std::isfinite(v[c]))  // from_chars reads "nan" and "inf"
+          fail(path, lineno, "column " + std::to_string(c + 1) + " ('" + std::string(field) + "') is not finite");
       } else {
         std::int32_t t = 0;
         auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), t);

@@ -64,6 +64,15 @@ def kill_after_first_checkpoint(args, out, linger=0.05):
     p.wait()
 
 
+def read_particles(path):
+    """Rows of a particle CSV as dicts keyed by column name without its unit ("x[m]" -> "x"); [] if absent."""
+    import csv
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return [{k.split("[")[0]: v for k, v in row.items()} for row in csv.DictReader(f)]
+
+
 def finish(name, checks):
     print(f"{name}: {checks - len(FAILURES)} passed, {len(FAILURES)} failed")
     sys.exit(1 if FAILURES else 0)

@@ -34,7 +34,7 @@ inside = [(x, y, z) for x in cen for y in cen for z in cen if math.hypot(x - 8e-
 expect(j["region"]["particles"] == len(inside), f"region particles {j['region']['particles']} != {len(inside)}")
 rows = list(csv.DictReader(open(os.path.join(out, "rings.csv"))))
 expect(len(rows) == 3 and "phi_mean[1]" in rows[0], f"rings.csv: {rows[:1]}")
-expect(sum(int(r["particles"]) for r in rows) == sum(1 for x, y, z in [(x, y, z) for x in cen for y in cen for z in cen]
+expect(sum(int(r["particles[-]"]) for r in rows) == sum(1 for x, y, z in [(x, y, z) for x in cen for y in cen for z in cen]
                                                     if math.hypot(x - 8e-3, y - 8e-3) < 6e-3 and z <= 6e-3),
        "ring counts do not add up to the slab's centres")
 per = list(csv.DictReader(open(os.path.join(out, "local_packing.csv"))))

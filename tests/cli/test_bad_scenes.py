@@ -38,6 +38,27 @@ for name, (text, extra, needles) in cases.items():
             expect(path in p.stderr, f"{name}: message does not name the file: {p.stderr.strip()}")
         expect(not os.path.exists(out), f"{name}: output directory was created for a bad scene")
 
+# A material whose conductivity is not positive at some temperature is refused naming the materials file,
+# the line and the key (it used to pass and stop the solver inside CVODE's right-hand side, exit 1).
+mat = open(os.path.join(CASES, "materials.toml")).read()
+bad_k = mat.replace("conductivity = [[298.15, 0.15], [373.15, 0.16], [573.15, 0.16]]",
+                    "conductivity = [[298.15, 0.15], [373.15, 0.0], [573.15, 0.16]]")
+expect(bad_k != mat, "cases/materials.toml's PS conductivity changed: update this check")
+mdir = os.path.join(d, "bad_material")
+os.makedirs(mdir)
+with open(os.path.join(mdir, "materials.toml"), "w") as f:
+    f.write(bad_k)
+line = bad_k.splitlines().index("conductivity = [[298.15, 0.15], [373.15, 0.0], [573.15, 0.16]]") + 1
+with open(os.path.join(mdir, "scene.toml"), "w") as f:
+    f.write(good)
+for cmd in (["run", os.path.join(mdir, "scene.toml"), "--out", os.path.join(mdir, "out"), "-q"],
+            ["check", os.path.join(mdir, "scene.toml")]):
+    checks += 1
+    p = run(*cmd)
+    expect(p.returncode == 2 and f"materials.toml:{line}:" in p.stderr and "solids.PS.conductivity" in p.stderr and
+           "curve value 0 (at x = 373.15) is out of range, expected > 0 W/(m K)" in p.stderr and
+           not os.path.exists(os.path.join(mdir, "out")), f"zero conductivity, sinter {cmd[0]}: rc {p.returncode}: {p.stderr}")
+
 # A good scene checks clean and writes nothing.
 path = os.path.join(d, "good.toml")
 with open(path, "w") as f:

@@ -2,6 +2,7 @@
 import csv
 import json
 import os
+import re
 
 from common import *  # noqa: F401,F403
 
@@ -26,7 +27,8 @@ expect("kinetic_translational[J]" in header and "side_tz[N m]" in header and "bo
        f"timeseries header: {header}")
 with open(os.path.join(ref, "particles_final.csv")) as f:
     checks += 1
-    expect(f.readline().strip() == "x,y,z,vx,vy,vz,wx,wy,wz,radius,type", "particles_final.csv header")
+    expect(f.readline().strip() == "x[m],y[m],z[m],vx[m/s],vy[m/s],vz[m/s],wx[rad/s],wy[rad/s],wz[rad/s],radius[m],type[-]",
+           "particles_final.csv header")
 
 # Kill mid-run, resume, compare bitwise.
 out = tmpdir("dem_killed")
@@ -38,6 +40,24 @@ for f in ("particles_final.csv", "timeseries.csv"):
     checks += 1
     expect(open(os.path.join(ref, f)).read() == open(os.path.join(out, f)).read(), f"{f} differs after resume")
 
+# A checkpoint whose scene is not the resolved scene beside it is bad input (exit 2, both hashes named), not
+# a run failure: here the resolved scene was edited after the run.
+import shutil
+edited = tmpdir("dem_edited")
+shutil.rmtree(edited)
+shutil.copytree(out, edited)
+res = os.path.join(edited, "scene.resolved.toml")
+text = open(res).read()
+with open(res, "w") as f:
+    f.write(re.sub(r"(?m)^max_impact_speed = .*$", "max_impact_speed = 2.5", text))
+checks += 1
+r = run("dem", "--resume", edited, "-q")
+expect("max_impact_speed = 2.5" in open(res).read() and r.returncode == 2 and "cannot resume: the checkpoint is of scene" in r.stderr,
+       f"resume after the scene changed: rc {r.returncode}: {r.stderr}")
+# A scene given beside --resume is refused, not silently dropped: the run resumes with its own scene.
+checks += 1
+r = run("dem", scene, "--resume", out, "-q")
+expect(r.returncode == 2 and "give no SCENE or --out" in r.stderr, f"dem SCENE --resume: rc {r.returncode}: {r.stderr}")
 # Bad input: exit 2 with the key; unstable dt refused naming the limit.
 checks += 1
 r = run("dem", scene, "--out", tmpdir("dem_bad"), "--set", "granular.pairs.PS_PS.friction=-1")
@@ -48,6 +68,18 @@ expect(r.returncode == 2 and "unstable" in r.stderr and "use dt <=" in r.stderr,
 checks += 1
 r = run("dem", scene, "--out", tmpdir("dem_pair"), "--set", "granular.pairs.PS_PS.a=XX")
 expect(r.returncode == 2 and "'XX' is not a [granular.types.*] entry" in r.stderr, r.stderr)
+# A particle file with a non-finite value is bad input naming its line (it used to start the run and stop
+# at step 0 with a "non-finite position; reduce dt" blow-up, exit 1).
+nd = scene_dir()
+with open(os.path.join(nd, "bed.csv"), "w") as f:
+    f.write("x,y,z,vx,vy,vz,wx,wy,wz,radius,type\n0,0,0.002,0,0,0,0,0,0,0.001,1\n0,0.003,nan,0,0,0,0,0,0,0.001,1\n")
+with open(os.path.join(nd, "nan.toml"), "w") as f:
+    f.write('[granular]\ndt = 1e-6\ntime = 1e-4\nparticles_file = "bed.csv"\n[granular.types.PS]\nid = 1\n'
+            'density = 1050.0\n[granular.pairs.PS_PS]\na = "PS"\nb = "PS"\n')
+checks += 1
+r = run("dem", os.path.join(nd, "nan.toml"), "--out", os.path.join(nd, "out"), "-q")
+expect(r.returncode == 2 and "bed.csv:3: column 3 ('nan') is not finite" in r.stderr and
+       not os.path.exists(os.path.join(nd, "out")), f"nan in particles_file: rc {r.returncode}: {r.stderr}")
 # Forced past the stability check, the run stops with a diagnosis and the last good state.
 bad = tmpdir("dem_blowup")
 r = run("dem", scene, "--out", bad, "--set", "granular.dt=2e-4", "--set", "granular.check_time_step=false")
@@ -60,6 +92,69 @@ checks += 1
 ts = list(csv.DictReader(open(os.path.join(bad, "timeseries.csv")))) if os.path.exists(os.path.join(bad, "timeseries.csv")) else []
 expect(len(ts) >= 1 and os.path.exists(os.path.join(bad, "particles_failed.csv")),
        "blow-up must keep the timeseries up to the last good output and the failed state")
+# A runaway between two checks never becomes the last good state. One sphere (r = 1 mm) falls at 0.5 m/s
+# onto a plane whose dashpot is far past its explicit limit: in step 125, its first in contact, the overlap
+# is 2.5e-7 m and c dt / m = gn sqrt(r d) dt = 158, so the step flings it off at ~80 m/s (0.5 m/s x 157),
+# between the outputs of steps 100 and 150.
+# The in-step checks come every 100 steps, so the output of step 150 is the first kept state after the
+# runaway: it must be refused there, leaving step 100's state (z = r + 1.225e-5 m, vz = -0.5 m/s exactly).
+d = scene_dir()
+runaway = os.path.join(d, "runaway.toml")
+with open(runaway, "w") as f:
+    f.write("""[granular]
+dt = 1e-6
+time = 1e-3
+output_interval = 5e-5
+check_time_step = false
+particles = [[0, 0, 0.00106225, 0, 0, -0.5, 0, 0, 0, 0.001, 1]]
+
+[granular.gravity]
+z = 0.0
+
+[granular.types.PS]
+id = 1
+density = 1050.0
+
+[granular.pairs.PS_PS]
+a = "PS"
+b = "PS"
+model = "hertz/stiffness"
+kn = 1e8
+kt = 1e8
+gn = 1e13
+gt = 0.0
+
+[granular.walls.floor]
+model = "plane"
+type = "PS"
+""")
+ro = tmpdir("dem_runaway")
+r = run("dem", runaway, "--out", ro, "-q")
+checks += 1
+expect(r.returncode == 1 and "DEM blow-up at step 150 " in r.stderr and "moves at" in r.stderr,
+       f"runaway between checks: rc {r.returncode}: {r.stderr}")
+lg = read_particles(os.path.join(ro, "particles_last_good.csv"))
+checks += 1
+expect(len(lg) == 1 and abs(float(lg[0]["z"]) - (0.001 + 1.225e-5)) < 1e-12 and float(lg[0]["vz"]) == -0.5,
+       f"last good state must be step 100's (z = 1.01225e-3 m, vz = -0.5 m/s): {lg}")
+ts = list(csv.DictReader(open(os.path.join(ro, "timeseries.csv")))) if os.path.exists(os.path.join(ro, "timeseries.csv")) else []
+checks += 1
+expect(len(ts) == 3 and abs(float(ts[-1]["time[s]"]) - 1e-4) < 1e-12,
+       f"the timeseries must end at the last good output (t = 1e-4 s): {[row.get('time[s]') for row in ts]}")
+# The control: step 150's state is the runaway that used to be kept as the last good one. Run to step 150
+# with no checks, the sphere leaves its wall faster than the guard's 10 m/s (10 x max_impact_speed); a
+# last good state is never one the checks refuse.
+rc = tmpdir("dem_runaway_off")
+r = run("dem", runaway, "--out", rc, "-q", "--set", "granular.time=1.5e-4", "--set", "granular.runaway_speed_factor=0",
+        "--set", "granular.check_interval=0")
+fin = read_particles(os.path.join(rc, "particles_final.csv")) if r.returncode == 0 else []
+checks += 1
+expect(r.returncode == 0 and len(fin) == 1 and float(fin[0]["vz"]) > 10.0,
+       f"unguarded runaway: rc {r.returncode}, final {fin}: {r.stderr}")
+# With check_interval = 0 only the kept states are checked: the same stop at step 150.
+r = run("dem", runaway, "--out", tmpdir("dem_runaway_kept"), "-q", "--set", "granular.check_interval=0")
+checks += 1
+expect(r.returncode == 1 and "DEM blow-up at step 150 " in r.stderr, f"check_interval = 0: rc {r.returncode}: {r.stderr}")
 # Particles listed in the scene: two spheres meeting head-on (e = 1 by exact restitution -> they swap speeds).
 d = scene_dir()
 listed = os.path.join(d, "listed.toml")
@@ -87,8 +182,7 @@ friction = 0.0
 """)
 lo = tmpdir("dem_listed")
 run("dem", listed, "--out", lo, "-q", check=0)
-with open(os.path.join(lo, "particles_final.csv")) as f:
-    rows = list(csv.DictReader(f))
+rows = read_particles(os.path.join(lo, "particles_final.csv"))
 checks += 1
 expect(len(rows) == 2 and abs(float(rows[0]["vx"]) + 0.5) < 5e-3 and abs(float(rows[1]["vx"]) - 0.5) < 5e-3,
        f"listed particles: elastic head-on impact should reverse both velocities: {rows}")

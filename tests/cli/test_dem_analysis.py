@@ -33,7 +33,7 @@ expect(len(rings) == 10 * len(recs) and "r_inner[m]" in rings[0], f"rings.csv: {
 last = recs[-1]
 checks += 1
 expect(last["step"] == s["steps"], f"last record at step {last['step']}, run ended at {s['steps']}")
-parts = list(csv.DictReader(open(os.path.join(ref, "particles_final.csv"))))
+parts = read_particles(os.path.join(ref, "particles_final.csv"))
 top = max(float(p["z"]) + float(p["radius"]) for p in parts) + 1e-9
 an = os.path.join(ref, "analyze")
 run("analyze", os.path.join(ref, "particles_final.csv"), "--box", f"-0.06,0.06,-0.06,0.06,0,{top!r}",

@@ -21,7 +21,7 @@ r1, r2 = rows(o1), rows(o2)
 checks = 1
 expect(len(r1) == 5, f"expected 5 rows, got {len(r1)}")
 checks += 1
-expect([float(r["thermal.lamp.power"]) for r in r1] == [300, 400, 500, 600, 700], "grid values wrong")
+expect([float(r["thermal.lamp.power[W]"]) for r in r1] == [300, 400, 500, 600, 700], "grid values wrong")
 dens = [float(r["density_mean[-]"]) for r in r1]
 checks += 1
 expect(all(b > a for a, b in zip(dens, dens[1:])), f"density does not rise with lamp power: {dens}")
@@ -37,7 +37,11 @@ r3 = rows(o3)
 checks += 1
 expect(len(r3) == 6, f"2x3 grid gave {len(r3)} rows")
 checks += 1
-expect([r["thermal.sintering_time"] for r in r3[:3]] == ["10", "15", "20"], "grid order wrong")
+expect([r["thermal.sintering_time[s]"] for r in r3[:3]] == ["10", "15", "20"], "grid order wrong")
 checks += 1
 expect(run("sweep", scene, "--vary", "thermal.lamp.power=1:2:x", "--out", o3).returncode == 2, "bad --vary must exit 2")
+for bad in ("1:2:inf", "1:2:1e12", "1:2:0", "1:2:2.5"):  # a count that is no grid (inf used to give an empty sweep, exit 0)
+    checks += 1
+    p = run("sweep", scene, "--vary", f"thermal.lamp.power={bad}", "--out", tmpdir("sweep_bad"))
+    expect(p.returncode == 2 and "count must be a whole number" in p.stderr, f"--vary count {bad}: rc {p.returncode}: {p.stderr}")
 finish("sweep", checks)

@@ -424,6 +424,43 @@ TEST(DemStability, ARunawayDashpotIsStoppedOnItsSpeedNamingTheTimeStep) {
   EXPECT_GT(unguarded->particles().z[0], 0.1);
 }
 
+// A state kept between two in-step checks is judged by the same checks (require_healthy), and judging it
+// changes nothing: the same dashpot with no in-step checks runs on, and the run is bitwise the one of a
+// twin judged at every step until the runaway.
+TEST(DemStability, AKeptStateIsJudgedByTheSameChecksWithoutChangingTheRun) {
+  auto make = [] {
+    ParticleStore s;
+    s.push_back(0, 0, kR - 1e-5, kR, 1);  // 1 % of its radius into the wall, as above
+    s.vz[0] = -0.5;
+    DemSettings set;
+    set.dt = 1e-6;
+    set.check_interval = 0;
+    auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+    PairParameters p;
+    p.normal = NormalModel::HertzStiffness;
+    p.kn = 1e8; p.kt = 1e8;
+    p.gn = 2e11; p.gt = 0.0;  // 10x the dashpot's limit, as above
+    dem->set_pair(1, 1, p);
+    dem->add_plane(PlaneWall{});
+    return dem;
+  };
+  auto judged = make(), plain = make();
+  long first_refused = -1;
+  for (int s = 0; s < 50; ++s) {
+    judged->step();
+    plain->step();
+    if (first_refused < 0 && !judged->health_problem().empty()) first_refused = judged->steps_done();
+  }
+  EXPECT_EQ(judged->particles().z[0], plain->particles().z[0]);
+  EXPECT_EQ(judged->particles().vz[0], plain->particles().vz[0]);
+  // Refused from step 1: the dashpot's first step multiplies the speed by c dt / m - 1 = 19 (to 29 m/s
+  // measured), past 10 x max_impact_speed.
+  EXPECT_EQ(first_refused, 1);
+  EXPECT_NE(judged->health_problem().find("moves at"), std::string::npos) << judged->health_problem();
+  EXPECT_THROW(judged->require_healthy(), DemBlowUp);
+  EXPECT_GT(std::abs(plain->particles().vz[0]), 1000.0);  // nothing inside the steps stopped it
+}
+
 // Fast motion the scene accounts for is not a runaway: a long free fall (gravity x time), and a sphere
 // thrown by a wall moving at 20 times max_impact_speed.
 TEST(DemStability, FastMotionTheSceneExplainsIsNotARunaway) {

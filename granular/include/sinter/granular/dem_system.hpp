@@ -81,7 +81,7 @@ struct DemSettings {
   // (max_impact_speed, the walls' fastest points, the largest gravity times the time since t = 0, the
   // fastest given initial speed); 0 = off. A runaway dashpot or spring gains speed long before it overlaps.
   double runaway_speed_factor = 10.0;
-  int check_interval = 100;            // steps between blow-up checks
+  int check_interval = 100;            // steps between blow-up checks in step(); 0 = none there
   double max_impact_speed = 1.0;       // m/s, for the stability analysis
   // Threads of the step; the result depends only on this count, and is the
   // same for every count from 2 to 8 (the blocks of the split do not change).
@@ -120,6 +120,12 @@ public:
   // throws std::invalid_argument naming the limiting term and a safe dt.
   StabilityReport stability() const;
   void check_time_step() const;
+  // Why the current state fails the blow-up checks (a non-finite position or velocity, an overlap above
+  // max_overlap_fraction since the last check, a runaway speed), or "" if it passes; reads the state only.
+  std::string health_problem() const;
+  // Throws DemBlowUp(health_problem()) unless it is empty: call it before keeping or writing a state, which
+  // may be up to check_interval - 1 steps past the last check made by step().
+  void require_healthy() const;
 
   void step();
   // steps x step(), faster: each step's closing half kick is fused into the

@@ -1,6 +1,7 @@
 #pragma once
 // The particle file format other tools and tests rely on: a CSV with header
-// x,y,z,vx,vy,vz,wx,wy,wz,radius,type in SI units, one sphere per line.
+// x[m],y[m],z[m],vx[m/s],vy[m/s],vz[m/s],wx[rad/s],wy[rad/s],wz[rad/s],radius[m],type[-], one sphere per
+// line; the reader also takes the header without the units (x,y,z,...,radius,type).
 #include <string>
 
 #include "sinter/granular/particle_store.hpp"
