@@ -7,6 +7,18 @@ import re
 from common import *  # noqa: F401,F403
 
 scene = os.path.join(SOURCE, "tests", "regression", "dem_small_box.toml")
+# Zero gravity and one PS type, as the small listed-particle scenes below use.
+PS_AT_ZERO_G = """[granular.gravity]
+z = 0.0
+
+[granular.types.PS]
+id = 1
+density = 1050.0
+
+[granular.pairs.PS_PS]
+a = "PS"
+b = "PS"
+"""
 ref = tmpdir("dem_ref")
 run("dem", scene, "--out", ref, "-q", check=0)
 checks = 0
@@ -108,17 +120,7 @@ output_interval = 5e-5
 check_time_step = false
 particles = [[0, 0, 0.00106225, 0, 0, -0.5, 0, 0, 0, 0.001, 1]]
 
-[granular.gravity]
-z = 0.0
-
-[granular.types.PS]
-id = 1
-density = 1050.0
-
-[granular.pairs.PS_PS]
-a = "PS"
-b = "PS"
-model = "hertz/stiffness"
+""" + PS_AT_ZERO_G + """model = "hertz/stiffness"
 kn = 1e8
 kt = 1e8
 gn = 1e13
@@ -167,17 +169,7 @@ particles = [
   [0.0011, 0, 0, -0.5, 0, 0, 0, 0, 0, 0.001, 1],
 ]
 
-[granular.gravity]
-z = 0.0
-
-[granular.types.PS]
-id = 1
-density = 1050.0
-
-[granular.pairs.PS_PS]
-a = "PS"
-b = "PS"
-restitution = 1.0
+""" + PS_AT_ZERO_G + """restitution = 1.0
 friction = 0.0
 """)
 lo = tmpdir("dem_listed")

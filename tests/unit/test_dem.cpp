@@ -374,28 +374,33 @@ TEST(DemStability, BlowUpIsDetectedWithADiagnosis) {
   }
 }
 
+namespace {
+// One sphere 1 % of its radius into a plane, moving in at 0.5 m/s, on a dashpot 10x past its explicit limit
+// (c dt / m = gn sqrt(R d) dt = 20 at d = 1e-5 m).
+std::unique_ptr<DemSystem> runaway_dashpot(double runaway_speed_factor, int check_interval) {
+  ParticleStore s;
+  s.push_back(0, 0, kR - 1e-5, kR, 1);
+  s.vz[0] = -0.5;
+  DemSettings set;
+  set.dt = 1e-6;
+  set.check_interval = check_interval;
+  set.runaway_speed_factor = runaway_speed_factor;
+  auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+  PairParameters p;
+  p.normal = NormalModel::HertzStiffness;
+  p.kn = 1e8; p.kt = 1e8;
+  p.gn = 2e11; p.gt = 0.0;
+  dem->set_pair(1, 1, p);
+  dem->add_plane(PlaneWall{});
+  return dem;
+}
+}  // namespace
+
 // A dashpot run with dt far above its limit (check_time_step off, as a scene can ask) gains a factor
 // c dt / m - 1 of speed per step. The guard stops it on its speed, naming the step's excess over the safe
 // dt, before it flings the sphere away or into the wall.
 TEST(DemStability, ARunawayDashpotIsStoppedOnItsSpeedNamingTheTimeStep) {
-  auto make = [](double factor) {
-    ParticleStore s;
-    s.push_back(0, 0, kR - 1e-5, kR, 1);  // 1 % of its radius into the wall, moving in
-    s.vz[0] = -0.5;
-    DemSettings set;
-    set.dt = 1e-6;
-    set.check_interval = 1;
-    set.runaway_speed_factor = factor;
-    auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
-    PairParameters p;
-    p.normal = NormalModel::HertzStiffness;
-    p.kn = 1e8; p.kt = 1e8;
-    p.gn = 2e11; p.gt = 0.0;  // c dt / m = gn sqrt(R d) dt = 20 at d = 1e-5 m: 10x the dashpot's limit
-    dem->set_pair(1, 1, p);
-    dem->add_plane(PlaneWall{});
-    return dem;
-  };
-  auto guarded = make(10.0);
+  auto guarded = runaway_dashpot(10.0, 1);
   EXPECT_THROW(guarded->check_time_step(), std::invalid_argument);
   long stopped = 0;
   try {
@@ -418,7 +423,7 @@ TEST(DemStability, ARunawayDashpotIsStoppedOnItsSpeedNamingTheTimeStep) {
   EXPECT_LE(stopped, 10);
   // Without the guard nothing stops it: the sphere is flung off the wall at over 1,000 m/s (3,184 m/s
   // here) and flies on, with no overlap or non-finite value for the other checks to see.
-  auto unguarded = make(0.0);
+  auto unguarded = runaway_dashpot(0.0, 1);
   EXPECT_NO_THROW(unguarded->run(200));
   EXPECT_GT(unguarded->particles().vz[0], 1000.0);
   EXPECT_GT(unguarded->particles().z[0], 0.1);
@@ -428,23 +433,7 @@ TEST(DemStability, ARunawayDashpotIsStoppedOnItsSpeedNamingTheTimeStep) {
 // changes nothing: the same dashpot with no in-step checks runs on, and the run is bitwise the one of a
 // twin judged at every step until the runaway.
 TEST(DemStability, AKeptStateIsJudgedByTheSameChecksWithoutChangingTheRun) {
-  auto make = [] {
-    ParticleStore s;
-    s.push_back(0, 0, kR - 1e-5, kR, 1);  // 1 % of its radius into the wall, as above
-    s.vz[0] = -0.5;
-    DemSettings set;
-    set.dt = 1e-6;
-    set.check_interval = 0;
-    auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
-    PairParameters p;
-    p.normal = NormalModel::HertzStiffness;
-    p.kn = 1e8; p.kt = 1e8;
-    p.gn = 2e11; p.gt = 0.0;  // 10x the dashpot's limit, as above
-    dem->set_pair(1, 1, p);
-    dem->add_plane(PlaneWall{});
-    return dem;
-  };
-  auto judged = make(), plain = make();
+  auto judged = runaway_dashpot(10.0, 0), plain = runaway_dashpot(10.0, 0);  // no checks inside the steps
   long first_refused = -1;
   for (int s = 0; s < 50; ++s) {
     judged->step();
