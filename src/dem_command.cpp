@@ -167,8 +167,9 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
     throw InputError(path.string() + ": not a sinter DEM checkpoint (format attribute is not sinter-dem-checkpoint-1)");
   if (const std::string was = f.attribute_string("/", "scene_hash"); was != hash)
     throw InputError(fmt::format("{}: cannot resume: the checkpoint is of scene {} but the resolved scene is {} (the "
-                                 "scene.resolved.toml beside it changed, or this sinter resolves the scene differently, "
-                                 "e.g. a new key with its default): resume it with the sinter that started it",
+                                 "scene.resolved.toml beside it or a file it names (particles_file, an STL wall) changed, or this "
+                                 "sinter resolves the scene differently, e.g. a new key with its default): resume it "
+                                 "with the files and the sinter that started it",
                                  path.string(), was, hash));
   DemState s;
   s.time = f.attribute_double("/", "time");

@@ -385,7 +385,7 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
                            const std::vector<InputFile>& files) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-checkpoint-1")
-    throw std::runtime_error(path.string() + ": not a sinter checkpoint");
+    throw InputError(path.string() + ": cannot resume: not a sinter build checkpoint (its format attribute differs)");
   const std::string hash = f.attribute_string("/", "scene_hash");
   if (hash != expected_hash) {
     // Name the input file whose bytes changed, when that is what differs.

@@ -285,7 +285,9 @@ private:
         const bool lo = spec.min_exclusive ? !(py > spec.min) : !(py >= spec.min);
         const bool hi = spec.max_exclusive ? !(py < spec.max) : !(py <= spec.max);
         if (lo || hi)
-          fail_at(n, key, fmt::format("curve value {} (at x = {}) is out of range, expected {} {}{}{}", py, px,
+          fail_at(n, key, fmt::format("{} is out of range, expected {} {}{}{}",
+                                      n && n->is_number() ? fmt::format("value {}", py)
+                                                          : fmt::format("curve value {} (at x = {})", py, px),
                                       lo ? (spec.min_exclusive ? ">" : ">=") : (spec.max_exclusive ? "<" : "<="),
                                       lo ? spec.min : spec.max, spec.unit.empty() || spec.unit == "-" ? "" : " ",
                                       spec.unit == "-" ? "" : spec.unit));
@@ -509,7 +511,17 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   std::ostringstream s;
   s << "# Resolved DEM scene: every key with its value, as run. Written by sinter.\n" << to_toml(out.values) << "\n";
   out.resolved_toml = s.str();
-  out.hash = fnv1a64(s.str());
+  // The hash also covers the bytes of the files the scene reads (its particle file, its STL walls), so a
+  // resume refuses a run whose inputs were edited since it started.
+  std::string hashed = s.str();
+  const auto& particles = std::get<std::string>(*out.values.find("granular.particles_file"));
+  if (!particles.empty()) hashed += "\n# granular.particles_file " + file_hash(particles);
+  for (const auto& name : out.values.children("granular.walls")) {
+    const auto* v = out.values.find("granular.walls." + name + ".file");
+    if (v && std::holds_alternative<std::string>(*v) && !std::get<std::string>(*v).empty())
+      hashed += "\n# granular.walls." + name + ".file " + file_hash(std::get<std::string>(*v));
+  }
+  out.hash = fnv1a64(hashed);
   return out;
 }
 
@@ -595,6 +607,17 @@ LoadedScene load_scene(const std::filesystem::path& path, const std::vector<std:
     }
     out.input_files.push_back({key, name, file_hash(name)});
     if (key == "deposition.scene") add_dem_scene_files(name, out.input_files);
+  }
+  // The fv3d lamp's irradiance raster likewise: its bytes set the heat input.
+  if (const auto* v = out.scene.find("thermal.lamp.csv"); v && std::holds_alternative<std::string>(*v)) {
+    std::string name = std::get<std::string>(*v);
+    if (!name.empty()) {
+      if (std::filesystem::path(name).is_relative()) {
+        name = std::filesystem::absolute(path.parent_path() / name).lexically_normal().string();
+        out.scene.set("thermal.lamp.csv", name);
+      }
+      out.input_files.push_back({"thermal.lamp.csv", name, file_hash(name)});
+    }
   }
 
   const auto& mat_name = std::get<std::string>(*out.scene.find("scene.materials"));

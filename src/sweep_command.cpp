@@ -2,6 +2,7 @@
 // one CSV row per point in grid order (deterministic whatever the thread count).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -78,6 +79,8 @@ int sweep_command(const SweepOptions& o) {
   for (const auto& v : o.vary) axes.push_back(parse_vary(v));
   std::size_t points = 1;
   for (const auto& a : axes) points *= a.values.size();
+  if (points > 100000)  // each point holds a loaded scene before any runs
+    throw InputError(fmt::format("sweep: the grid has {} points; at most 100,000 (split the sweep)", points));
 
   // Validate every point before running any: a bad value fails the whole sweep up front.
   std::vector<std::vector<std::string>> assignments(points);
@@ -102,7 +105,18 @@ int sweep_command(const SweepOptions& o) {
   std::vector<PointResult> results(points);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print_mutex;
-  const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  // The fv3d solver calls PETSc and MPI on PETSC_COMM_WORLD, which are not thread-safe: its points run one
+  // at a time (PETSc parallelises each point itself under mpirun).
+  const bool fv3d = std::any_of(scenes.begin(), scenes.end(), [](const LoadedScene& s) {
+    const auto* m = s.scene.find("thermal.model");
+    return m && std::holds_alternative<std::string>(*m) && std::get<std::string>(*m) == "fv3d";
+  });
+  if (fv3d && jobs > 1) {
+    fmt::print(stderr, "sweep: thermal.model = \"fv3d\" runs its points one at a time (PETSc is not thread-safe); "
+                       "--jobs {} ignored\n", jobs);
+    jobs = 1;
+  }
   auto worker = [&] {
     for (std::size_t p; (p = next.fetch_add(1)) < points;) {
       const auto t0 = std::chrono::steady_clock::now();

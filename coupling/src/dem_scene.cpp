@@ -129,8 +129,9 @@ const FileSchema& dem_schema() {
                  "stop with a diagnosis when a sphere moves faster than this many times the fastest speed the scene "
                  "accounts for (max_impact_speed, walls, free fall, initial speeds); 0 = off").at_least(0.0),
           integer("check_interval", 100,
-                  "steps between the blow-up checks (non-finite values, overlap, runaway speed, kinetic-energy jump); "
-                  "every output, snapshot and checkpoint is checked as well; 0 = only those")
+                  "steps between the blow-up checks (non-finite values, overlap, runaway speed, kinetic-energy jump "
+                  "since the last of these); every output, snapshot and checkpoint is checked as well; 0 = only "
+                  "those, without the kinetic-energy jump")
               .range(0, 100000000),
           number("output_interval", 1e-3, "s", "timeseries interval").above(0.0),
           number("snapshot_interval", 0.0, "s", "HDF5 particle snapshot interval, 0 = final only").at_least(0.0),

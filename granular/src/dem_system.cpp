@@ -1211,6 +1211,11 @@ DemSystem::ReferenceSpeed DemSystem::reference_speed() const {
 }
 
 std::string DemSystem::health_problem() const {
+  double ke = 0.0;
+  return diagnose(ke);
+}
+
+std::string DemSystem::diagnose(double& ke) const {
   const double peak = std::max(peak_overlap_, max_overlap_);
   const std::size_t n = p_.size();
   double v2max = 0.0;
@@ -1256,6 +1261,13 @@ std::string DemSystem::health_problem() const {
       return o.str();
     }
   }
+  ke = translational_energy() + rotational_energy();
+  if (last_ke_ > 0.0 && ke > settings_.kinetic_jump_factor * last_ke_ && ke > 1e-9) {
+    std::ostringstream o;
+    o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): kinetic energy jumped from " << last_ke_
+      << " J at the last check to " << ke << " J";
+    return o.str();
+  }
   return {};
 }
 
@@ -1264,15 +1276,9 @@ void DemSystem::require_healthy() const {
 }
 
 void DemSystem::check_health() {
-  require_healthy();
+  double ke = 0.0;
+  if (std::string problem = diagnose(ke); !problem.empty()) throw DemBlowUp(problem);
   peak_overlap_ = 0.0;
-  const double ke = translational_energy() + rotational_energy();
-  if (last_ke_ > 0.0 && ke > settings_.kinetic_jump_factor * last_ke_ && ke > 1e-9) {
-    std::ostringstream o;
-    o << "DEM blow-up at step " << steps_ << " (t = " << time_ << " s): kinetic energy jumped from " << last_ke_
-      << " J to " << ke << " J";
-    throw DemBlowUp(o.str());
-  }
   last_ke_ = ke;
 }
 

@@ -91,6 +91,7 @@ void write_particles_csv(const std::string& path, const ParticleStore& p) {
     }
   }
   out << text;
+  out.close();  // a failed last flush shows here, not in the destructor
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

@@ -1,5 +1,7 @@
 """Bad scenes are refused with file, line and key, exit status 2, and nothing written."""
 import os
+import shutil
+import subprocess
 
 from common import *  # noqa: F401,F403
 
@@ -18,6 +20,12 @@ cases = {
     "descent_too_large": (good + "[compression]\ndescent = 2e-3\n", [], ["compression.descent"]),
     "pressure_at_fixed_height": (good + '[sintering]\nmodel = "pokluda"\n[sintering.pressure]\nvalue = 5e3\n', [],
                                  ["sintering.pressure.value", "fixed_height", 'mode = "load"']),
+    "unknown_ksp": (good + '[thermal]\nmodel = "fv3d"\nksp_type = "cgg"\n', [],
+                    ["thermal.ksp_type", "'cgg' is not a PETSc Krylov method"]),
+    "unknown_pc": (good + '[thermal]\nmodel = "fv3d"\npc_type = "ilu0"\n', [],
+                   ["thermal.pc_type", "'ilu0' is not a PETSc preconditioner"]),
+    "missing_lamp_raster": (good + '[thermal]\nmodel = "fv3d"\nlamp.map = "csv"\nlamp.csv = "no_such_raster.csv"\n', [],
+                            ["thermal.lamp.csv", "cannot open", "no_such_raster.csv"]),
     "negative_pressure": (good + '[sintering]\nmodel = "pokluda"\n[sintering.pressure]\nmode = "load"\n'
                           'value = [[0, 1e3], [5, -1]]\n', [], ["sintering.pressure.value", ">= 0"]),
 }
@@ -58,6 +66,24 @@ for cmd in (["run", os.path.join(mdir, "scene.toml"), "--out", os.path.join(mdir
     expect(p.returncode == 2 and f"materials.toml:{line}:" in p.stderr and "solids.PS.conductivity" in p.stderr and
            "curve value 0 (at x = 373.15) is out of range, expected > 0 W/(m K)" in p.stderr and
            not os.path.exists(os.path.join(mdir, "out")), f"zero conductivity, sinter {cmd[0]}: rc {p.returncode}: {p.stderr}")
+
+# The fv3d lamp raster is read relative to the scene file, from any working directory, and its bytes are
+# part of the scene hash (a resume then refuses an edited raster, as for the deposition files).
+rdir = os.path.join(d, "raster")
+os.makedirs(rdir)
+shutil.copy(os.path.join(CASES, "materials.toml"), rdir)
+with open(os.path.join(rdir, "scene.toml"), "w") as f:
+    f.write(good + '[thermal]\nmodel = "fv3d"\nlamp.map = "csv"\nlamp.csv = "lamp.csv"\n')
+hashes = []
+for raster in ("1 1\n1 1\n", "1 2\n1 1\n"):
+    with open(os.path.join(rdir, "lamp.csv"), "w") as f:
+        f.write(raster)
+    p = subprocess.run([SINTER, "check", os.path.join(rdir, "scene.toml")], capture_output=True, text=True, cwd="/")
+    hashes.append(p.stdout.strip().rsplit(" ", 1)[-1] if p.returncode == 0 else None)
+    checks += 1
+    expect(p.returncode == 0 and "valid" in p.stdout, f"raster beside the scene, run from /: rc {p.returncode}: {p.stderr}")
+checks += 1
+expect(None not in hashes and hashes[0] != hashes[1], f"the raster's bytes must change the scene hash: {hashes}")
 
 # A good scene checks clean and writes nothing.
 path = os.path.join(d, "good.toml")

@@ -99,12 +99,20 @@ out4 = os.path.join(d, "stl_resumed")
 stl_args = ["dem", os.path.join(work, "scene.toml"), "--out", out4, "-q", "--set", "granular.time=0.0006",
             "--set", "granular.output_interval=0.0003", "--set", "granular.checkpoint_interval=0.0003"]
 kill_after_first_checkpoint(stl_args, out4, linger=0.0)
+out5 = os.path.join(d, "stl_edited")
+shutil.copytree(out4, out5)
 r = run("dem", "--resume", out4, "-q")
 checks += 1
 resumed = list(csv.DictReader(open(os.path.join(out4, "timeseries.csv")))) if r.returncode == 0 else []
 expect(r.returncode == 0 and resumed and resumed[-1]["floor_fz[N]"] == last["floor_fz[N]"],
        f"STL scene resumed: rc {r.returncode}, {r.stderr.strip()}; floor load "
        f"{resumed[-1]['floor_fz[N]'] if resumed else None} vs {last['floor_fz[N]']} N uninterrupted")
+# The STL file's bytes are part of the scene hash: edited after the run started, the resume is refused.
+with open(os.path.join(work, "plate.stl"), "a") as f:
+    f.write("\n")
+r = run("dem", "--resume", out5, "-q")
+checks += 1
+expect(r.returncode == 2 and "cannot resume" in r.stderr, f"resume after the STL file changed: rc {r.returncode}: {r.stderr}")
 # The same bed on an analytic plane instead of the STL floor: a flat mesh is that plane, so the floor's
 # load must be the plane's (to 1e-9 relative: only the summation order of the forces differs).
 scene = open(os.path.join(work, "scene.toml")).read()

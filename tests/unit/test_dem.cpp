@@ -450,6 +450,46 @@ TEST(DemStability, AKeptStateIsJudgedByTheSameChecksWithoutChangingTheRun) {
   EXPECT_GT(std::abs(plain->particles().vz[0]), 1000.0);  // nothing inside the steps stopped it
 }
 
+// The kinetic-energy check, with the speed check off: a sphere falling at 0.5 m/s onto a dashpot whose
+// first step in contact (step 125, overlap 2.5e-7 m) multiplies its speed by c dt / m - 1 = 1,580 raises
+// the kinetic energy 2.5e6-fold since the check of step 100, past kinetic_jump_factor (1e6). A state
+// kept at step 150 is refused on it, as is the in-step check of step 200.
+TEST(DemStability, AKineticEnergyJumpIsCaughtInAKeptStateAndInTheStep) {
+  auto make = [] {
+    ParticleStore s;
+    s.push_back(0, 0, kR + 6.225e-5, kR, 1);
+    s.vz[0] = -0.5;
+    DemSettings set;
+    set.dt = 1e-6;
+    set.check_interval = 100;
+    set.runaway_speed_factor = 0.0;
+    auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+    PairParameters p;
+    p.normal = NormalModel::HertzStiffness;
+    p.kn = 1e8; p.kt = 1e8;
+    p.gn = 1e14; p.gt = 0.0;  // c dt / m = gn sqrt(R d) dt = 1,581 at d = 2.5e-7 m
+    dem->set_pair(1, 1, p);
+    dem->add_plane(PlaneWall{});
+    return dem;
+  };
+  auto kept = make();
+  kept->run(124);
+  EXPECT_EQ(kept->health_problem(), "");  // not yet in contact: the speed is the initial 0.5 m/s
+  kept->run(26);
+  EXPECT_GT(kept->particles().vz[0], 500.0);  // flung off: (1,581 - 1) x 0.5 m/s, as the comment says
+  const std::string m = kept->health_problem();
+  EXPECT_NE(m.find("kinetic energy jumped"), std::string::npos) << m;
+  EXPECT_THROW(kept->require_healthy(), DemBlowUp);
+  auto stepped = make();
+  try {
+    stepped->run(300);
+    FAIL() << "expected a blow-up";
+  } catch (const DemBlowUp& e) {
+    EXPECT_NE(std::string(e.what()).find("kinetic energy jumped"), std::string::npos) << e.what();
+    EXPECT_EQ(stepped->steps_done(), 200);
+  }
+}
+
 // Fast motion the scene accounts for is not a runaway: a long free fall (gravity x time), and a sphere
 // thrown by a wall moving at 20 times max_impact_speed.
 TEST(DemStability, FastMotionTheSceneExplainsIsNotARunaway) {

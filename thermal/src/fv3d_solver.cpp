@@ -637,6 +637,19 @@ Fv3dSolver::Fv3dSolver(Fv3dGrid grid, ColumnMaterials materials, Fv3dBoundaries 
 
 Fv3dSolver::~Fv3dSolver() = default;
 
+void check_linear_solver_types(const std::string& ksp_type, const std::string& pc_type) {
+  PetscSession::ensure();
+  KSP k = nullptr;
+  check_petsc(KSPCreate(PETSC_COMM_SELF, &k), "KSPCreate");
+  const detail::UniqueKSP ksp(k);
+  if (KSPSetType(k, ksp_type.c_str()) != 0)
+    throw std::invalid_argument("ksp_type: '" + ksp_type + "' is not a PETSc Krylov method (e.g. cg, gmres, bcgs)");
+  PC pc = nullptr;
+  check_petsc(KSPGetPC(k, &pc), "KSPGetPC");
+  if (PCSetType(pc, pc_type.c_str()) != 0)
+    throw std::invalid_argument("pc_type: '" + pc_type + "' is not a PETSc preconditioner (e.g. bjacobi, jacobi, gamg, hypre)");
+}
+
 int Fv3dSolver::ranks() const { return impl_->size; }
 
 void Fv3dSolver::set_lamp(const LampIrradianceMap& map) {

@@ -40,7 +40,7 @@ ModelDescription Fv3dThermal::description() {
           number("lamp.zone2_x", 0.020, "m", "centre of hot zone 2, x"),
           number("lamp.zone2_y", 0.0, "m", "centre of hot zone 2, y"),
           text("lamp.csv", "", "relative-irradiance raster (lamp.map = csv): row 0 at -map_height/2, path relative "
-                               "to the working directory"),
+                               "to the scene file (hashed with the scene: a resume refuses an edited raster)"),
           number("lateral.h", 0.0, "W/(m^2 K)",
                  "side faces: 0 = adiabatic; a contact conductance to the aluminium container or a convection "
                  "coefficient")
@@ -70,6 +70,11 @@ Fv3dThermal::Fv3dThermal(const ParameterView& p, const BuildContext& ctx) {
   options_.max_steps = static_cast<long>(p.integer("max_steps"));
   options_.ksp_type = p.text("ksp_type");
   options_.pc_type = p.text("pc_type");
+  try {
+    thermal::check_linear_solver_types(options_.ksp_type, options_.pc_type);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(p.prefix() + "." + e.what());
+  }
   options_.ksp_rtol = p.number("ksp_rtol");
   options_.jacobian_max_age = static_cast<long>(p.integer("jacobian_max_age"));
   nx_ = static_cast<int>(p.integer("grid.nx"));
@@ -97,8 +102,12 @@ Fv3dThermal::Fv3dThermal(const ParameterView& p, const BuildContext& ctx) {
         p.number("lamp.peak_ratio"), radiated));
   } else {
     if (p.text("lamp.csv").empty()) throw std::invalid_argument("thermal.lamp.csv: required when thermal.lamp.map = \"csv\"");
-    map_ = std::make_shared<thermal::LampIrradianceMap>(
-        thermal::LampIrradianceMap::from_csv(p.text("lamp.csv"), mw, mh, radiated));
+    try {
+      map_ = std::make_shared<thermal::LampIrradianceMap>(
+          thermal::LampIrradianceMap::from_csv(p.text("lamp.csv"), mw, mh, radiated));
+    } catch (const std::runtime_error& e) {  // an unreadable or malformed raster is input
+      throw std::invalid_argument(p.prefix() + ".lamp.csv: " + e.what());
+    }
   }
   // The map's integral is its normalisation target, power x efficiency.
   if (std::abs(map_->integral() - radiated) > 1e-9 * std::max(radiated, 1e-300))

@@ -121,7 +121,8 @@ public:
   StabilityReport stability() const;
   void check_time_step() const;
   // Why the current state fails the blow-up checks (a non-finite position or velocity, an overlap above
-  // max_overlap_fraction since the last check, a runaway speed), or "" if it passes; reads the state only.
+  // max_overlap_fraction since the last check, a runaway speed, a kinetic energy kinetic_jump_factor times
+  // that of the last check in step()), or "" if it passes; reads the state only.
   std::string health_problem() const;
   // Throws DemBlowUp(health_problem()) unless it is empty: call it before keeping or writing a state, which
   // may be up to check_interval - 1 steps past the last check made by step().
@@ -179,6 +180,7 @@ private:
   bool ghosts_deferred_ = false;  // and, with threads and no mesh walls, its ghosts
   void build_neighbours();
   void check_health();
+  std::string diagnose(double& kinetic_energy) const;  // health_problem(), also giving the kinetic energy
   // The fastest speed the scene accounts for now (runaway_speed_factor), with its parts named.
   struct ReferenceSpeed { double total = 0.0, walls = 0.0, free_fall = 0.0; };
   ReferenceSpeed reference_speed() const;

@@ -62,6 +62,11 @@ struct Fv3dOptions {
   bool this_rank_only = false; // solve on PETSC_COMM_SELF instead of PETSC_COMM_WORLD (a serial reference)
 };
 
+// Throws std::invalid_argument unless PETSc knows ksp_type as a Krylov method and pc_type as a
+// preconditioner (a scene's names are checked before any layer is built, not when the first solver is).
+// Starts PETSc if it is not running.
+void check_linear_solver_types(const std::string& ksp_type, const std::string& pc_type);
+
 struct Fv3dEnergy {          // J, accumulated over advance() calls
   double incident = 0.0;             // lamp power onto the footprint x time
   double reflected = 0.0;            // at the window faces and by the powder
