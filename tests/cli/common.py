@@ -12,8 +12,13 @@ CASES = os.path.join(SOURCE, "cases")
 FAILURES = []
 
 
-def run(*args, check=None):
-    p = subprocess.run([SINTER, *args], capture_output=True, text=True)
+# For a sinter that starts MPI (thermal.model = "fv3d"): LeakSanitizer off, as for the fv3d tests
+# (tests/thermal/CMakeLists.txt: OpenMPI's unloaded components leak at MPI_Finalize, unsuppressibly).
+MPI_ENV = {**os.environ, "ASAN_OPTIONS": "detect_leaks=0:abort_on_error=1"}
+
+
+def run(*args, check=None, mpi=False):
+    p = subprocess.run([SINTER, *args], capture_output=True, text=True, env=MPI_ENV if mpi else None)
     if check is not None and p.returncode != check:
         fail(f"sinter {' '.join(args)}: exit {p.returncode}, expected {check}\nstdout: {p.stdout}\nstderr: {p.stderr}")
     return p

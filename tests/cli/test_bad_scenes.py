@@ -37,7 +37,7 @@ for name, (text, extra, needles) in cases.items():
     out = os.path.join(d, f"out_{name}")
     for cmd in (["run", path, "--out", out, "-q", *extra], ["check", path, *extra]):
         checks += 1
-        p = run(*cmd)
+        p = run(*cmd, mpi="fv3d" in text)
         expect(p.returncode == 2, f"{name}: sinter {cmd[0]} exit {p.returncode}, expected 2; stderr: {p.stderr}")
         for n in needles:
             expect(n in p.stderr, f"{name}: message lacks '{n}': {p.stderr.strip()}")
@@ -78,7 +78,8 @@ hashes = []
 for raster in ("1 1\n1 1\n", "1 2\n1 1\n"):
     with open(os.path.join(rdir, "lamp.csv"), "w") as f:
         f.write(raster)
-    p = subprocess.run([SINTER, "check", os.path.join(rdir, "scene.toml")], capture_output=True, text=True, cwd="/")
+    p = subprocess.run([SINTER, "check", os.path.join(rdir, "scene.toml")], capture_output=True, text=True, cwd="/",
+                       env=MPI_ENV)
     hashes.append(p.stdout.strip().rsplit(" ", 1)[-1] if p.returncode == 0 else None)
     checks += 1
     expect(p.returncode == 0 and "valid" in p.stdout, f"raster beside the scene, run from /: rc {p.returncode}: {p.stderr}")

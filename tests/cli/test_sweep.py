@@ -49,8 +49,8 @@ for bad in ("1:2:inf", "1:2:1e12", "1:2:0", "1:2:2.5"):  # a count that is no gr
 fv = os.path.join(CASES, "paper_ss_fv3d.toml")
 tiny = ["--set", "build.layers=1", *FAST, "--set", "thermal.grid.nx=3", "--set", "thermal.grid.ny=3"]
 o4, o5 = tmpdir("sweep_fv3d2"), tmpdir("sweep_fv3d1")
-p2 = run("sweep", fv, "--vary", "thermal.lamp.power=400,500", "--out", o4, "--jobs", "2", "-q", *tiny)
-run("sweep", fv, "--vary", "thermal.lamp.power=400,500", "--out", o5, "--jobs", "1", "-q", *tiny, check=0)
+p2 = run("sweep", fv, "--vary", "thermal.lamp.power=400,500", "--out", o4, "--jobs", "2", "-q", *tiny, mpi=True)
+run("sweep", fv, "--vary", "thermal.lamp.power=400,500", "--out", o5, "--jobs", "1", "-q", *tiny, check=0, mpi=True)
 checks += 1
 expect(p2.returncode == 0 and "runs its points one at a time" in p2.stderr and len(rows(o4)) == 2 and drop(rows(o4)) == drop(rows(o5)),
        f"fv3d sweep with --jobs 2: rc {p2.returncode}: {p2.stderr}")
