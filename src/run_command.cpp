@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -121,6 +122,16 @@ int run_command(const RunOptions& o) {
   const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
   fmt::print("predicted part density {:.4f} +/- {:.4f} over {} layers (max temperature {:.1f} K); outputs in {}\n",
              part.mean, part.std, state.layers_done, state.max_temperature, o.out.string());
+  // The heat solver's statistics over the whole build, as summary.json's "solver" (PETSc/SUNDIALS style).
+  const std::string linear =
+      state.solver_linear_iters > 0
+          ? fmt::format("{} Krylov iterations ({:.2f} per Newton)", state.solver_linear_iters,
+                        static_cast<double>(state.solver_linear_iters) /
+                            static_cast<double>(std::max(1L, state.solver_newton_iters)))
+          : std::string("direct (banded) linear solves");
+  fmt::print("heat solver (CVODE BDF): {} steps, {} right-hand sides, {} Newton iterations, {}, {} recovered failures "
+             "(Newton, error test, linear)\n",
+             state.solver_steps, state.solver_rhs_evals, state.solver_newton_iters, linear, state.solver_failures);
   return 0;
 }
 

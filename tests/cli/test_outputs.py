@@ -37,6 +37,12 @@ expect(abs(lamp["absorbed_window_fraction"] - 0.12) < 1e-5 and abs(lamp["absorbe
        f"lamp fractions: {lamp}")
 checks += 1
 expect(s["solver"]["newton_iters"] > 0 and "linear_iters" in s["solver"], f"solver statistics: {s['solver']}")
+# ... and the same figures printed at the end of the run.
+sv = s["solver"]
+checks += 1
+expect(f"heat solver (CVODE BDF): {sv['steps']} steps, {sv['rhs_evals']} right-hand sides, {sv['newton_iters']} Newton "
+       f"iterations, direct (banded) linear solves, {sv['failures']} recovered failures" in p.stdout,
+       f"printed solver statistics: {p.stdout.strip()} against {sv}")
 
 # Uniform deposition: every layer's deposited profile is its cells at packing_deposited, no statistics.
 for l in s["layers"]:
