@@ -13,8 +13,12 @@ FAILURES = []
 
 
 # For a sinter that starts MPI (thermal.model = "fv3d"): LeakSanitizer off, as for the fv3d tests
-# (tests/thermal/CMakeLists.txt: OpenMPI's unloaded components leak at MPI_Finalize, unsuppressibly).
-MPI_ENV = {**os.environ, "ASAN_OPTIONS": "detect_leaks=0:abort_on_error=1"}
+# (tests/thermal/CMakeLists.txt: OpenMPI's unloaded components leak at MPI_Finalize, unsuppressibly), and
+# OpenMPI's session directory in a temporary directory of this test's own: singletons sharing
+# /tmp/ompi.<host>.<uid> race, one removing it as another starts (seen under ctest -j2).
+_MPI_TMP = tempfile.mkdtemp(prefix="sinter_ompi_")
+MPI_ENV = {**os.environ, "ASAN_OPTIONS": "detect_leaks=0:abort_on_error=1", "TMPDIR": _MPI_TMP,
+           "OMPI_MCA_orte_tmpdir_base": _MPI_TMP}
 
 
 def run(*args, check=None, mpi=False):
