@@ -1,6 +1,7 @@
 #include "sinter/coupling/dem_layer.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -13,8 +14,15 @@ namespace sinter::coupling {
 
 double DemLayer::mean() const { return region_volume > 0.0 ? solid_volume / region_volume : 0.0; }
 
+namespace {
+std::atomic<long> g_runs_started{0};
+}  // namespace
+
+long dem_layer_runs_started() { return g_runs_started.load(); }
+
 DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::path& scene_dir,
                        const DemLayerRegion& region, granular::ParticleStore* final_particles) {
+  ++g_runs_started;
   DemScene scene;
   try {
     scene = make_dem_scene(values, scene_dir);

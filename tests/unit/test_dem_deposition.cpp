@@ -238,3 +238,29 @@ TEST(DemDeposition, EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer) {
   for (std::size_t b = 0; b < 10; ++b) diff = std::max(diff, std::abs(probe.fresh[1][b] - probe.fresh[0][b]));
   EXPECT_GT(diff, 1e-4);
 }
+
+// A process runs a DEM scene once per printing region (`rerun = "once"`): a sweep validates and then runs each
+// point, and a lamp sweep's points share their DEM scene. The reused layer is bitwise the fresh run's; a
+// different region is a new run.
+TEST(DemDeposition, OneDemRunServesEveryBuildOfTheSameSceneAndRegion) {
+  const auto s = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(kBuildScene, {}));
+  const auto ctx = context_of(s);
+  const long before = coupling::dem_layer_runs_started();
+  const coupling::FreshLayer a = deposition_of(ctx)->deposit(coupling::BuildState{}, 1);
+  const long after_first = coupling::dem_layer_runs_started();
+  EXPECT_LE(after_first - before, 1);  // 0 when an earlier test of this process ran it
+  const coupling::FreshLayer b = deposition_of(ctx)->deposit(coupling::BuildState{}, 1);
+  EXPECT_EQ(coupling::dem_layer_runs_started(), after_first);
+  ASSERT_EQ(a.packing_profile.size(), 10u);
+  ASSERT_EQ(b.packing_profile.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(a.packing_profile[i], b.packing_profile[i]) << "cell " << i;
+  // The layer itself, against a direct run of the scene (not through the cache).
+  const coupling::DemLayer direct = coupling::run_dem_layer(app::load_dem_scene(kDemScene).values, kCases, case_region());
+  ASSERT_EQ(direct.packing.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(a.packing_profile[i], direct.packing[i]) << "cell " << i;
+
+  const auto lower = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(kBuildScene, {"deposition.region_height=0.005"}));
+  const long before_lower = coupling::dem_layer_runs_started();
+  (void)deposition_of(context_of(lower))->deposit(coupling::BuildState{}, 1);
+  EXPECT_EQ(coupling::dem_layer_runs_started(), before_lower + 1);
+}

@@ -1,9 +1,28 @@
 #include "dem_deposition.hpp"
 
 #include <cstdio>
+#include <map>
+#include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 namespace sinter::coupling {
+namespace {
+// The layer-1 DEM runs of this process, by DEM scene file and printing region. A sweep builds each point
+// twice (to validate all points, then to run it), and a lamp or pressure sweep's points share their DEM
+// scene: the run is deterministic (same scene, seed and thread count), so one serves them all. The files
+// a scene names do not change during one sinter process.
+std::mutex g_layer_mutex;
+std::map<std::string, DemLayer> g_layers;
+
+std::string layer_key(const std::filesystem::path& scene, const DemLayerRegion& r) {
+  std::ostringstream k;
+  k.precision(17);
+  k << scene.string() << '|' << r.axis_x << ',' << r.axis_y << ',' << r.z_bottom << ',' << r.radius << ','
+    << r.height << ',' << r.container_radius << ',' << r.bins;
+  return k.str();
+}
+}  // namespace
 
 
 ModelDescription DemDeposition::description() {
@@ -41,7 +60,16 @@ DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
   proto_.temperature = p.number("temperature");
   proto_.powder_kind = ctx.powder.name;
   if (!every_layer_) {
-    cached_ = run(1);
+    const std::string run_key = layer_key(scene_, region_);
+    {
+      const std::lock_guard lock(g_layer_mutex);
+      if (const auto it = g_layers.find(run_key); it != g_layers.end()) cached_ = it->second;
+    }
+    if (cached_.packing.empty()) {
+      cached_ = run(1);
+      const std::lock_guard lock(g_layer_mutex);
+      g_layers.emplace(run_key, cached_);
+    }
     cached_layer_ = 1;
     fresh_layer_from_dem(cached_, proto_, scene_.string());  // refuse an empty bin now
   }

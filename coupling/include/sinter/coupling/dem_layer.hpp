@@ -54,6 +54,8 @@ struct DemLayer {
 // `final_particles`, when given, receives the bed the layer was coarse-grained from.
 DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::path& scene_dir,
                        const DemLayerRegion& region, granular::ParticleStore* final_particles = nullptr);
+// How many DEM runs run_dem_layer has started in this process (what a sweep costs; tested).
+long dem_layer_runs_started();
 
 // One stored layer of a deposition library, keyed by powder kind, SJKR
 // cohesion energy density kappa and g-level.
