@@ -129,7 +129,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                                                  ? static_cast<double>(state.solver_linear_iters) /
                                                        static_cast<double>(state.solver_newton_iters)
                                                  : 0.0},
-                 {"failures", state.solver_failures}};
+                 {"failures", state.solver_failures},
+                 {"linear_solver", state.solver_linear_solver}};
   j["layers"] = layers;
   return j.dump(2) + "\n";
 }

@@ -128,10 +128,11 @@ int run_command(const RunOptions& o) {
           ? fmt::format("{} Krylov iterations ({:.2f} per Newton)", state.solver_linear_iters,
                         static_cast<double>(state.solver_linear_iters) /
                             static_cast<double>(std::max(1L, state.solver_newton_iters)))
-          : std::string("direct (banded) linear solves");
-  fmt::print("heat solver (CVODE BDF): {} steps, {} right-hand sides, {} Newton iterations, {}, {} recovered failures "
+          : std::string("direct linear solves");
+  fmt::print("heat solver (CVODE BDF, {}): {} steps, {} right-hand sides, {} Newton iterations, {}, {} recovered failures "
              "(Newton, error test, linear)\n",
-             state.solver_steps, state.solver_rhs_evals, state.solver_newton_iters, linear, state.solver_failures);
+             state.solver_linear_solver.empty() ? "no layer run here" : state.solver_linear_solver, state.solver_steps,
+             state.solver_rhs_evals, state.solver_newton_iters, linear, state.solver_failures);
   return 0;
 }
 

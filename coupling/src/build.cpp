@@ -203,6 +203,7 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   state.solver_newton_iters += tr.newton_iters;
   state.solver_linear_iters += tr.linear_iters;
   state.solver_failures += tr.failures;
+  state.solver_linear_solver = tr.linear_solver;
   state.max_temperature = std::max(state.max_temperature, res.max_temperature);
 
   observer.on_stage(state, k, "sintering");

@@ -40,8 +40,9 @@ expect(s["solver"]["newton_iters"] > 0 and "linear_iters" in s["solver"], f"solv
 # ... and the same figures printed at the end of the run.
 sv = s["solver"]
 checks += 1
-expect(f"heat solver (CVODE BDF): {sv['steps']} steps, {sv['rhs_evals']} right-hand sides, {sv['newton_iters']} Newton "
-       f"iterations, direct (banded) linear solves, {sv['failures']} recovered failures" in p.stdout,
+expect(sv["linear_solver"] == "SUNDIALS band (direct)" and
+       f"heat solver (CVODE BDF, SUNDIALS band (direct)): {sv['steps']} steps, {sv['rhs_evals']} right-hand sides, "
+       f"{sv['newton_iters']} Newton iterations, direct linear solves, {sv['failures']} recovered failures" in p.stdout,
        f"printed solver statistics: {p.stdout.strip()} against {sv}")
 
 # Uniform deposition: every layer's deposited profile is its cells at packing_deposited, no statistics.

@@ -20,12 +20,12 @@ shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 
 
-def run(scene, name, *sets):
+def run(scene, name, *sets, env=None):
     out = work / name
     args = [sinter, "run", str(src / "cases" / scene), "--out", str(out), "-q", "--set", "build.layers=3"]
     for s in sets:
         args += ["--set", s]
-    subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, env=env)
     return json.loads((out / "summary.json").read_text())
 
 
@@ -47,6 +47,16 @@ print(f"fv3d lamp fractions: {lamp}, sum {total:.9f}; linear iterations per Newt
 if not (abs(total - 1.0) < 1e-6 and hot["solver"]["linear_iters"] > 0 and min(lamp.values()) >= 0.0):
     ok = False
     print("FAIL: lamp fractions or solver statistics")
+
+# The linear solver in use is reported as PETSc has it: the scene's (cg + bjacobi) unless PETSC_OPTIONS
+# overrides it.
+import os
+gm = run("paper_ss_fv3d.toml", "gmres", "build.layers=1", env={**os.environ, "PETSC_OPTIONS": "-ksp_type gmres"})
+print(f"fv3d linear solver: {hot['solver']['linear_solver']}; with -ksp_type gmres: {gm['solver']['linear_solver']}")
+if not (hot["solver"]["linear_solver"] == "PETSc KSP cg + PC bjacobi" and
+        gm["solver"]["linear_solver"] == "PETSc KSP gmres + PC bjacobi"):
+    ok = False
+    print("FAIL: reported linear solver")
 
 side = math.sqrt(0.00308)  # column1d's calibrated thermal.lamp.irradiated_area (cases/paper_ss_ground.toml)
 # The lit square must cover the whole (adiabatic) grid for every column to be column1d's column.

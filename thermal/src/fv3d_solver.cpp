@@ -637,6 +637,17 @@ Fv3dSolver::Fv3dSolver(Fv3dGrid grid, ColumnMaterials materials, Fv3dBoundaries 
 
 Fv3dSolver::~Fv3dSolver() = default;
 
+std::string Fv3dSolver::linear_solver() const {
+  const Impl& m = *impl_;
+  KSPType kt = nullptr;
+  check_petsc(KSPGetType(m.ksp.get(), &kt), "KSPGetType");
+  PC pc = nullptr;
+  check_petsc(KSPGetPC(m.ksp.get(), &pc), "KSPGetPC");
+  PCType pt = nullptr;
+  check_petsc(PCGetType(pc, &pt), "PCGetType");
+  return std::string("PETSc KSP ") + (kt ? kt : "?") + " + PC " + (pt ? pt : "?");
+}
+
 void check_linear_solver_types(const std::string& ksp_type, const std::string& pc_type) {
   PetscSession::ensure();
   KSP k = nullptr;

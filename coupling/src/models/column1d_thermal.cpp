@@ -85,6 +85,7 @@ ThermalCycleResult Column1DThermal::run_cycle(BuildState& state, TemperatureHist
                                                                         (1.0 - split_.powder_absorptivity));
   r.lamp_transmitted = std::max(0.0, r.lamp_incident - r.lamp_reflected - r.absorbed_window - r.absorbed_powder);
   r.failures = s.newton_failures + s.error_test_failures;
+  r.linear_solver = "SUNDIALS band (direct)";
   return r;
 }
 

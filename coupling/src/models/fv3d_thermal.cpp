@@ -168,6 +168,7 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
   r.lamp_reflected = budget_.reflected * on_time_ / A;
   r.lamp_transmitted = budget_.transmitted * on_time_ / A;
   r.failures = stats_.newton_failures + stats_.error_test_failures + stats_.linear_failures;
+  r.linear_solver = solver.linear_solver();
   return r;
 }
 

@@ -122,6 +122,9 @@ public:
   Fv3dLampBudget lamp_budget() const;
   const Fv3dEnergy& energy() const { return energy_; }
   const Fv3dStats& stats() const { return stats_; }
+  // The Krylov method and preconditioner in use, as PETSc reports them after the options
+  // (PETSC_OPTIONS="-ksp_type ..." overrides the scene): "PETSc KSP cg + PC bjacobi".
+  std::string linear_solver() const;
   const Fv3dGrid& grid() const { return grid_; }
   double footprint_area() const { return grid_.width * grid_.depth; }
   int ranks() const;
