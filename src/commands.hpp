@@ -12,6 +12,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   bool resume = false;
   bool quiet = false;
+  std::filesystem::path branch_from;  // sinter dem --from RUN: start from RUN's checkpoint
 };
 
 struct SweepOptions {

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -107,7 +109,8 @@ std::string xdmf_series(const std::vector<std::pair<double, std::string>>& snaps
 void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::string& hash,
                           const std::vector<std::vector<double>>& rows,
                           const std::vector<std::pair<double, std::string>>& snaps, double wall,
-                          const granular::MoveSchedule& schedule, const nlohmann::ordered_json& analyses) {
+                          const granular::MoveSchedule& schedule, const nlohmann::ordered_json& analyses,
+                          const nlohmann::ordered_json& branched_from) {
   write_atomic(path, [&](const fs::path& tmp) {
     auto f = H5File::create(tmp);
     f.attribute("/", "format", std::string("sinter-dem-checkpoint-1"));
@@ -156,12 +159,14 @@ void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::st
     std::vector<double> st;
     for (const auto& [t, name] : snaps) st.push_back(t);
     f.write("/snapshot_times", st, "s");
+    if (!branched_from.is_null()) f.write_text("/branched_from", branched_from.dump(), "JSON: the run this one started from");
   });
 }
 
 DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std::vector<std::vector<double>>& rows,
                              std::vector<double>& snapshot_times, double& wall, std::vector<double>& moves,
-                             std::vector<std::string>& reasons, nlohmann::ordered_json& analyses) {
+                             std::vector<std::string>& reasons, nlohmann::ordered_json& analyses,
+                             nlohmann::ordered_json& branched_from) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-dem-checkpoint-1")
     throw InputError(path.string() + ": not a sinter DEM checkpoint (format attribute is not sinter-dem-checkpoint-1)");
@@ -214,7 +219,140 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
     rows.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(k), flat.begin() + static_cast<std::ptrdiff_t>(k + cols));
   snapshot_times = f.read_doubles("/snapshot_times");
   analyses = nlohmann::ordered_json::parse(f.read_text("/packing_analyses"));
+  branched_from = f.exists("/branched_from") ? nlohmann::ordered_json::parse(f.read_text("/branched_from"))
+                                             : nlohmann::ordered_json();
   return s;
+}
+
+// What a branch (`sinter dem SCENE --from RUN`) may change: what acts from its start time t0 on (gravity,
+// the contact laws, moves RUN had not started, the end time, outputs, checks, threads, the analysis). What
+// made RUN's state at t0 must be the same: particles, types, walls, dt and skin, and every move RUN had
+// started, key for key. Returns the first key that differs where it may not, or "".
+std::string branch_difference(const coupling::ParameterValues& parent, const coupling::ParameterValues& branch,
+                              const std::set<std::string>& started_moves) {
+  static const std::set<std::string> free_keys = {
+      "granular.time", "granular.output_interval", "granular.snapshot_interval", "granular.checkpoint_interval",
+      "granular.threads", "granular.check_time_step", "granular.max_overlap_fraction", "granular.max_impact_speed",
+      "granular.runaway_speed_factor", "granular.check_interval", "granular.reorder_interval",
+      "granular.mesh_lists_alone"};
+  auto free_key = [&](const std::string& k) {
+    if (free_keys.count(k) || k.rfind("scene.", 0) == 0) return true;
+    for (const char* prefix : {"granular.gravity.", "granular.pairs.", "granular.analysis."})
+      if (k.rfind(prefix, 0) == 0) return true;
+    if (k.rfind("granular.moves.", 0) == 0) {
+      const std::string rest = k.substr(std::string("granular.moves.").size());
+      return !started_moves.count(rest.substr(0, rest.find('.')));
+    }
+    return false;
+  };
+  std::set<std::string> keys;
+  for (const auto& [k, v] : parent.all()) keys.insert(k);
+  for (const auto& [k, v] : branch.all()) keys.insert(k);
+  for (const auto& k : keys) {
+    if (free_key(k)) continue;
+    const auto* a = parent.find(k);
+    const auto* b = branch.find(k);
+    if (!a || !b || !(*a == *b)) return k;
+  }
+  return "";
+}
+
+// Loads the last checkpoint of the DEM run in `run` into `scene` (built from the branch's own scene) once
+// the branch may start from it, with the branch's own gravity from t0 on; `rows`, `analyses` and `wall`
+// get the run's records up to t0, which are the branch's past. Returns what summary.json says of it.
+nlohmann::ordered_json start_branch(const fs::path& run, const LoadedDemScene& loaded, coupling::DemScene& scene,
+                                    std::vector<std::vector<double>>& rows, nlohmann::ordered_json& analyses,
+                                    double& wall) {
+  const fs::path cp = run / "checkpoint.h5", resolved = run / "scene.resolved.toml";
+  if (!fs::exists(cp) || !fs::exists(resolved))
+    throw InputError(fmt::format("--from {}: not a DEM run with a checkpoint (a branch starts from its checkpoint.h5 and "
+                                 "scene.resolved.toml; a run writes a checkpoint every granular.checkpoint_interval and "
+                                 "at its end)", run.string()));
+  const LoadedDemScene parent = load_dem_scene(resolved);
+  std::vector<double> times, moves;
+  std::vector<std::string> reasons;
+  nlohmann::ordered_json parent_origin;
+  // The run's inputs must be as they were: the hash its checkpoint records is that of its scene.resolved.toml
+  // and the files it names (a later sinter may resolve that text with more keys, at their defaults).
+  std::string recorded;
+  {
+    auto f = H5File::open_read(cp);
+    recorded = f.attribute_string("/", "scene_hash");
+  }
+  std::ifstream in(resolved, std::ios::binary);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string as_written = dem_scene_hash(written, parent.values);
+  if (recorded != parent.hash && recorded != as_written)
+    throw InputError(fmt::format("--from {}: its checkpoint is of scene {}, but its scene.resolved.toml and the files it "
+                                 "names now hash to {}: a file it read (particles_file, an STL wall) or the "
+                                 "scene.resolved.toml itself changed since it ran", run.string(), recorded, as_written));
+  DemState s = read_dem_checkpoint(cp, recorded, rows, times, wall, moves, reasons, analyses, parent_origin);
+  const double t0 = s.time;
+  const auto names = parent.values.children("granular.moves");  // the order of its schedule's records
+  if (moves.size() != 3 * names.size() || reasons.size() != names.size())
+    throw InputError(cp.string() + ": its moves do not match the scene.resolved.toml beside it");
+  std::vector<granular::MoveRecord> records;
+  std::set<std::string> started;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    granular::MoveRecord r;
+    r.name = names[k];
+    r.start = moves[3 * k];
+    r.end = moves[3 * k + 1];
+    r.measured = moves[3 * k + 2];
+    r.reason = reasons[k];
+    if (r.start <= t0 + 1e-12) started.insert(r.name);
+    records.push_back(r);
+  }
+  if (const std::string key = branch_difference(parent.values, loaded.values, started); !key.empty())
+    throw InputError(locate_scene_error(
+        loaded, fmt::format("{}: differs from the run it starts from ({}); a branch starts from that run's state at t = "
+                            "{:.9g} s and may change only what acts after it: gravity, the contact pairs, the moves "
+                            "not started by then, the end time, outputs, checks and threads",
+                            key, resolved.string(), t0)));
+  // A run written by an older sinter may have fewer timeseries columns: its rows stay in its own
+  // timeseries.csv, and the branch's start with its own first step.
+  if (!rows.empty() && rows.front().size() != timeseries_header(scene).size()) {
+    fmt::print(stderr, "note: {} has {} timeseries columns, this sinter writes {}: the branch's timeseries.csv starts at "
+                       "t = {:.9g} s (the earlier rows are in {})\n", cp.string(), rows.front().size(),
+               timeseries_header(scene).size(), t0, (run / "timeseries.csv").string());
+    rows.clear();
+  }
+  // What the parent recorded at its last step because it was its end is not the branch's past: its "end"
+  // analysis, and its last timeseries row and analyses unless that step is one of the branch's outputs
+  // (the branch records them at its next output, as a run straight through would).
+  const bool output_step = s.steps % coupling::dem_stepping(scene).out_every == 0;
+  if (!rows.empty() && rows.back().size() > 1 && static_cast<long>(rows.back()[1]) == s.steps && !output_step)
+    rows.pop_back();
+  while (!analyses.empty() && analyses.back()["step"].get<long>() == s.steps &&
+         (!output_step || analyses.back()["after"] == "end"))
+    analyses.erase(analyses.size() - 1);
+  auto& dem = *scene.system;
+  if (scene.end_time <= t0 + 0.5 * dem.dt())
+    throw InputError(locate_scene_error(loaded, fmt::format("granular.time: the branch ends at {:.9g} s, not after the "
+                                                            "time it starts from ({:.9g} s, {})", scene.end_time, t0,
+                                                            cp.string())));
+  // Gravity is the branch's own, as its schedule stands at t0.
+  const DemState own = dem.state();
+  std::copy(own.gravity, own.gravity + 3, s.gravity);
+  s.gravity_schedule.clear();
+  for (std::size_t k = 0; k + 3 < own.gravity_schedule.size(); k += 4) {
+    if (own.gravity_schedule[k] <= t0 + 1e-15)
+      std::copy(own.gravity_schedule.begin() + static_cast<std::ptrdiff_t>(k + 1),
+                own.gravity_schedule.begin() + static_cast<std::ptrdiff_t>(k + 4), s.gravity);
+    else
+      s.gravity_schedule.insert(s.gravity_schedule.end(), own.gravity_schedule.begin() + static_cast<std::ptrdiff_t>(k),
+                                own.gravity_schedule.begin() + static_cast<std::ptrdiff_t>(k + 4));
+  }
+  dem.restore(s);
+  try {
+    if (!scene.schedule.empty()) scene.schedule.adopt(records, dem);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(locate_scene_error(loaded, std::string("granular.") + e.what()));
+  }
+  nlohmann::ordered_json j = {{"run", fs::absolute(run).lexically_normal().string()}, {"time", t0},
+                              {"steps", s.steps}, {"scene_hash", parent.hash}};
+  if (!parent_origin.is_null()) j["branched_from"] = parent_origin;
+  return j;
 }
 
 std::string snapshot_name(std::size_t k) { return fmt::format("snapshots/particles_{:06d}.h5", k); }
@@ -306,13 +444,14 @@ int dem_command(const RunOptions& o) {
   std::vector<std::pair<double, std::string>> snaps;
   auto analyses = nlohmann::ordered_json::array();  // packing analyses so far (move ends, intervals)
   double wall_before = 0.0;
+  nlohmann::ordered_json branched_from;  // null unless this run started from another's checkpoint
   if (o.resume) {
     std::vector<double> times;
     if (fs::exists(o.out / "checkpoint.h5")) {
       std::vector<double> moves;
       std::vector<std::string> reasons;
       dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves, reasons,
-                                      analyses));
+                                      analyses, branched_from));
       if (!scene.schedule.empty()) scene.schedule.restore(moves, reasons, dem);
       if (!rows.empty() && rows.front().size() != timeseries_header(scene).size())
         throw InputError(fmt::format("{}: its timeseries has {} columns, this sinter writes {}: resume it with the sinter "
@@ -321,12 +460,21 @@ int dem_command(const RunOptions& o) {
       for (std::size_t k = 0; k < times.size(); ++k) snaps.emplace_back(times[k], snapshot_name(k));
     }
   } else {
+    if (!o.branch_from.empty()) {  // read all of it before anything in OUT is touched
+      if (fs::exists(o.out) && fs::equivalent(o.branch_from, o.out))
+        throw InputError("--from " + o.branch_from.string() + ": a branch needs its own --out directory");
+      branched_from = start_branch(o.branch_from, loaded, scene, rows, analyses, wall_before);
+    }
     fs::create_directories(o.out);
     for (const char* f : {"summary.json", "timeseries.csv", "particles_final.csv", "particles.xdmf", "checkpoint.h5",
                           "particles_last_good.csv", "particles_failed.csv", "packing.csv", "rings.csv"})
       fs::remove(o.out / f);
     fs::remove_all(o.out / "snapshots");
     write_text_atomic(o.out / "scene.resolved.toml", loaded.resolved_toml);
+    // A branch checkpoints its start at once, so that --resume never restarts it from t = 0.
+    if (!branched_from.is_null())
+      write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall_before, scene.schedule,
+                           analyses, branched_from);
   }
   fs::create_directories(o.out / "snapshots");
 
@@ -385,7 +533,7 @@ int dem_command(const RunOptions& o) {
         write_text_atomic(o.out / "particles.xdmf", xdmf_series(snaps, dem.particles().size()));
       }
       if (cp_every && s % cp_every == 0) write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall(),
-                                                scene.schedule, analyses);
+                                                scene.schedule, analyses, branched_from);
     });
   } catch (const granular::DemBlowUp& e) {
     write_atomic(o.out / "particles_last_good.csv",
@@ -409,6 +557,10 @@ int dem_command(const RunOptions& o) {
   write_atomic(o.out / "particles_final.csv",
                [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
   write_timeseries(o.out / "timeseries.csv", scene, rows);
+  // The end state too, so a finished run can be continued or branched from where it stopped.
+  if (cp_every)
+    write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall(), scene.schedule, analyses,
+                         branched_from);
 
   const auto st = dem.stability();
   const long steps_here = dem.steps_done() - first_step;
@@ -417,6 +569,7 @@ int dem_command(const RunOptions& o) {
   j["version"] = kVersion;
   j["scene_hash"] = loaded.hash;
   j["resumed"] = o.resume;
+  if (!branched_from.is_null()) j["branched_from"] = branched_from;
   j["particles"] = dem.particles().size();
   j["steps"] = dem.steps_done();
   j["dt"] = dt;

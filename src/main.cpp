@@ -3,7 +3,7 @@
 //   sinter run --resume DIR
 //   sinter check SCENE [--set key=value ...]
 //   sinter sweep SCENE --vary key=start:stop:count [...] --out DIR [--jobs N]
-//   sinter dem SCENE --out DIR [--set ...] | sinter dem --resume DIR
+//   sinter dem SCENE --out DIR [--set ...] [--from RUN] | sinter dem --resume DIR
 //   sinter analyze SNAPSHOT [--out DIR] [--box ...] [--cylinder R] ...
 //   sinter deposition-library LIBRARY_SCENE --out lib.h5
 //   sinter schema            (prints the scene reference, docs/scenes.md)
@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
   dem_cmd->add_option("--out,-o", dem.out, "output directory");
   dem_cmd->add_option("--set", dem.overrides, "override a scene key: a.b.c=value (repeatable)");
   dem_cmd->add_option("--resume", dem_resume, "continue the killed DEM run in this output directory");
+  dem_cmd->add_option("--from", dem.branch_from,
+                      "start SCENE from the last checkpoint of the DEM run in this directory (a branch: same particles, "
+                      "walls and past moves; its own gravity, contacts and later moves; docs/dem.md)");
   dem_cmd->add_flag("--quiet,-q", dem.quiet, "no progress output");
 
   AnalyzeOptions an;
@@ -119,6 +122,10 @@ int main(int argc, char** argv) {
         if (!dem.scene.empty() || !dem.out.empty()) {  // the run's own resolved scene is what resumes
           fmt::print(stderr, "sinter dem: --resume DIR continues the run in DIR with its own scene.resolved.toml: "
                              "give no SCENE or --out with it\n");
+          return 2;
+        }
+        if (!dem.branch_from.empty()) {
+          fmt::print(stderr, "sinter dem: --resume DIR continues a run (a branch too): give no --from with it\n");
           return 2;
         }
         dem.resume = true;

@@ -511,18 +511,22 @@ LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vect
   std::ostringstream s;
   s << "# Resolved DEM scene: every key with its value, as run. Written by sinter.\n" << to_toml(out.values) << "\n";
   out.resolved_toml = s.str();
+  out.hash = dem_scene_hash(out.resolved_toml, out.values);
+  return out;
+}
+
+std::string dem_scene_hash(const std::string& resolved_toml, const coupling::ParameterValues& values) {
   // The hash also covers the bytes of the files the scene reads (its particle file, its STL walls), so a
   // resume refuses a run whose inputs were edited since it started.
-  std::string hashed = s.str();
-  const auto& particles = std::get<std::string>(*out.values.find("granular.particles_file"));
+  std::string hashed = resolved_toml;
+  const auto& particles = std::get<std::string>(*values.find("granular.particles_file"));
   if (!particles.empty()) hashed += "\n# granular.particles_file " + file_hash(particles);
-  for (const auto& name : out.values.children("granular.walls")) {
-    const auto* v = out.values.find("granular.walls." + name + ".file");
+  for (const auto& name : values.children("granular.walls")) {
+    const auto* v = values.find("granular.walls." + name + ".file");
     if (v && std::holds_alternative<std::string>(*v) && !std::get<std::string>(*v).empty())
       hashed += "\n# granular.walls." + name + ".file " + file_hash(std::get<std::string>(*v));
   }
-  out.hash = fnv1a64(hashed);
-  return out;
+  return fnv1a64(hashed);
 }
 
 std::string locate_scene_error(const LoadedDemScene& scene, const std::string& message) {

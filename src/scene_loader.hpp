@@ -57,6 +57,10 @@ struct LoadedDemScene {
   std::map<std::string, std::string> set_keys;  // key -> the --set that gave it
 };
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+// The hash of a resolved DEM scene's text and the files its values name (what a DEM checkpoint records).
+// Of a run's own scene.resolved.toml it is the hash the run computed, as long as its files are unchanged,
+// even when a later sinter resolves that text differently (a new key with its default).
+std::string dem_scene_hash(const std::string& resolved_toml, const coupling::ParameterValues& values);
 // A message from building the scene ("granular.moves.6.ramp_up: ...") located like a schema error:
 // "file:line:col: message", or "file (from --set k=v): message"; the file alone when the key is not found.
 std::string locate_scene_error(const LoadedDemScene& scene, const std::string& message);

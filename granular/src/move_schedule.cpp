@@ -183,4 +183,32 @@ void MoveSchedule::restore(const std::vector<double>& s, const std::vector<std::
   }
 }
 
+void MoveSchedule::adopt(const std::vector<MoveRecord>& parent, DemSystem& dem) {
+  const double t0 = dem.time();
+  std::vector<bool> adopted(spec_.size(), false);
+  for (std::size_t k = 0; k < spec_.size(); ++k) {
+    set_window(k, kInf, kInf, dem);
+    rec_[k].reason.clear();
+    rec_[k].measured = 0.0;
+  }
+  for (const auto& p : parent) {
+    if (!(p.start <= t0 + 1e-12)) continue;  // not started: the branch's own from t0
+    std::size_t k = 0;
+    while (k < spec_.size() && spec_[k].name != p.name) ++k;
+    if (k == spec_.size())
+      throw std::invalid_argument("moves." + p.name + ": the run branched from had started this move by t = " + fmt3(t0) +
+                                  " s; the branch must have it too, unchanged");
+    set_window(k, p.start, p.end, dem);
+    rec_[k].measured = p.measured;
+    rec_[k].reason = p.reason;
+    adopted[k] = true;
+  }
+  update(dem);
+  for (std::size_t k = 0; k < spec_.size(); ++k)
+    if (!adopted[k] && rec_[k].start < t0 - 1e-12)
+      throw std::invalid_argument("moves." + spec_[k].name + ": the branch would start this move at t = " +
+                                  fmt3(rec_[k].start) + " s, before the time it starts from (" + fmt3(t0) +
+                                  " s), and the run branched from had not started it by then");
+}
+
 }  // namespace sinter::granular

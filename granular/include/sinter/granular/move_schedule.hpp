@@ -63,6 +63,10 @@ public:
   std::vector<double> state() const;
   std::vector<std::string> reasons() const;
   void restore(const std::vector<double>& s, const std::vector<std::string>& reasons, DemSystem& dem);
+  // A branch: the system holds another run's state at its time t0. The moves that run had started by t0
+  // keep its windows and outcomes (by name; the branch must have each); every other move is resolved
+  // again by this schedule from t0 on, and must not start before t0 (throws std::invalid_argument).
+  void adopt(const std::vector<MoveRecord>& parent, DemSystem& dem);
 
 private:
   void set_window(std::size_t k, double start, double end, DemSystem& dem);
