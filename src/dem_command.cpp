@@ -225,7 +225,8 @@ DemState read_dem_checkpoint(const fs::path& path, const std::string& hash, std:
 }
 
 // What a branch (`sinter dem SCENE --from RUN`) may change: what acts from its start time t0 on (gravity,
-// the contact laws, moves RUN had not started, the end time, outputs, checks, threads, the analysis). What
+// the contact laws, moves RUN had not started, the end time, outputs, checks, threads, the analysis
+// interval; the analysis itself is RUN's, so that the records before and after t0 are of one region). What
 // made RUN's state at t0 must be the same: particles, types, walls, dt and skin, and every move RUN had
 // started, key for key. Returns the first key that differs where it may not, or "".
 std::string branch_difference(const coupling::ParameterValues& parent, const coupling::ParameterValues& branch,
@@ -237,7 +238,8 @@ std::string branch_difference(const coupling::ParameterValues& parent, const cou
       "granular.mesh_lists_alone"};
   auto free_key = [&](const std::string& k) {
     if (free_keys.count(k) || k.rfind("scene.", 0) == 0) return true;
-    for (const char* prefix : {"granular.gravity.", "granular.pairs.", "granular.analysis."})
+    if (k == "granular.analysis.interval") return true;  // the region, rings and container must be RUN's
+    for (const char* prefix : {"granular.gravity.", "granular.pairs."})
       if (k.rfind(prefix, 0) == 0) return true;
     if (k.rfind("granular.moves.", 0) == 0) {
       const std::string rest = k.substr(std::string("granular.moves.").size());
@@ -286,7 +288,14 @@ nlohmann::ordered_json start_branch(const fs::path& run, const LoadedDemScene& l
     throw InputError(fmt::format("--from {}: its checkpoint is of scene {}, but its scene.resolved.toml and the files it "
                                  "names now hash to {}: a file it read (particles_file, an STL wall) or the "
                                  "scene.resolved.toml itself changed since it ran", run.string(), recorded, as_written));
-  DemState s = read_dem_checkpoint(cp, recorded, rows, times, wall, moves, reasons, analyses, parent_origin);
+  DemState s;
+  try {
+    s = read_dem_checkpoint(cp, recorded, rows, times, wall, moves, reasons, analyses, parent_origin);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("--from {}: cannot read its checkpoint: {}", run.string(), e.what()));
+  }
   const double t0 = s.time;
   const auto names = parent.values.children("granular.moves");  // the order of its schedule's records
   if (moves.size() != 3 * names.size() || reasons.size() != names.size())
@@ -343,14 +352,19 @@ nlohmann::ordered_json start_branch(const fs::path& run, const LoadedDemScene& l
       s.gravity_schedule.insert(s.gravity_schedule.end(), own.gravity_schedule.begin() + static_cast<std::ptrdiff_t>(k),
                                 own.gravity_schedule.begin() + static_cast<std::ptrdiff_t>(k + 4));
   }
-  dem.restore(s);
+  // The moves' windows first: the restored mesh lists are rebuilt at the parts' poses of their builds.
   try {
-    if (!scene.schedule.empty()) scene.schedule.adopt(records, dem);
+    if (!scene.schedule.empty()) scene.schedule.adopt(records, t0, dem);
   } catch (const std::invalid_argument& e) {
     throw InputError(locate_scene_error(loaded, std::string("granular.") + e.what()));
   }
+  try {
+    dem.restore(s);
+  } catch (const std::exception& e) {  // walls, meshes or particles that do not fit the checkpoint
+    throw InputError(fmt::format("--from {}: {}", run.string(), e.what()));
+  }
   nlohmann::ordered_json j = {{"run", fs::absolute(run).lexically_normal().string()}, {"time", t0},
-                              {"steps", s.steps}, {"scene_hash", parent.hash}};
+                              {"steps", s.steps}, {"scene_hash", recorded}};
   if (!parent_origin.is_null()) j["branched_from"] = parent_origin;
   return j;
 }
@@ -450,9 +464,15 @@ int dem_command(const RunOptions& o) {
     if (fs::exists(o.out / "checkpoint.h5")) {
       std::vector<double> moves;
       std::vector<std::string> reasons;
-      dem.restore(read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves, reasons,
-                                      analyses, branched_from));
+      const DemState saved = read_dem_checkpoint(o.out / "checkpoint.h5", loaded.hash, rows, times, wall_before, moves,
+                                                 reasons, analyses, branched_from);
+      // The moves' windows first: the restored mesh lists are rebuilt at the parts' poses of their builds.
       if (!scene.schedule.empty()) scene.schedule.restore(moves, reasons, dem);
+      dem.restore(saved);
+      if (fs::exists(o.out / "summary.json") && dem.steps_done() >= coupling::dem_stepping(scene).end_step) {
+        fmt::print("{}: run already complete\n", o.out.string());  // its outputs stay as they are
+        return 0;
+      }
       if (!rows.empty() && rows.front().size() != timeseries_header(scene).size())
         throw InputError(fmt::format("{}: its timeseries has {} columns, this sinter writes {}: resume it with the sinter "
                                      "that started it", (o.out / "checkpoint.h5").string(), rows.front().size(),
@@ -461,6 +481,8 @@ int dem_command(const RunOptions& o) {
     }
   } else {
     if (!o.branch_from.empty()) {  // read all of it before anything in OUT is touched
+      if (!fs::is_directory(o.branch_from))
+        throw InputError("--from " + o.branch_from.string() + ": no such directory (a DEM run's output directory)");
       if (fs::exists(o.out) && fs::equivalent(o.branch_from, o.out))
         throw InputError("--from " + o.branch_from.string() + ": a branch needs its own --out directory");
       branched_from = start_branch(o.branch_from, loaded, scene, rows, analyses, wall_before);
@@ -499,8 +521,12 @@ int dem_command(const RunOptions& o) {
         if (b > a) analysed.insert(after.substr(a, b - a));
       }
     }
-    if (scene.analysis->interval > 0.0)
-      next_interval = scene.analysis->interval * (std::floor(dem.time() / scene.analysis->interval + 1e-9) + 1.0);
+    // The next interval analysis as a run straight through has it: it moves on only at output steps, so
+    // it follows from the last output step (a checkpoint or a branch's start may lie between two).
+    if (scene.analysis->interval > 0.0) {
+      const double last_output = static_cast<double>((dem.steps_done() / stepping.out_every) * stepping.out_every) * dt;
+      next_interval = scene.analysis->interval * (std::floor(last_output / scene.analysis->interval + 1e-9) + 1.0);
+    }
   }
   auto analyse_if_due = [&](bool final_state) {
     if (!scene.analysis) return;
@@ -557,8 +583,9 @@ int dem_command(const RunOptions& o) {
   write_atomic(o.out / "particles_final.csv",
                [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
   write_timeseries(o.out / "timeseries.csv", scene, rows);
-  // The end state too, so a finished run can be continued or branched from where it stopped.
-  if (cp_every)
+  // The end state too (unless the last step wrote it), so a finished run can be branched from where it
+  // stopped; a branch always, since its start checkpoint must not stand for its end.
+  if ((cp_every || !branched_from.is_null()) && !(cp_every && end_step % cp_every == 0))
     write_dem_checkpoint(o.out / "checkpoint.h5", dem.state(), loaded.hash, rows, snaps, wall(), scene.schedule, analyses,
                          branched_from);
 

@@ -48,12 +48,17 @@ const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "
 
 int check_command(const fs::path& scene, const std::vector<std::string>& overrides) {
   LoadedScene s = load_scene(scene, overrides);
+  bool partial = false;
   try {
-    coupling::Build build(s.scene, s.materials);  // cross-checks between keys
+    const coupling::Build build(s.scene, s.materials, /*validate_only=*/true);  // cross-checks between keys; runs nothing
+    partial = build.checks_need_run();
   } catch (const std::invalid_argument& e) {
     throw InputError(scene.string() + ": " + e.what());
   }
   fmt::print("{}: valid (scene hash {})\n", scene.string(), s.hash);
+  if (partial)
+    fmt::print("note: the DEM deposition was built, not run: what needs its bed (a printing region that holds no "
+               "particle, the compression of the deposited layer) is checked by sinter run before it writes anything\n");
   return 0;
 }
 

@@ -29,7 +29,8 @@ std::unique_ptr<Model> make_stage(const Registry<Model>& reg, const std::string&
 }
 }  // namespace
 
-Build::Build(ParameterValues scene, ParameterValues materials) {
+Build::Build(ParameterValues scene, ParameterValues materials, bool validate_only) {
+  ctx_.validate_only = validate_only;
   ctx_.scene = std::move(scene);
   ctx_.materials = make_material_library(materials);
   const ParameterView s(ctx_.scene, "");
@@ -57,8 +58,10 @@ Build::Build(ParameterValues scene, ParameterValues materials) {
   rise_ = make_stage(rise_registry(), "rise", ctx_);
   // Dry-run the first two stages so inconsistent geometry (a descent larger
   // than the deposited layer) is refused before any output is written.
-  compression_->compress(deposition_->deposit(initial_state(), 1));
+  if (!checks_need_run()) compression_->compress(deposition_->deposit(initial_state(), 1));
 }
+
+bool Build::checks_need_run() const { return ctx_.validate_only && deposition_->deposits_only_when_run(); }
 
 Build::~Build() = default;
 

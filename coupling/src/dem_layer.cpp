@@ -20,17 +20,26 @@ std::atomic<long> g_runs_started{0};
 
 long dem_layer_runs_started() { return g_runs_started.load(); }
 
-DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::path& scene_dir,
-                       const DemLayerRegion& region, granular::ParticleStore* final_particles) {
-  ++g_runs_started;
-  DemScene scene;
+namespace {
+DemScene build_dem_layer_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
   try {
-    scene = make_dem_scene(values, scene_dir);
+    return make_dem_scene(values, scene_dir);
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::runtime_error& e) {  // an unreadable particle file, an insertion that cannot succeed: input
     throw std::invalid_argument(e.what());
   }
+}
+}  // namespace
+
+void check_dem_layer_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
+  build_dem_layer_scene(values, scene_dir);
+}
+
+DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::path& scene_dir,
+                       const DemLayerRegion& region, granular::ParticleStore* final_particles) {
+  ++g_runs_started;
+  DemScene scene = build_dem_layer_scene(values, scene_dir);
   granular::DemSystem& dem = *scene.system;
   step_dem_scene(scene, dem_stepping(scene), nullptr);  // the stepping of `sinter dem`
 

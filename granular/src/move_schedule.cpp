@@ -101,7 +101,11 @@ void MoveSchedule::set_window(std::size_t k, double start, double end, DemSystem
 }
 
 void MoveSchedule::update(DemSystem& dem) {
-  const double t = dem.time();
+  resolve_windows(dem.time(), dem);
+  judge_conditions(dem);
+}
+
+void MoveSchedule::resolve_windows(double t, DemSystem& dem) {
   // Resolve windows until nothing changes (chains of `after`).
   for (bool changed = true; changed;) {
     changed = false;
@@ -129,6 +133,10 @@ void MoveSchedule::update(DemSystem& dem) {
         changed = true;
       }
   }
+}
+
+void MoveSchedule::judge_conditions(DemSystem& dem) {
+  const double t = dem.time();
   // Conditions of running moves.
   for (std::size_t k = 0; k < spec_.size(); ++k) {
     const MoveSpec& m = spec_[k];
@@ -155,7 +163,8 @@ void MoveSchedule::update(DemSystem& dem) {
     if (met) {
       set_window(k, r.start, t, dem);
       r.reason = what + fmt3(r.measured) + " >= " + fmt3(m.threshold);
-      update(dem);  // moves waiting on this one can start now
+      resolve_windows(t, dem);  // moves waiting on this one can start now
+      judge_conditions(dem);
       return;
     }
   }
@@ -183,8 +192,7 @@ void MoveSchedule::restore(const std::vector<double>& s, const std::vector<std::
   }
 }
 
-void MoveSchedule::adopt(const std::vector<MoveRecord>& parent, DemSystem& dem) {
-  const double t0 = dem.time();
+void MoveSchedule::adopt(const std::vector<MoveRecord>& parent, double t0, DemSystem& dem) {
   std::vector<bool> adopted(spec_.size(), false);
   for (std::size_t k = 0; k < spec_.size(); ++k) {
     set_window(k, kInf, kInf, dem);
@@ -203,7 +211,7 @@ void MoveSchedule::adopt(const std::vector<MoveRecord>& parent, DemSystem& dem) 
     rec_[k].reason = p.reason;
     adopted[k] = true;
   }
-  update(dem);
+  resolve_windows(t0, dem);  // conditions are judged at the outputs, as in a run straight through
   for (std::size_t k = 0; k < spec_.size(); ++k)
     if (!adopted[k] && rec_[k].start < t0 - 1e-12)
       throw std::invalid_argument("moves." + spec_[k].name + ": the branch would start this move at t = " +

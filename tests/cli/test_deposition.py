@@ -55,7 +55,24 @@ refused("bad_dem", p, [os.path.join(d, "bad_dem.toml") + ":", "granular.pairs.PS
 # A printing region above the bed: its bins are empty, refused naming the bin and the DEM scene.
 p = scene("above", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml",
                                                           extra="region_bottom = 0.03\n")))
-refused("above", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("check",))
+refused("above", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("run",))
+
+# sinter check builds the DEM scene (walls, insertion, time-step check) but does not run it: a scene whose dt
+# the check would refuse is refused by both commands; one that only blows up when stepped (dt 100x the safe
+# step, its check off) is valid to `check` and fails `run` with the DEM's diagnosis (exit 1).
+with open(os.path.join(d, "dem_coarse_dt.toml"), "w") as f:
+    f.write(open(os.path.join(d, "dem_layer_small.toml")).read().replace("dt = 3e-6", "dt = 3e-4"))
+p = scene("coarse_dt", BUILD.format(kind="SS", dep=DEM.format(scene="dem_coarse_dt.toml", extra="")))
+refused("coarse_dt", p, ["dem_coarse_dt.toml", "dt"])
+with open(os.path.join(d, "dem_unchecked_dt.toml"), "w") as f:
+    f.write(open(os.path.join(d, "dem_coarse_dt.toml")).read().replace("[granular]\n", "[granular]\ncheck_time_step = false\n"))
+p = scene("unchecked_dt", BUILD.format(kind="SS", dep=DEM.format(scene="dem_unchecked_dt.toml", extra="")))
+r = run("check", p)
+checks += 1
+expect(r.returncode == 0 and "valid" in r.stdout and "built, not run" in r.stdout, f"check of a DEM build that only fails when run: exit {r.returncode}, {r.stderr}")
+r = run("run", p, "--out", os.path.join(d, "out_unchecked_dt"), "-q")
+checks += 1
+expect(r.returncode == 1 and "DEM blow-up" in r.stderr, f"run of a DEM build whose dt is 100x too large: exit {r.returncode}, {r.stderr}")
 
 # every_layer (and a library of several layers) offset the insertion's seed: a scene listing its particles has none.
 listed = open(os.path.join(d, "dem_layer_small.toml")).read()

@@ -59,6 +59,15 @@ DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
   proto_.thickness = p.number("thickness");
   proto_.temperature = p.number("temperature");
   proto_.powder_kind = ctx.powder.name;
+  if (ctx.validate_only) {  // sinter check: the DEM scene builds; its bed is not computed
+    validate_only_ = true;
+    try {
+      check_dem_layer_scene(base_, scene_.parent_path());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(scene_.string() + ": " + e.what());
+    }
+    return;
+  }
   if (!every_layer_) {
     const std::string run_key = layer_key(scene_, region_);
     {
@@ -91,6 +100,7 @@ DemLayer DemDeposition::run(int layer_index) const {
 }
 
 FreshLayer DemDeposition::deposit(const BuildState&, int layer_index) {
+  if (validate_only_) throw std::logic_error("DemDeposition::deposit on a validating build");
   if (every_layer_ && cached_layer_ != layer_index) {
     cached_ = run(layer_index);
     cached_layer_ = layer_index;

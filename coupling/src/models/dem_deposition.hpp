@@ -20,6 +20,7 @@ class DemDeposition final : public DepositionModel {
 public:
   DemDeposition(const ParameterView& p, const BuildContext& ctx);
   FreshLayer deposit(const BuildState& state, int layer_index) override;
+  bool deposits_only_when_run() const override { return validate_only_; }
   static ModelDescription description();
   const DemLayer& last_dem_layer() const { return cached_; }
 
@@ -28,6 +29,7 @@ private:
   std::filesystem::path scene_;
   ParameterValues base_;          // the DEM scene as given
   bool every_layer_ = false;
+  bool validate_only_ = false;    // built by `sinter check`: the DEM is not run
   std::int64_t seed0_ = 0;
   DemLayerRegion region_;
   FreshLayer proto_;              // thickness, temperature, powder kind

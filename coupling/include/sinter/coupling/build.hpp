@@ -24,13 +24,18 @@ class Build {
 public:
   // Throws std::invalid_argument with the offending key on inconsistent input
   // (e.g. a powder whose material has no sintering data).
-  Build(ParameterValues scene, ParameterValues materials);
+  // validate_only: as `sinter check` needs it, every model built and checked, nothing run (see
+  // BuildContext::validate_only); such a Build must not run().
+  Build(ParameterValues scene, ParameterValues materials, bool validate_only = false);
   ~Build();
 
   BuildState initial_state() const;
   // Runs layers state.layers_done+1 .. total_layers().
   void run(BuildState& state, BuildObserver& observer);
   int total_layers() const { return layers_; }
+  // A validating build whose deposition is known only by running it (a DEM deposition): the checks that
+  // need the deposited layer (its printing region, its compression) were not made.
+  bool checks_need_run() const;
   const BuildContext& context() const { return ctx_; }
   double printing_area() const { return printing_area_; }
 

@@ -44,6 +44,9 @@ struct BuildContext {
   PowderKind powder;                     // scene's powder.kind, resolved
   const thermal::SolidProperties* powder_solid = nullptr;
   const PolymerSintering* powder_sintering = nullptr;  // null: the powder does not sinter
+  // `sinter check`: models validate all their input but run nothing expensive at construction (a DEM
+  // deposition builds its DEM scene, walls, insertion and time-step check included, and does not step it).
+  bool validate_only = false;
 };
 
 }  // namespace sinter::coupling

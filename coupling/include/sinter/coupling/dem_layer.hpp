@@ -54,6 +54,9 @@ struct DemLayer {
 // `final_particles`, when given, receives the bed the layer was coarse-grained from.
 DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::path& scene_dir,
                        const DemLayerRegion& region, granular::ParticleStore* final_particles = nullptr);
+// What run_dem_layer checks before it steps: the scene builds (walls, insertion, time-step check). Throws
+// as run_dem_layer does for bad input; runs nothing (`sinter check`).
+void check_dem_layer_scene(const ParameterValues& dem_scene, const std::filesystem::path& scene_dir);
 // How many DEM runs run_dem_layer has started in this process (what a sweep costs; tested).
 long dem_layer_runs_started();
 

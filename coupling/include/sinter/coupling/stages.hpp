@@ -72,6 +72,9 @@ class DepositionModel {
 public:
   virtual ~DepositionModel() = default;
   virtual FreshLayer deposit(const BuildState& state, int layer_index) = 0;
+  // True when the layer is known only by running something expensive that a validating build
+  // (BuildContext::validate_only) skips: its deposit() must not be called then.
+  virtual bool deposits_only_when_run() const { return false; }
 };
 
 class CompressionModel {

@@ -63,13 +63,16 @@ public:
   std::vector<double> state() const;
   std::vector<std::string> reasons() const;
   void restore(const std::vector<double>& s, const std::vector<std::string>& reasons, DemSystem& dem);
-  // A branch: the system holds another run's state at its time t0. The moves that run had started by t0
-  // keep its windows and outcomes (by name; the branch must have each); every other move is resolved
-  // again by this schedule from t0 on, and must not start before t0 (throws std::invalid_argument).
-  void adopt(const std::vector<MoveRecord>& parent, DemSystem& dem);
+  // A branch, before the system is given another run's state at that run's time t0: the moves that run
+  // had started by t0 keep its windows and outcomes (by name; the branch must have each); every other move
+  // is resolved again by this schedule, and must not start before t0 (throws std::invalid_argument).
+  // Conditions are not judged here: at the next output, as in a run straight through.
+  void adopt(const std::vector<MoveRecord>& parent, double t0, DemSystem& dem);
 
 private:
   void set_window(std::size_t k, double start, double end, DemSystem& dem);
+  void resolve_windows(double t, DemSystem& dem);  // starts from `after` chains; ended duration windows
+  void judge_conditions(DemSystem& dem);           // coverage, torque, force of the running moves
   std::vector<MoveSpec> spec_;
   std::vector<MoveRecord> rec_;
   std::vector<std::size_t> motion_index_;  // in the part's kinematics
