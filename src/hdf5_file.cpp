@@ -48,6 +48,12 @@ void H5File::create_group(const std::string& name) {
 
 bool H5File::exists(const std::string& name) const { return H5Lexists(file_.get(), name.c_str(), H5P_DEFAULT) > 0; }
 
+bool H5File::has_attribute(const std::string& object, const std::string& name) const {
+  const htri_t r = H5Aexists_by_name(file_.get(), object.c_str(), name.c_str(), H5P_DEFAULT);
+  check(r, "look up attribute " + name + " of " + object);
+  return r > 0;
+}
+
 template <class T>
 void H5File::write_impl(const std::string& name, const std::vector<T>& v, hid_t type, const std::string& units) {
   const hsize_t dims[1] = {static_cast<hsize_t>(v.size())};

@@ -42,6 +42,7 @@ public:
   std::vector<std::int32_t> read_int32(const std::string& name) const;
   std::vector<std::int64_t> read_int64(const std::string& name) const;
   bool exists(const std::string& name) const;
+  bool has_attribute(const std::string& object, const std::string& name) const;
 
   // Attributes on an object ("/" for the file).
   void attribute(const std::string& object, const std::string& name, double v);

@@ -129,6 +129,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                                                  ? static_cast<double>(state.solver_linear_iters) /
                                                        static_cast<double>(state.solver_newton_iters)
                                                  : 0.0},
+                 {"jacobian_evals", state.solver_jacobian_evals},
+                 {"linear_setups", state.solver_linear_setups},
                  {"failures", state.solver_failures},
                  {"linear_solver", state.solver_linear_solver}};
   j["layers"] = layers;
@@ -296,8 +298,10 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
       f.attribute("/input_files", fmt::format("hash_{}", i), files[i].hash);
     }
     f.write("/solver", std::vector<std::int64_t>{s.solver_steps, s.solver_rhs_evals, s.solver_newton_iters,
-                                                 s.solver_failures, s.solver_linear_iters},
-            "steps, rhs_evals, newton_iters, failures, linear_iters");
+                                                 s.solver_failures, s.solver_linear_iters, s.solver_jacobian_evals,
+                                                 s.solver_linear_setups},
+            "steps, rhs_evals, newton_iters, failures, linear_iters, jacobian_evals, linear_setups");
+    f.attribute("/solver", "linear_solver", s.solver_linear_solver);
     f.create_group("/cells");
     const auto& c = s.cells;
     f.write("/cells/thickness", c.thickness, "m");
@@ -419,6 +423,9 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   s.solver_newton_iters = solver.at(2);
   s.solver_failures = solver.at(3);
   s.solver_linear_iters = solver.size() > 4 ? solver.at(4) : 0;
+  s.solver_jacobian_evals = solver.size() > 5 ? solver.at(5) : 0;  // older checkpoints: not counted
+  s.solver_linear_setups = solver.size() > 6 ? solver.at(6) : 0;
+  if (f.has_attribute("/solver", "linear_solver")) s.solver_linear_solver = f.attribute_string("/solver", "linear_solver");
   auto& c = s.cells;
   c.thickness = f.read_doubles("/cells/thickness");
   c.body = f.read_int32("/cells/body");

@@ -134,10 +134,11 @@ int run_command(const RunOptions& o) {
                         static_cast<double>(state.solver_linear_iters) /
                             static_cast<double>(std::max(1L, state.solver_newton_iters)))
           : std::string("direct linear solves");
-  fmt::print("heat solver (CVODE BDF, {}): {} steps, {} right-hand sides, {} Newton iterations, {}, {} recovered failures "
-             "(Newton, error test, linear)\n",
+  fmt::print("heat solver (CVODE BDF, {}): {} steps, {} right-hand sides, {} Newton iterations, {}, {} Jacobian "
+             "evaluations, {} linear-solver setups, {} recovered failures (Newton, error test, linear)\n",
              state.solver_linear_solver.empty() ? "no layer run here" : state.solver_linear_solver, state.solver_steps,
-             state.solver_rhs_evals, state.solver_newton_iters, linear, state.solver_failures);
+             state.solver_rhs_evals, state.solver_newton_iters, linear, state.solver_jacobian_evals,
+             state.solver_linear_setups, state.solver_failures);
   return 0;
 }
 

@@ -205,6 +205,8 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   state.solver_rhs_evals += tr.rhs_evals;
   state.solver_newton_iters += tr.newton_iters;
   state.solver_linear_iters += tr.linear_iters;
+  state.solver_jacobian_evals += tr.jacobian_evals;
+  state.solver_linear_setups += tr.linear_setups;
   state.solver_failures += tr.failures;
   state.solver_linear_solver = tr.linear_solver;
   state.max_temperature = std::max(state.max_temperature, res.max_temperature);

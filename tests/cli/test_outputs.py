@@ -42,8 +42,12 @@ sv = s["solver"]
 checks += 1
 expect(sv["linear_solver"] == "SUNDIALS band (direct)" and
        f"heat solver (CVODE BDF, SUNDIALS band (direct)): {sv['steps']} steps, {sv['rhs_evals']} right-hand sides, "
-       f"{sv['newton_iters']} Newton iterations, direct linear solves, {sv['failures']} recovered failures" in p.stdout,
+       f"{sv['newton_iters']} Newton iterations, direct linear solves, {sv['jacobian_evals']} Jacobian evaluations, "
+       f"{sv['linear_setups']} linear-solver setups, {sv['failures']} recovered failures" in p.stdout,
        f"printed solver statistics: {p.stdout.strip()} against {sv}")
+# CVODE evaluates the Jacobian only inside a linear-solver setup, and sets up at most once per Newton solve.
+checks += 1
+expect(0 < sv["jacobian_evals"] <= sv["linear_setups"] <= sv["newton_iters"], f"Jacobian evaluations and setups: {sv}")
 
 # Uniform deposition: every layer's deposited profile is its cells at packing_deposited, no statistics.
 for l in s["layers"]:

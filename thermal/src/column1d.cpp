@@ -423,6 +423,8 @@ void Column1D::advance(std::span<double> T, double t0, double t1, double irradia
   stats_.error_test_failures += v;
   detail::check_cvls(CVodeGetNumJacEvals(mem, &v), "CVodeGetNumJacEvals");
   stats_.jacobian_evals += v;
+  detail::check_cvode(CVodeGetNumLinSolvSetups(mem, &v), "CVodeGetNumLinSolvSetups");
+  stats_.linear_setups += v;
 
   std::copy(y + 1, y + 1 + m.n, T.begin());
   if (observer) observer(t1, std::span<const double>(T.data(), T.size()));

@@ -77,6 +77,8 @@ ThermalCycleResult Column1DThermal::run_cycle(BuildState& state, TemperatureHist
   r.steps = s.steps;
   r.rhs_evals = s.rhs_evals;
   r.newton_iters = s.newton_iters;
+  r.jacobian_evals = s.jacobian_evals;
+  r.linear_setups = s.linear_setups;
   // The split of the incident radiation (the absorbed parts are integrated by the column itself).
   r.lamp_incident = irradiance_ * on_time_;
   // Reflected: at the window's faces, and by the powder (what reaches it and it does not absorb).

@@ -164,6 +164,8 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
   r.rhs_evals = stats_.rhs_evals;
   r.newton_iters = stats_.newton_iters;
   r.linear_iters = stats_.linear_iters;
+  r.jacobian_evals = stats_.jacobian_evals;
+  r.linear_setups = stats_.preconditioner_setups;
   r.lamp_incident = budget_.incident * on_time_ / A;
   r.lamp_reflected = budget_.reflected * on_time_ / A;
   r.lamp_transmitted = budget_.transmitted * on_time_ / A;

@@ -93,6 +93,7 @@ struct BuildState {
   double max_temperature = 0.0;
   long solver_steps = 0, solver_rhs_evals = 0, solver_newton_iters = 0, solver_failures = 0;
   long solver_linear_iters = 0;  // Krylov iterations (fv3d); 0 for direct (banded) solves
+  long solver_jacobian_evals = 0, solver_linear_setups = 0;  // factorisations (band) or PC setups (KSP)
   std::string solver_linear_solver;  // of the last thermal cycle run by this process ("" before one)
 };
 

@@ -65,6 +65,7 @@ struct ThermalCycleResult {
   // Where the lamp's radiation went over the exposure, J/m^2 (absorbed_* above are the other two parts).
   double lamp_incident = 0.0, lamp_reflected = 0.0, lamp_transmitted = 0.0;
   long steps = 0, rhs_evals = 0, newton_iters = 0, linear_iters = 0, failures = 0;
+  long jacobian_evals = 0, linear_setups = 0;  // linear setups: factorisations (band) or preconditioner setups (KSP)
   std::string linear_solver;  // what solved Newton's linear systems ("PETSc KSP cg + PC bjacobi")
 };
 

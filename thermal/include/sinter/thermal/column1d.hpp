@@ -61,6 +61,7 @@ struct EnergyTally {        // J/m^2, accumulated over advance() calls
 struct SolverStats {
   long steps = 0, rhs_evals = 0, newton_iters = 0, newton_failures = 0,
        error_test_failures = 0, jacobian_evals = 0;
+  long linear_setups = 0;  // CVODE's linear-solver setups: band LU factorisations of I - gamma J
 };
 
 struct ColumnMaterials {
