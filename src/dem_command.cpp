@@ -549,9 +549,16 @@ int dem_command(const RunOptions& o) {
         analyse_if_due(false);
         rows.push_back(timeseries_row(scene));
         last_good = dem.particles();
-        if (!o.quiet && s % (out_every * 10) == 0)
-          fmt::print(stderr, "t = {:.6g} s of {:.6g} s  step {}  contacts {}\n", dem.time(), scene.end_time, s,
-                     dem.contact_count());
+        if (!o.quiet && s % (out_every * 10) == 0) {
+          // The rate of this process so far, and what it gives for the rest (moves differ in cost: a guide).
+          const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+          const double per_step = s > first_step ? loop / static_cast<double>(s - first_step) : 0.0;
+          const double left = per_step * static_cast<double>(end_step - s);
+          fmt::print(stderr, "t = {:.6g} s of {:.6g} s  step {}  contacts {}  {:.3g} steps/s  about {} to go\n",
+                     dem.time(), scene.end_time, s, dem.contact_count(), per_step > 0.0 ? 1.0 / per_step : 0.0,
+                     left < 120.0 ? fmt::format("{:.0f} s", left)
+                                  : left < 7200.0 ? fmt::format("{:.0f} min", left / 60.0) : fmt::format("{:.1f} h", left / 3600.0));
+        }
       }
       if (snap_every && s % snap_every == 0 && s != end_step) {
         snaps.emplace_back(dem.time(), snapshot_name(snaps.size()));
