@@ -554,7 +554,7 @@ int dem_command(const RunOptions& o) {
           const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
           const double per_step = s > first_step ? loop / static_cast<double>(s - first_step) : 0.0;
           const double left = per_step * static_cast<double>(end_step - s);
-          fmt::print(stderr, "t = {:.6g} s of {:.6g} s  step {}  contacts {}  {:.3g} steps/s  about {} to go\n",
+          fmt::print(stderr, "t = {:.6g} s of {:.6g} s  step {}  contacts {}  {:.0f} steps/s  about {} to go\n",
                      dem.time(), scene.end_time, s, dem.contact_count(), per_step > 0.0 ? 1.0 / per_step : 0.0,
                      left < 120.0 ? fmt::format("{:.0f} s", left)
                                   : left < 7200.0 ? fmt::format("{:.0f} min", left / 60.0) : fmt::format("{:.1f} h", left / 3600.0));

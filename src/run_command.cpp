@@ -58,7 +58,7 @@ int check_command(const fs::path& scene, const std::vector<std::string>& overrid
   fmt::print("{}: valid (scene hash {})\n", scene.string(), s.hash);
   if (partial)
     fmt::print("note: the DEM deposition was built, not run: what needs its bed (a printing region that holds no "
-               "particle, the compression of the deposited layer) is checked by sinter run before it writes anything\n");
+               "particle, an empty bin) is checked by sinter run before it writes anything\n");
   return 0;
 }
 

@@ -58,7 +58,7 @@ Build::Build(ParameterValues scene, ParameterValues materials, bool validate_onl
   rise_ = make_stage(rise_registry(), "rise", ctx_);
   // Dry-run the first two stages so inconsistent geometry (a descent larger
   // than the deposited layer) is refused before any output is written.
-  if (!checks_need_run()) compression_->compress(deposition_->deposit(initial_state(), 1));
+  compression_->compress(deposition_->deposit(initial_state(), 1));
 }
 
 bool Build::checks_need_run() const { return ctx_.validate_only && deposition_->deposits_only_when_run(); }
@@ -120,6 +120,7 @@ void Build::record(BuildState& state, const char* stage, double lamp_power, int 
 }
 
 void Build::run(BuildState& state, BuildObserver& observer) {
+  if (ctx_.validate_only) throw std::logic_error("Build::run on a build made only to validate its scene");
   while (state.layers_done < layers_) run_layer(state, observer);
 }
 

@@ -66,6 +66,10 @@ p = scene("coarse_dt", BUILD.format(kind="SS", dep=DEM.format(scene="dem_coarse_
 refused("coarse_dt", p, ["dem_coarse_dt.toml", "dt"])
 with open(os.path.join(d, "dem_unchecked_dt.toml"), "w") as f:
     f.write(open(os.path.join(d, "dem_coarse_dt.toml")).read().replace("[granular]\n", "[granular]\ncheck_time_step = false\n"))
+# A descent deeper than the deposited layer (1 mm) needs no DEM bed to be refused: check refuses it too.
+p = scene("deep_descent", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml", extra="")) +
+          "[compression]\ndescent = 0.002\n")
+refused("deep_descent", p, ["compression.descent", "deposited thickness"], commands=("check",))
 p = scene("unchecked_dt", BUILD.format(kind="SS", dep=DEM.format(scene="dem_unchecked_dt.toml", extra="")))
 r = run("check", p)
 checks += 1

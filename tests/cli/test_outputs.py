@@ -45,7 +45,8 @@ expect(sv["linear_solver"] == "SUNDIALS band (direct)" and
        f"{sv['newton_iters']} Newton iterations, direct linear solves, {sv['jacobian_evals']} Jacobian evaluations, "
        f"{sv['linear_setups']} linear-solver setups, {sv['failures']} recovered failures" in p.stdout,
        f"printed solver statistics: {p.stdout.strip()} against {sv}")
-# CVODE evaluates the Jacobian only inside a linear-solver setup, and sets up at most once per Newton solve.
+# CVODE evaluates the Jacobian only inside a linear-solver setup (the first step after each reinit forces
+# one), and a setup precedes Newton iterations (it may repeat within one solve, not outnumber iterations here).
 checks += 1
 expect(0 < sv["jacobian_evals"] <= sv["linear_setups"] <= sv["newton_iters"], f"Jacobian evaluations and setups: {sv}")
 

@@ -47,8 +47,8 @@ print(f"fv3d lamp fractions: {lamp}, sum {total:.9f}; linear iterations per Newt
 if not (abs(total - 1.0) < 1e-6 and hot["solver"]["linear_iters"] > 0 and min(lamp.values()) >= 0.0):
     ok = False
     print("FAIL: lamp fractions or solver statistics")
-# The KSP path reports its Jacobian assemblies and preconditioner setups: CVODE assembles only inside a
-# setup, and sets up at most once per Newton solve.
+# The KSP path reports its Jacobian assemblies and preconditioner setups: every assembly makes a new
+# preconditioner, and the solver assembles at most once per Newton iteration (fv3d_solver.cpp, solve()).
 sv = hot["solver"]
 if not 0 < sv["jacobian_evals"] <= sv["linear_setups"] <= sv["newton_iters"]:
     ok = False

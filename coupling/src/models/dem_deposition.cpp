@@ -1,6 +1,7 @@
 #include "dem_deposition.hpp"
 
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -100,7 +101,11 @@ DemLayer DemDeposition::run(int layer_index) const {
 }
 
 FreshLayer DemDeposition::deposit(const BuildState&, int layer_index) {
-  if (validate_only_) throw std::logic_error("DemDeposition::deposit on a validating build");
+  if (validate_only_) {  // the validating build's dry run: the layer's geometry, no packing (NaN: not a result)
+    FreshLayer nominal = proto_;
+    nominal.packing = std::numeric_limits<double>::quiet_NaN();
+    return nominal;
+  }
   if (every_layer_ && cached_layer_ != layer_index) {
     cached_ = run(layer_index);
     cached_layer_ = layer_index;

@@ -34,7 +34,7 @@ public:
   void run(BuildState& state, BuildObserver& observer);
   int total_layers() const { return layers_; }
   // A validating build whose deposition is known only by running it (a DEM deposition): the checks that
-  // need the deposited layer (its printing region, its compression) were not made.
+  // need the deposited bed (its printing region holds particles, no bin is empty) were not made.
   bool checks_need_run() const;
   const BuildContext& context() const { return ctx_; }
   double printing_area() const { return printing_area_; }

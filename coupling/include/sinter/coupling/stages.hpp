@@ -74,7 +74,8 @@ public:
   virtual ~DepositionModel() = default;
   virtual FreshLayer deposit(const BuildState& state, int layer_index) = 0;
   // True when the layer is known only by running something expensive that a validating build
-  // (BuildContext::validate_only) skips: its deposit() must not be called then.
+  // (BuildContext::validate_only) skips: its deposit() then gives the layer's geometry only (thickness,
+  // temperature; packing NaN), for the compression's check of the descent against the thickness.
   virtual bool deposits_only_when_run() const { return false; }
 };
 
