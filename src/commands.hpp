@@ -13,6 +13,7 @@ struct RunOptions {
   bool resume = false;
   bool quiet = false;
   std::filesystem::path branch_from;  // sinter dem --from RUN: start from RUN's checkpoint
+  std::filesystem::path export_walls;  // sinter dem --export-walls DIR: write the mesh walls as STL and exit
 };
 
 struct SweepOptions {

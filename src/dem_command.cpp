@@ -18,6 +18,7 @@
 #include "scene_loader.hpp"
 #include "sinter/coupling/dem_scene.hpp"
 #include "sinter/granular/particle_csv.hpp"
+#include "sinter/granular/triangle_mesh.hpp"
 #include "version.hpp"
 
 namespace sinter::app {
@@ -439,6 +440,35 @@ void write_packing_tables(const fs::path& dir, const nlohmann::ordered_json& rec
   write_text_atomic(dir / "packing.csv", region);
   write_text_atomic(dir / "rings.csv", rings);
 }
+
+// sinter dem SCENE --export-walls DIR [--from RUN]: every mesh wall as DIR/<wall>.stl (binary STL, world
+// frame) at its pose at the scene's start, or at the time of RUN's checkpoint (its moves as RUN made them,
+// e.g. a move that a force condition ended), for peers that read the walls as STL.
+int export_walls(const fs::path& dir, const coupling::DemScene& scene) {
+  const auto& dem = *scene.system;
+  std::vector<const coupling::DemWallInfo*> meshes;
+  for (const auto& w : scene.walls)
+    if (w.kind == coupling::DemWallInfo::Kind::Mesh) meshes.push_back(&w);
+  if (meshes.empty()) throw InputError("--export-walls: the scene has no mesh walls (planes and cylinders are not exported)");
+  fs::create_directories(dir);
+  for (const auto* w : meshes) {
+    const auto& wall = dem.mesh(w->index);
+    const auto& ref = wall.mesh();
+    const granular::Pose pose = wall.kinematics().pose(dem.time());
+    std::vector<granular::Vec3> v(ref.vertex_count());
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = wall.kinematics().to_world(ref.vertex(k), pose);
+    std::vector<std::array<std::int32_t, 3>> t(ref.triangle_count());
+    for (std::size_t k = 0; k < t.size(); ++k) t[k] = ref.triangle(k);
+    const granular::TriangleMesh world(v, t);  // welded already: the same vertices and triangles
+    const fs::path path = dir / (w->name + ".stl");
+    write_atomic(path, [&](const fs::path& tmp) { granular::write_stl_binary(tmp.string(), world); });
+    const auto lo = world.lo(), hi = world.hi();
+    fmt::print("{}: {} triangles at t = {:.9g} s (offset {:.9g} {:.9g} {:.9g} m, angle {:.9g} rad), box [{:.6g}, {:.6g}] x "
+               "[{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m\n", path.string(), world.triangle_count(), dem.time(), pose.offset[0],
+               pose.offset[1], pose.offset[2], pose.angle, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+  }
+  return 0;
+}
 }  // namespace
 
 int dem_command(const RunOptions& o) {
@@ -459,6 +489,15 @@ int dem_command(const RunOptions& o) {
   auto analyses = nlohmann::ordered_json::array();  // packing analyses so far (move ends, intervals)
   double wall_before = 0.0;
   nlohmann::ordered_json branched_from;  // null unless this run started from another's checkpoint
+  if (!o.export_walls.empty()) {  // the walls at the start (or at RUN's checkpoint), then exit
+    if (!o.branch_from.empty()) {
+      if (!fs::is_directory(o.branch_from))
+        throw InputError("--from " + o.branch_from.string() + ": no such directory (a DEM run's output directory)");
+      scene.end_time = std::numeric_limits<double>::infinity();  // nothing runs: any end time will do
+      start_branch(o.branch_from, loaded, scene, rows, analyses, wall_before);
+    }
+    return export_walls(o.export_walls, scene);
+  }
   if (o.resume) {
     std::vector<double> times;
     if (fs::exists(o.out / "checkpoint.h5")) {

@@ -4,6 +4,7 @@
 //   sinter check SCENE [--set key=value ...]
 //   sinter sweep SCENE --vary key=start:stop:count [...] --out DIR [--jobs N]
 //   sinter dem SCENE --out DIR [--set ...] [--from RUN] | sinter dem --resume DIR
+//   sinter dem SCENE --export-walls DIR [--from RUN] [--set ...]
 //   sinter analyze SNAPSHOT [--out DIR] [--box ...] [--cylinder R] ...
 //   sinter deposition-library LIBRARY_SCENE --out lib.h5
 //   sinter schema            (prints the scene reference, docs/scenes.md)
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
   dem_cmd->add_option("--from", dem.branch_from,
                       "start SCENE from the last checkpoint of the DEM run in this directory (a branch: same particles, "
                       "walls and past moves; its own gravity, contacts and later moves; docs/dem.md)");
+  dem_cmd->add_option("--export-walls", dem.export_walls,
+                      "write every mesh wall as DIR/<wall>.stl (binary, world frame, at its pose at t = 0, or at the "
+                      "checkpoint's time with --from RUN) and exit without running");
   dem_cmd->add_flag("--quiet,-q", dem.quiet, "no progress output");
 
   AnalyzeOptions an;
@@ -128,8 +132,17 @@ int main(int argc, char** argv) {
           fmt::print(stderr, "sinter dem: --resume DIR continues a run (a branch too): give no --from with it\n");
           return 2;
         }
+        if (!dem.export_walls.empty()) {
+          fmt::print(stderr, "sinter dem: --export-walls DIR writes a scene's walls: give SCENE (and --from RUN), not --resume\n");
+          return 2;
+        }
         dem.resume = true;
         dem.out = dem_resume;
+      } else if (!dem.export_walls.empty()) {
+        if (dem.scene.empty() || !dem.out.empty()) {
+          fmt::print(stderr, "sinter dem: --export-walls DIR needs SCENE and no --out (it writes the walls and exits)\n");
+          return 2;
+        }
       } else if (dem.scene.empty() || dem.out.empty()) {
         fmt::print(stderr, "sinter dem: give SCENE and --out DIR, or --resume DIR\n");
         return 2;

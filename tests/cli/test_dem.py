@@ -186,4 +186,88 @@ with open(bad, "w") as f:
 r = run("dem", bad, "--out", tmpdir("dem_listed_bad"))
 checks += 1
 expect(r.returncode == 2 and ":6:" in r.stderr and "11 numbers" in r.stderr, f"bad particle row: {r.stderr}")
+# --export-walls: every mesh wall as DIR/<wall>.stl in the world frame at the scene's start, or with --from RUN
+# at RUN's checkpoint time, and nothing run. A 2-triangle plate 1 mm up, raised at 0.1 m/s for 1 ms of a 2 ms
+# run: exported from that run it is 0.1 mm higher; read back as a static STL wall and exported again it is
+# the same triangles, bit for bit (binary STL: float32 vertices, which double holds exactly).
+import struct
+
+
+def stl_triangles(path):
+    data = open(path, "rb").read()
+    n = struct.unpack_from("<I", data, 80)[0]
+    tris = [struct.unpack_from("<12f", data, 84 + 50 * k) for k in range(n)]
+    zs = [t[3 * c + 2] for t in tris for c in (1, 2, 3)]
+    return n, data[84:], (min(zs), max(zs))
+
+
+d = scene_dir()
+with open(os.path.join(d, "plate.stl"), "w") as f:
+    f.write("solid plate\n")
+    for tri in (((0, 0, 0), (0.01, 0, 0), (0.01, 0.01, 0)), ((0, 0, 0), (0.01, 0.01, 0), (0, 0.01, 0))):
+        f.write(" facet normal 0 0 1\n  outer loop\n" + "".join(f"   vertex {x} {y} {z}\n" for x, y, z in tri) +
+                "  endloop\n endfacet\n")
+    f.write("endsolid plate\n")
+plate = os.path.join(d, "plate.toml")
+with open(plate, "w") as f:
+    f.write("""[granular]
+dt = 1e-6
+time = 2e-3
+checkpoint_interval = 1e-3
+particles = [[0.005, 0.005, 0.005, 0, 0, 0, 0, 0, 0, 0.001, 1]]
+
+""" + PS_AT_ZERO_G + """
+[granular.walls.plate]
+model = "stl"
+type = "PS"
+file = "plate.stl"
+offset_z = 0.001
+
+[granular.moves.up]
+part = "plate"
+motion = "translate"
+velocity_z = 0.1
+start = 0.0
+duration = 1e-3
+""")
+walls0 = os.path.join(d, "walls0")
+r = run("dem", plate, "--export-walls", walls0)
+n0, _, z0 = stl_triangles(os.path.join(walls0, "plate.stl")) if r.returncode == 0 else (0, b"", (0, 0))
+checks += 1
+expect(r.returncode == 0 and n0 == 2 and abs(z0[0] - 0.001) < 1e-9 and abs(z0[1] - 0.001) < 1e-9 and
+       os.listdir(walls0) == ["plate.stl"], f"--export-walls at t = 0: rc {r.returncode}, {n0} triangles at z {z0}: {r.stderr}")
+prun = os.path.join(d, "plate_run")
+run("dem", plate, "--out", prun, "-q", check=0)
+walls1 = os.path.join(d, "walls1")
+r = run("dem", plate, "--export-walls", walls1, "--from", prun)
+n1, body1, z1 = stl_triangles(os.path.join(walls1, "plate.stl")) if r.returncode == 0 else (0, b"", (0, 0))
+checks += 1
+expect(r.returncode == 0 and n1 == 2 and abs(z1[0] - 0.0011) < 1e-9 and abs(z1[1] - 0.0011) < 1e-9 and "t = 0.002 s" in r.stdout,
+       f"--export-walls --from RUN: rc {r.returncode}, {n1} triangles at z {z1}: {r.stdout} {r.stderr}")
+with open(os.path.join(d, "again.toml"), "w") as f:
+    f.write(open(plate).read().replace('file = "plate.stl"\noffset_z = 0.001', f'file = "{os.path.join(walls1, "plate.stl")}"')
+            .split("[granular.moves.up]")[0])
+walls2 = os.path.join(d, "walls2")
+r = run("dem", os.path.join(d, "again.toml"), "--export-walls", walls2)
+n2, body2, z2 = stl_triangles(os.path.join(walls2, "plate.stl")) if r.returncode == 0 else (0, b"", (0, 0))
+checks += 1
+expect(r.returncode == 0 and n2 == n1 and body2 == body1, f"exported STL re-read as a wall: rc {r.returncode}, {n2} "
+       f"triangles at z {z2} vs {n1} at {z1}: {r.stderr}")
+# The printer's parts: one file per apparatus part, the outer tube's triangles as the run's mesh has them.
+walls3 = os.path.join(d, "walls3")
+r = run("dem", os.path.join(CASES, "deposition_d6short.toml"), "--export-walls", walls3)
+counts = {m.group(1): int(m.group(2)) for m in re.finditer(r"/(\w+)\.stl: (\d+) triangles", r.stdout)}
+checks += 1
+expect(r.returncode == 0 and sorted(counts) == ["bottom", "disc", "inner", "tube"] and
+       all(stl_triangles(os.path.join(walls3, k + ".stl"))[0] == v > 0 for k, v in counts.items()) and
+       stl_triangles(os.path.join(walls3, "bottom.stl"))[2] == (0.0, 0.0),
+       f"apparatus export: rc {r.returncode}, {counts}: {r.stderr}")
+# Bad input: exit 2 with the reason.
+for args, msg in (([plate, "--export-walls", walls0, "--out", prun], "no --out"),
+                  (["--resume", prun, "--export-walls", walls0], "not --resume"),
+                  ([scene, "--export-walls", tmpdir("dem_nomesh")], "no mesh walls"),
+                  ([plate, "--export-walls", walls0, "--from", os.path.join(d, "nothing")], "no such directory")):
+    checks += 1
+    r = run("dem", *args)
+    expect(r.returncode == 2 and msg in r.stderr, f"dem {' '.join(args)}: rc {r.returncode}: {r.stderr}")
 finish("dem", checks)
