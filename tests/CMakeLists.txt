@@ -55,7 +55,7 @@ if(NOT SINTER_SANITIZE)
                      ${dep_scene} ${dep_out}/g${g}_k${k} ${g} ${k})
     set_tests_properties(deposition.run_g${g}_k${k} PROPERTIES FIXTURES_SETUP deposition_runs TIMEOUT 900)
   endforeach()
-  foreach(claim move1 homogenisation compression)
+  foreach(claim move1 homogenisation compression peer)
     add_test(NAME deposition.validation_${claim}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/check_validation.py ${dep_out} ${claim})
     set_tests_properties(deposition.validation_${claim} PROPERTIES FIXTURES_REQUIRED deposition_runs)
