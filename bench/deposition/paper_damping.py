@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A deposition scene with the paper's over-damped contacts at the scene's own stiffness.
 
-  python3 bench/deposition/paper_damping.py SCENE OUT.toml [--print]
+  python3 bench/deposition/paper_damping.py SCENE OUT.toml [--paper-stiffness] [--print]
 
 The paper's contact table (paper-data.toml [dem.ps_ps], [dem.ps_al], in LIGGGHTS' hertz/stiffness form,
 docs/dem.md) is soft (E* ~ 1 MPa) and over-damped. Its softness cannot be kept on a coarse-grained scene
@@ -18,6 +18,11 @@ overlap. This script rewrites every [granular.pairs.*] table of SCENE as hertz/s
   - g such that zeta equals the paper's for 2 mm spheres (normal and tangential; sphere-sphere pairs with
     m* = m/2, R* = R/2; sphere-wall pairs with m* = m, R* = R, as the engine uses for walls).
 Friction, rolling and cohesion keys are kept. --print shows the damping ratios at delta = 0.01 R.
+
+--paper-stiffness keeps the paper's kn and kt as well (E* ~ 1 MPa). In this form the overlap fraction of an
+impact, delta/R ~ v^0.8 kn^-0.4, does not depend on the sphere's size, so a coarse-grained scene meets the
+vanes and the screw as the paper's 2 mm spheres did; only g is rescaled, to keep the paper's damping ratio
+(zeta ~ R^2 at fixed g). The overlap under weight does grow with size (delta/R ~ (rho g R / kn)^(2/3)).
 """
 import math
 import os
@@ -74,6 +79,8 @@ def main():
         e_star = 1.0 / ((1 - nu_a ** 2) / e_a + (1 - nu_b ** 2) / e_b)
         g_star = 1.0 / ((2 - nu_a) / g_a + (2 - nu_b) / g_b)
         kn, kt = 4.0 / 3.0 * e_star, 8.0 * g_star
+        if "--paper-stiffness" in sys.argv:
+            kn, kt = PAPER_PAIRS[kind]["kn"], PAPER_PAIRS[kind]["kt"]
         m_eff, r_eff = effective(kind, radius, sphere["density"])
         pm, pr = effective(kind, PAPER_DIAMETER / 2, PAPER_DENSITY)
         paper = PAPER_PAIRS[kind]
@@ -92,7 +99,8 @@ def main():
         if header and header.startswith("granular.pairs."):
             name = header[len("granular.pairs."):]
             p = pairs[name]
-            out.append(f"[{header}]   # paper_damping.py: the scene's stiffness, the paper's damping ratio")
+            what = "the paper's stiffness" if "--paper-stiffness" in sys.argv else "the scene's stiffness"
+            out.append(f"[{header}]   # paper_damping.py: {what}, the paper's damping ratio")
             out.append('model = "hertz/stiffness"')
             for k, v in p["keep"].items():
                 out.append(f"{k} = " + (f'"{v}"' if isinstance(v, str) else ("true" if v is True else "false" if v is False else repr(v))))
@@ -104,7 +112,8 @@ def main():
         else:
             out.extend(lines)
     body = "\n".join(out) + "\n"
-    body = re.sub(r'^name = "(.*)"', r'name = "\1, paper damping"', body, count=1, flags=re.M)
+    label = "paper contacts" if "--paper-stiffness" in sys.argv else "paper damping"
+    body = re.sub(r'^name = "(.*)"', r'name = "\1, ' + label + '"', body, count=1, flags=re.M)
     open(out_path, "w").write(body)
 
 
