@@ -60,11 +60,12 @@ if(NOT SINTER_SANITIZE)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/check_validation.py ${dep_out} ${claim})
     set_tests_properties(deposition.validation_${claim} PROPERTIES FIXTURES_REQUIRED deposition_runs)
   endforeach()
-  # Not reproduced yet (docs/deposition.md, issue 5): <phi> after move 7 is 0.35 over 3 cells at 0 g against
+  # Not reproduced (docs/deposition.md, issue 5): <phi> after move 7 is 0.35 over 3 cells at 0 g against
   # 0.55 at +1 g (session 6). The screw's spin (move 5) flings the layer out from under the platform at every g-level;
   # at +1 g gravity brings it back, at 0 g the flat shaking disc cannot (no normal load, no friction), and
-  # lower restitution (0.2; 0.1 at E = 1e8 Pa) does not keep it. Kept as a strict expected failure: when
-  # the model reproduces the paper, this test fails and must be turned into a plain one.
+  # lower restitution (0.2; 0.1 at E = 1e8 Pa) does not keep it. LIGGGHTS 3.8.0 on the same scene and bed
+  # loses it too (validation_peer), and so does the full-scale case (session 11). Kept as a strict expected
+  # failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()
 
