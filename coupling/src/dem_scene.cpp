@@ -86,6 +86,9 @@ std::vector<ModelDescription> dem_registry_models(const std::string& registry) {
     part.push_back(number("screw_pitch", g.screw_pitch, "m", "(C) rise per turn").above(0.0));
     part.push_back(number("screw_bottom", g.screw_bottom, "m", "(C) lowest point of the blades").at_least(0.0));
     part.push_back(number("screw_top", g.screw_top, "m", "(C) highest point of the blades").above(0.0));
+    part.push_back(text("screw_handedness", "right", "(C) right: the blades rise counter-clockwise seen from above, so a "
+                        "clockwise-turning tube lifts the powder on them; left: they rise clockwise, so it conveys powder down")
+                       .one_of({"right", "left"}));
     auto stl = common;
     stl.push_back(text("file", std::nullopt, "ASCII or binary STL, relative to the scene"));
     stl.push_back(number("scale", 1.0, "", "applied first (1e-3 for a CAD file in mm)").above(0.0));
@@ -276,6 +279,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
         ag.screw_starts = static_cast<int>(w.integer("screw_starts"));
         ag.screw_width = w.number("screw_width"); ag.screw_pitch = w.number("screw_pitch");
         ag.screw_bottom = w.number("screw_bottom"); ag.screw_top = w.number("screw_top");
+        ag.screw_left_handed = w.text("screw_handedness") == "left";
         const std::string part_name = w.text("part");
         mesh = part_name == "inner_cylinder" ? granular::make_inner_cylinder(ag)
                : part_name == "closing_disc" ? granular::make_closing_disc(ag)

@@ -123,10 +123,11 @@ TriangleMesh make_outer_tube(const ApparatusGeometry& g) {
   const double turns = (g.screw_top - g.screw_bottom) / g.screw_pitch;
   const int n = std::max(8, static_cast<int>(std::ceil(turns * g.segments)));
   const double r1 = g.outer_radius * (1.0 - 1e-6), r0 = g.outer_radius - g.screw_width;
+  const double hand = g.screw_left_handed ? -1.0 : 1.0;  // the sense in which z rises with the angle
   for (int s = 0; s < g.screw_starts; ++s) {
     const auto base = static_cast<std::int32_t>(b.v.size());
     for (int i = 0; i <= n; ++i) {
-      const double f = static_cast<double>(i) / n, a = kTwoPi * (turns * f + static_cast<double>(s) / g.screw_starts);
+      const double f = static_cast<double>(i) / n, a = hand * kTwoPi * (turns * f + static_cast<double>(s) / g.screw_starts);
       const double z = g.screw_bottom + (g.screw_top - g.screw_bottom) * f;
       b.add({r0 * std::cos(a), r0 * std::sin(a), z});
       b.add({r1 * std::cos(a), r1 * std::sin(a), z});

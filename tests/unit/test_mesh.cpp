@@ -305,6 +305,36 @@ TEST(ApparatusMeshes, PartsHaveThePapersDiametersAndTheirAreas) {
   EXPECT_NEAR((tube.total_area() - 2 * pi * 0.06 * 0.06 * wall) / ribbon, 1.0, 0.01);
 }
 
+TEST(ApparatusMeshes, ScrewHandednessSetsTheSenseInWhichTheBladesRise) {
+  // Each blade's inner edge (r = R - w) is a helix: its angle a and height z satisfy
+  // a - hand * 2 pi (z - bottom) / pitch = 0 modulo 2 pi / starts, hand = +1 right-handed (rising
+  // counter-clockwise), -1 left-handed (rising clockwise). A left-handed blade fails the right-handed relation.
+  const double pi = std::numbers::pi;
+  for (const bool left : {false, true}) {
+    ApparatusGeometry g;
+    g.screw_left_handed = left;
+    const TriangleMesh tube = make_outer_tube(g);
+    const double period = 2 * pi / g.screw_starts;
+    const auto residual = [&](const Vec3& v, double hand) {
+      const double d = std::atan2(v[1], v[0]) - hand * 2 * pi * (v[2] - g.screw_bottom) / g.screw_pitch;
+      const double m = std::fmod(std::fmod(d, period) + period, period);
+      return std::min(m, period - m);
+    };
+    int edge = 0;
+    double own = 0.0, other = 0.0;
+    for (std::size_t i = 0; i < tube.vertex_count(); ++i) {
+      const Vec3& v = tube.vertex(i);
+      if (std::abs(std::hypot(v[0], v[1]) - (g.outer_radius - g.screw_width)) > 1e-9) continue;
+      ++edge;
+      own = std::max(own, residual(v, left ? -1.0 : 1.0));
+      other = std::max(other, residual(v, left ? 1.0 : -1.0));
+    }
+    EXPECT_GT(edge, 100) << left;
+    EXPECT_LT(own, 1e-9) << left;
+    EXPECT_GT(other, 0.5) << left;
+  }
+}
+
 // ---- Mesh wall forces ------------------------------------------------------------------------------
 
 namespace {

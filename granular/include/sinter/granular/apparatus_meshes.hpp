@@ -29,6 +29,9 @@ struct ApparatusGeometry {
   double screw_pitch = 0.030;        // m per turn (per start)
   double screw_bottom = 0.015;       // m, lowest point of the blades (clear of the printing layer)
   double screw_top = 0.055;          // m
+  // Right-handed blades rise counter-clockwise seen from above: a tube turning clockwise lifts the powder on
+  // them. Left-handed blades rise clockwise: a clockwise-turning tube conveys powder down (docs/printer.md).
+  bool screw_left_handed = false;
   // (D) the bottom disc (vibrating; holds the window) at z = 0, radius = outer_radius
 };
 
