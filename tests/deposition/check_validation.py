@@ -6,8 +6,8 @@
   - after homogenisation (moves 6-7) <phi> at +1 g and 0 g differ by less than 10 %;
   - after compression (move 8) <phi> is higher than after homogenisation, for every g-level and for
     kappa = 1e-4 and 1e5 J/m^3;
-  - peer: at 0 g the region's centres after every move are LIGGGHTS 3.8.0's on the same scene and bed
-    (tests/gold/deposition_liggghts.json, bench/deposition_peer), within the engines' round-off scatter.
+  - peer: at 0 g and +1 g the region's centres after every move are LIGGGHTS 3.8.0's on the same scene and
+    bed (tests/gold/deposition_liggghts.json, bench/deposition_peer), within the engines' round-off scatter.
 check_validation.py DIR [CLAIM]: DIR holds g+1_k1e-4, g0_k1e-4, g-1_k1e-4, g+1_k1e5; CLAIM is move1,
 homogenisation, compression or peer (default: all). ctest runs each claim as its own test (tests/CMakeLists.txt);
 docs/deposition.md gives the measured numbers and why the homogenisation claim is not reproduced yet (the
@@ -74,20 +74,22 @@ for name, moves in runs.items() if "compression" in claims else ():
     a7, a8 = moves["7"]["phi_mean"], moves["8"]["phi_mean"]
     expect(a8 > a7, f"{name}: <phi> after compression {a8:.4f} > after homogenisation {a7:.4f}")
 
-# The peer: LIGGGHTS on the same scene from the same bed loses the 0 g layer as we do (docs/deposition.md).
+# The peer: LIGGGHTS on the same scene from the same bed, at each g-level of the gold file: it loses the 0 g
+# layer as we do, and refills the +1 g one as we do (docs/deposition.md).
 if "peer" in claims:
     import statistics
     gold_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gold", "deposition_liggghts.json")
     with open(gold_path) as f:
         gold = json.load(f)
-    lig = list(gold["liggghts"].values())
-    everyone = lig + list(gold["sinter_scatter"].values())
-    for k, move in enumerate(gold["moves"]):
-        ours = runs["g0_k1e-4"][move]["particles"]
-        theirs = statistics.mean(run[k] for run in lig)
-        tol = max(3.0, 3.0 * statistics.stdev(run[k] for run in everyone))
-        expect(abs(ours - theirs) <= tol, f"0 g, after move {move}: region centres {ours}, LIGGGHTS {theirs:.1f} "
-               f"(mean of {len(lig)}), |difference| {abs(ours - theirs):.1f} <= {tol:.1f}")
+    for level, ref in gold["g_levels"].items():
+        lig = list(ref["liggghts"].values())
+        everyone = lig + list(ref["sinter_scatter"].values())
+        for k, move in enumerate(gold["moves"]):
+            ours = runs[ref["run"]][move]["particles"]
+            theirs = statistics.mean(run[k] for run in lig)
+            tol = max(3.0, 3.0 * statistics.stdev(run[k] for run in everyone))
+            expect(abs(ours - theirs) <= tol, f"{level} g, after move {move}: region centres {ours}, LIGGGHTS {theirs:.1f} "
+                   f"(mean of {len(lig)}), |difference| {abs(ours - theirs):.1f} <= {tol:.1f}")
 
 print(f"deposition validation: {len(failures)} failed")
 sys.exit(1 if failures else 0)
