@@ -64,8 +64,10 @@ if(NOT SINTER_SANITIZE)
   # 0.55 at +1 g (session 6). The screw's spin (move 5) flings the layer out from under the platform at every g-level;
   # at +1 g gravity brings it back, at 0 g the flat shaking disc cannot (no normal load, no friction), and
   # lower restitution (0.2; 0.1 at E = 1e8 Pa) does not keep it. LIGGGHTS 3.8.0 on the same scene and bed
-  # loses it too (validation_peer), and so does the full-scale case (session 11). Kept as a strict expected
-  # failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
+  # loses it too (validation_peer), and so does the full-scale case (session 11). A container sealed at the
+  # paper's 0.6 (cases/deposition_d6sealed.toml, session 12) keeps the 0 g layer (R = 0.04) but then fails the
+  # move-1 claim (the preloaded bed springs into the gap at every g): no one scene here meets both. Kept as a
+  # strict expected failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()
 

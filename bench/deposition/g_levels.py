@@ -6,7 +6,8 @@
 
 SCENE is a deposition scene (cases/deposition_*.toml) whose gravity changes once, at T (its
 `granular.gravity.z_changes`). The bed is SCENE run under +1 g to just before T (OUT/bed, or --bed DIR, an
-existing run of SCENE that ended before T or has a checkpoint before it); each g-level G is then
+existing run of SCENE that ended before T or has a checkpoint before it; OUT/bed_kKAPPA for a KAPPA other
+than 1e-4); each g-level G is then
 `sinter dem SCENE --from BED` with the change at T set to G (OUT/g{G}_k{K}, the names
 scripts/plot_deposition.py reads). A branch that changes gravity after its start ends bitwise where SCENE
 run straight through with that g-level does (cli.branch), so this costs one fill instead of one per
@@ -71,10 +72,11 @@ def main():
     if a.threads:
         common.append(f"granular.threads={a.threads}")
     sets = [x for kv in common for x in ("--set", kv)]
-    bed = a.bed or os.path.join(a.out, "bed")
+    # cohesion acts from t = 0, so a KAPPA other than the default has its own bed
+    bed = a.bed or os.path.join(a.out, "bed" if a.kappa == "1e-4" else f"bed_k{a.kappa}")
     if not a.bed:  # ends 10 steps before T, so that every branch makes the change itself, as straight through
         run_or_resume(a.sinter, bed, [a.scene, "-q", *sets, "--set", f"granular.time={t_g - 10 * dt!r}"],
-                      os.path.join(a.out, "bed.log"))
+                      bed + ".log")
     runs = {}
     for g in levels:
         name = f"g{g:+g}_k{a.kappa}".replace("+0_", "0_").replace("-0_", "0_")

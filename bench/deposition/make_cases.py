@@ -6,10 +6,11 @@ The paper's deposition (paper-data.toml [dem], [dem.schedule]) at three resoluti
   d4       spheres coarse-grained to d = 4 mm in the same container, the paper's timings
   d6       d = 6 mm, the paper's timings
   d6short  d = 6 mm and every phase twice as fast (same displacements), the CI scene
+  d6sealed d6short with the paper's fill rule: move 0 seals the container at 0.6; soft PS (E = 1e7 Pa)
 Every scene fills the annulus between the inner cylinder and the outer tube by sequential
 generation, closes the bed with the closing disc (move 0), settles under +1 g, sets the
 g-level (granular.gravity.z_changes; +1 g by default, --set for 0 g and -1 g) and runs
-moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the four files).
+moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the five files).
 """
 import math
 import os
@@ -20,11 +21,15 @@ CASES = os.path.join(HERE, "..", "..", "cases")
 R_IN, R_OUT = 0.0325, 0.060  # paper: 65 mm and 120 mm diameters
 
 
-def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.05, youngs=5e7, youngs_note=None):
+def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.05, youngs=5e7, youngs_note=None,
+          sealed=False):
     """A scene's TOML text and the time its g-level is set."""
     """speed: 1 = the paper's timings; 2 = rotations and shaking at the paper's rates for half as long (twice
     the rate would put 15 m/s blade tips into the bed); translations always keep the paper's speed and travel,
-    since powder must have the time to flow under the rising platform."""
+    since powder must have the time to flow under the rising platform.
+    sealed: move 0 is the paper's, a displacement that seals the container: the disc's face ends at bed_height,
+    where the count fills the annulus at 0.6 (the paper's rule), instead of stopping on the bed's push. The
+    vanes then end below the screw's top after move 2b, so they cover 40 % of the gap, clear of the blades."""
     t = lambda x: x / speed  # a duration at this speed
     v = lambda x: x * speed  # a velocity or frequency
     r = d / 2
@@ -38,6 +43,8 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
     height = disc0 + 0.006                         # container (tube) height
     t_fill = 0.05                               # free fall before the disc starts closing
     close_v = 0.23                                 # paper: 0.23 m/s (move 0)
+    if sealed:
+        disc_end = bed_height
     t_close = (disc0 - disc_end) / close_v        # never faster than the paper: it compacts the bed
     t_settle = 0.05
     t_g = t_fill + t_close + t_settle              # the g-level is set here
@@ -45,8 +52,11 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
     # paper [dem.schedule]: 1e5 steps of 5e-7 s = 0.05 s; move durations 2e5 steps = 0.1 s
     weight = count * 1050.0 * math.pi / 6 * d ** 3 * 9.81
     # Move 0 stops when the bed pushes back with a fifth of its weight (or at the end of its travel).
-    moves.append(("0", dict(part="disc", motion="translate", velocity_z=-close_v, start=t_fill, duration=t_close,
-                            until="force", threshold=0.2 * weight)))
+    if sealed:
+        moves.append(("0", dict(part="disc", motion="translate", velocity_z=-close_v, start=t_fill, duration=t_close)))
+    else:
+        moves.append(("0", dict(part="disc", motion="translate", velocity_z=-close_v, start=t_fill, duration=t_close,
+                                until="force", threshold=0.2 * weight)))
     moves.append(("1", dict(part="inner", motion="translate", velocity_z=0.2, start=t_g, duration=0.1)))
     moves.append(("2a", dict(part="inner", motion="rotate", period=-0.025, after="1", duration=t(0.1))))
     moves.append(("2b", dict(part="disc", motion="translate", velocity_z=-0.05, after="1", duration=0.1)))
@@ -66,7 +76,8 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
            "# (sinter dem SCENE --out DIR --from RUN --set ...; docs/dem.md, \"Branches\").",
            "[scene]", f'name = "{name}"', "",
            "[granular]", f"dt = {dt:g}", f"time = {end:.6g}", f"output_interval = {t(0.002):.6g}",
-           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", "max_overlap_fraction = 0.45   # vane impacts and pinches in the screw's ring reach 0.36 r (docs/deposition.md)", f"threads = {threads}", "",
+           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", ("max_overlap_fraction = 2.5   # sealed at 0.6, soft spheres overlap by up to 0.82 r (docs/deposition.md)" if sealed
+            else "max_overlap_fraction = 0.45   # vane impacts and pinches in the screw's ring reach 0.36 r (docs/deposition.md)"), f"threads = {threads}", "",
            "[granular.gravity]", "z = -9.81", f"z_changes = [[{t_g:.6g}, -9.81]]   # the settled bed gets its g-level here", "",
            "[granular.insert]              # the annulus between the cylinders, above the inner cylinder's blades",
            f"x_min = {-R_OUT}", f"x_max = {R_OUT}", f"y_min = {-R_OUT}", f"y_max = {R_OUT}",
@@ -80,7 +91,8 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
                 "cohesion_energy_density = 1e-4     # J/m^3, the paper's lowest kappa" if pair == "PS_PS" else "", ""]
     geo = [f"height = {height:.4f}", "inner_blades = 0", "platform_height = 0.0005",
            f"closing_disc_height = {disc0:.4f}", f"closing_vane_depth = {vane}",
-           "closing_vane_span = 0.5   # clears both cylinders by more than a coarse diameter: no pinch",
+           ("closing_vane_span = 0.4   # below the screw's top after 2b: clear of the blades (r <= 51.75 mm < 52 mm)" if sealed
+            else "closing_vane_span = 0.5   # clears both cylinders by more than a coarse diameter: no pinch"),
            "screw_bottom = 0.008", f"screw_top = {screw_top:.4f}"]
     for w, part in (("inner", "inner_cylinder"), ("disc", "closing_disc"), ("tube", "outer_tube"), ("bottom", "bottom_disc")):
         out += [f"[granular.walls.{w}]", 'model = "apparatus"', f'part = "{part}"', 'type = "Al"'] + geo + [""]
@@ -112,20 +124,25 @@ if __name__ == "__main__":
          "The paper's deposition coarse-grained: d = 6 mm in the same container, a 30 mm bed, the paper's timings."),
         ("deposition_d6short", "paper deposition, d = 6 mm, 2x faster", 0.006, None, 0.030, 2, 2.1e-6,
          "The CI scene: d = 6 mm, a 30 mm bed, every phase twice as fast with the same displacements."),
+        ("deposition_d6sealed", "paper deposition, d = 6 mm, 2x faster, sealed", 0.006, None, 0.030, 2, 5.4e-6,
+         "The CI scene with the paper's fill rule: move 0 seals the container at 0.6 (the disc's face at the bed's 30 mm), soft PS."),
     ]
     # d = 4 mm needs a stiffer PS: at 5e7 Pa the screw's ring overlapped a 4 mm sphere by 0.385 r (limit 0.35);
     # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
     stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r"),
              # The CI scene must not sit at the overlap limit: at 5e7 Pa two of its four runs stopped at a 0.36-0.44 r
              # pinch in the screw's ring once round-off moved their paths (session 6); 1e8 Pa peaked at 0.21 r.
-             "deposition_d6short": (1e8, "stiffer than deposition_d6: at 5e7 pinches in the screw's ring reached 0.44 r")}
+             "deposition_d6short": (1e8, "stiffer than deposition_d6: at 5e7 pinches in the screw's ring reached 0.44 r"),
+             # Sealing a bed that settles at ~0.49 to 0.6 needs soft spheres: at 1e8 Pa the disc jammed at 32.9 mm (0.45 r).
+             "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:
             count = count_for(d, bed)
         else:
             bed = count * math.pi / 6 * d ** 3 / 0.6 / (math.pi * (R_OUT ** 2 - R_IN ** 2))
         youngs, ynote = stiff.get(fname, (5e7, None))
-        text, t_g = scene(name, d, count, bed, speed, dt, note, youngs=youngs, youngs_note=ynote)
+        text, t_g = scene(name, d, count, bed, speed, dt, note, youngs=youngs, youngs_note=ynote,
+                          sealed=fname.endswith("sealed"))
         with open(os.path.join(CASES, fname + ".toml"), "w") as f:
             f.write(text)
         print(f"{fname}: {count} spheres, bed {bed * 1e3:.1f} mm, g set at {t_g:.4g} s")
