@@ -225,6 +225,40 @@ TEST(MeshDem, TorqueOnATurningTubeIsTheSumOfTangentialForcesTimesLeverArms) {
   EXPECT_LT(d.mesh(0).axial_torque(), 0.0);  // the powder brakes the turning tube
 }
 
+TEST(MeshDem, AClockwiseTubeLiftsPowderWithRightHandedBladesAndConveysItDownWithLeftHanded) {
+  // Frictionless spheres at 0 g among the blades of a tube turning clockwise at f = 4 rev/s: the blades cannot
+  // drag them round, only push them along the blade normal. At a fixed angle a right-handed blade surface
+  // rises at pitch * f = 0.12 m/s and a left-handed one falls, so the spheres' mean height must rise or fall.
+  // No sphere can outrun the blades by more than (1 + e) times their speed: |mean dz| < 1.5 pitch f t.
+  const double t = 0.05;
+  double dz[2] = {0.0, 0.0};
+  for (const bool left : {false, true}) {
+    ApparatusGeometry g;
+    g.height = 0.03;
+    g.screw_bottom = 0.004;
+    g.screw_top = 0.025;
+    g.screw_left_handed = left;
+    PartKinematics k({0, 0, 0}, {0, 0, 1});
+    k.add({MotionKind::Rotation, {0, 0, 0}, -0.25, 0, 0, {1, 0, 0}, 0.0, 1e9});
+    const TriangleMesh tube = make_outer_tube(g);
+    DemSystem d = system(spheres_in_tube(tube, 300), 2e-6, pair(0.0));
+    d.add_mesh(MeshWall("tube", tube, k, 2, 4e-3));
+    PlaneWall floor;
+    floor.type = 2;
+    d.add_plane(floor);
+    const std::size_t n = d.particles().size();
+    double z0 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) z0 += d.particles().z[i];
+    d.run(static_cast<long>(t / 2e-6));
+    double z1 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) z1 += d.particles().z[i];
+    dz[left] = (z1 - z0) / static_cast<double>(n);
+    EXPECT_LT(std::abs(dz[left]), 1.5 * g.screw_pitch * 4.0 * t) << left;
+  }
+  EXPECT_GT(dz[0], 1e-4);   // right-handed: lifted
+  EXPECT_LT(dz[1], -1e-4);  // left-handed: conveyed down
+}
+
 TEST(MeshDem, AMeshRebuildingItsListAloneGivesBitwiseTheSameRun) {
   // The turning tube rebuilds its own list every half skin of drift; the particles' lists stay. A list is
   // a superset of the contacts either way, and the rows are sorted, so the forces are the same sums in
