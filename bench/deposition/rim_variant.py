@@ -8,8 +8,8 @@ the middle of the shaking axis (Opsomer et al.). That needs walls that move norm
 disc of the paper's part list moves only in its own plane. This variant tests whether such a wall would
 bring the 0 g powder back: it writes OUT's directory a z-cylinder of radius R from z = 0 to H (binary STL,
 OUT.rim.stl), adds it to SCENE as the mesh wall `rim` (type Al), and gives it a copy of every move of the
-`bottom` part, so the rim shakes with the disc. --amplitude sets every shaking move's amplitude (disc and
-rim). Defaults: H = 7 mm (below the CI scene's screw blades at 8 mm), R = 56.5 mm (3.5 mm inside the tube,
+`bottom` part, so the rim shakes with the disc. --amplitude sets the amplitude of every move of the disc
+that has one, and of its copies on the rim. Defaults: H = 7 mm (below the CI scene's screw blades at 8 mm), R = 56.5 mm (3.5 mm inside the tube,
 less than a 6 mm sphere: nothing gets behind it). Results: docs/deposition.md, "Why the 0 g layer is lost".
 """
 import argparse
@@ -66,7 +66,7 @@ def main():
     out = []
     for header, lines in blocks:
         if a.amplitude is not None and header and header.startswith("granular.moves.") \
-                and header.split(".", 2)[2] in bottom_moves and bottom_moves[header.split(".", 2)[2]].get("motion") == "shake":
+                and header.split(".", 2)[2] in bottom_moves:  # the disc's moves, as the rim's copies below
             lines = [f"amplitude = {a.amplitude:g}" if l.startswith("amplitude =") else l for l in lines]
         out += lines
     out += ["", f"[granular.walls.rim]   # rim_variant.py: {a.height * 1e3:g} mm high at r = {a.radius * 1e3:g} mm, shaken with the disc",
@@ -78,7 +78,8 @@ def main():
                 v = "rim"
             elif k == "amplitude" and a.amplitude is not None:
                 v = a.amplitude
-            out.append(f'{k} = "{v}"' if isinstance(v, str) else f"{k} = {v!r}")
+            out.append(f'{k} = "{v}"' if isinstance(v, str) else f"{k} = {str(v).lower()}" if isinstance(v, bool)
+                       else f"{k} = {v!r}")
         out.append("")
     with open(a.out, "w") as f:
         f.write("\n".join(out) + "\n")

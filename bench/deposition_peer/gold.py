@@ -30,8 +30,16 @@ def main():
     ap.add_argument("peer", nargs="?", default=os.path.join(ROOT, "runs", "peer_dep"))
     ap.add_argument("--out", default=os.path.join(ROOT, "tests", "gold", "deposition_liggghts.json"))
     a = ap.parse_args()
-    moves = json.load(open(os.path.join(a.peer, "lig", "schedule.json")))["analysis_steps"]
-    old = json.load(open(a.out)).get("g_levels", {}) if os.path.exists(a.out) else {}
+    schedule = os.path.join(a.peer, "lig", "schedule.json")
+    if not os.path.exists(schedule):
+        print(f"gold.py: {schedule} missing: no peer runs in {a.peer} (run run.sh first)", file=sys.stderr)
+        sys.exit(2)
+    moves = json.load(open(schedule))["analysis_steps"]
+    old = json.load(open(a.out)) if os.path.exists(a.out) else {}
+    if old and "g_levels" not in old:
+        print(f"gold.py: {a.out} is not in the per-g-level form", file=sys.stderr)
+        sys.exit(2)
+    old = old.get("g_levels", {})
     levels, kept = {}, []
     for key, (g, ci_run) in LEVELS.items():
         lig_dirs = {label: os.path.join(a.peer, f"lig_g{g}{suffix}") for label, suffix in LIG.items()}
