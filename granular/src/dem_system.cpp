@@ -137,15 +137,17 @@ public:
   void run(F& f, std::size_t tasks) {
     job_ = [](void* c, std::size_t t) { (*static_cast<F*>(c))(t); };
     ctx_ = &f;
-    tasks_.store(tasks, std::memory_order_relaxed);
     completed_.store(0, std::memory_order_relaxed);
     const std::uint64_t g = ++generation_;
-    for (std::size_t h = 0; h < nt_; ++h)  // publishes job_, ctx_, tasks_
+    for (std::size_t h = 0; h < nt_; ++h)  // publishes job_, ctx_
       homes_[h].next.store(g << 32 | home_begin(h, tasks), std::memory_order_release);
-    generation_published_.store(g, std::memory_order_release);
+    // The generation and its task count in one word: a worker that reads a stale generation must also
+    // read that generation's count, or it would take the exhausted end of an old home range for open
+    // tasks of the new job (a job with more tasks) and run them twice.
+    published_.store(g << 32 | tasks, std::memory_order_release);
     go_.fetch_add(1, std::memory_order_release);
     go_.notify_all();
-    work_on(g, 0);
+    work_on(g, tasks, 0);
     const auto want = static_cast<int>(tasks);
     for (int d = completed_.load(std::memory_order_acquire); d != want; d = completed_.load(std::memory_order_acquire))
       await_change(completed_, d);
@@ -176,9 +178,8 @@ private:
     }
     while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
   }
-  // Claims and runs tasks of generation g, its own home range first, until none is left.
-  void work_on(std::uint64_t g, std::size_t self) {
-    const std::size_t tasks = tasks_.load(std::memory_order_relaxed);
+  // Claims and runs tasks of generation g (of `tasks` tasks), its own home range first, until none is left.
+  void work_on(std::uint64_t g, std::size_t tasks, std::size_t self) {
     for (std::size_t k = 0; k < nt_; ++k) {
       const std::size_t h = (self + k) % nt_;
       const std::uint64_t end = home_begin(h + 1, tasks);
@@ -205,7 +206,8 @@ private:
       await_change(go_, seen);
       seen = go_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_relaxed)) return;
-      work_on(generation_published_.load(std::memory_order_acquire), self);
+      const std::uint64_t p = published_.load(std::memory_order_acquire);
+      work_on(p >> 32, static_cast<std::size_t>(p & 0xffffffffULL), self);
     }
   }
 
@@ -214,9 +216,8 @@ private:
   std::vector<std::thread> workers_;
   void (*job_)(void*, std::size_t) = nullptr;
   void* ctx_ = nullptr;
-  std::atomic<std::size_t> tasks_{0};
   std::uint64_t generation_ = 0;  // the caller's only
-  alignas(64) std::atomic<std::uint64_t> generation_published_{0};
+  alignas(64) std::atomic<std::uint64_t> published_{0};  // generation << 32 | its task count
   alignas(64) std::atomic<int> go_{0};
   alignas(64) std::atomic<int> completed_{0};
   std::atomic<bool> stop_{false};
