@@ -3,6 +3,7 @@ add_library(sinter_granular STATIC
   src/particle_csv.cpp
   src/contact_law.cpp
   src/dem_system.cpp
+  src/thread_team.cpp
   src/insertion.cpp
   src/voronoi_packing.cpp
   src/packing_analysis.cpp

@@ -1,21 +1,13 @@
 #include "sinter/granular/dem_system.hpp"
+#include "sinter/granular/thread_team.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <exception>
-#include <thread>
 #include <tuple>
 #include <utility>
 #include <limits>
 #include <numbers>
-#include <mutex>
 #include <sstream>
-
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
 
 namespace sinter::granular {
 
@@ -105,133 +97,13 @@ inline double scatter_pairs(const ContactBatch<N>& b, int cnt, const std::int32_
 }
 }  // namespace
 
-// A persistent team of threads for the multi-threaded step. run(f, k) calls
-// f(0) .. f(k-1), each exactly once, and returns when all are done. The tasks
-// are cut into one contiguous home range per team thread (the caller is
-// thread 0); a thread runs its home tasks first, so the same thread keeps
-// working on the same blocks (and their data stays in its cache) step after
-// step, and then takes what is left of the others' ranges. A thread that is
-// slow or descheduled on a shared machine therefore does not hold the others
-// back: they finish its tasks. Each task is one block of the split
-// (DemSystem::setup_threads), so the results depend only on the thread count,
-// never on which OS thread ran what or when. Every wait spins for ~50 us (long
-// enough for a balanced step's stragglers) and then sleeps on the atomic (a
-// futex on Linux), so a waiting thread gives its CPU back, whatever
-// OMP_WAIT_POLICY says.
-class DemSystem::Team {
-public:
-  explicit Team(std::size_t nt) : nt_(nt), homes_(new Home[nt]) {
-    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this, t] { work(t); });
-  }
-  ~Team() {
-    stop_.store(true, std::memory_order_relaxed);
-    go_.fetch_add(1, std::memory_order_release);
-    go_.notify_all();
-    for (auto& w : workers_) w.join();
-  }
-  Team(const Team&) = delete;
-  Team& operator=(const Team&) = delete;
-  std::size_t size() const { return nt_; }
-
-  template <class F>
-  void run(F& f, std::size_t tasks) {
-    job_ = [](void* c, std::size_t t) { (*static_cast<F*>(c))(t); };
-    ctx_ = &f;
-    completed_.store(0, std::memory_order_relaxed);
-    const std::uint64_t g = ++generation_;
-    for (std::size_t h = 0; h < nt_; ++h)  // publishes job_, ctx_
-      homes_[h].next.store(g << 32 | home_begin(h, tasks), std::memory_order_release);
-    // The generation and its task count in one word: a worker that reads a stale generation must also
-    // read that generation's count, or it would take the exhausted end of an old home range for open
-    // tasks of the new job (a job with more tasks) and run them twice.
-    published_.store(g << 32 | tasks, std::memory_order_release);
-    go_.fetch_add(1, std::memory_order_release);
-    go_.notify_all();
-    work_on(g, tasks, 0);
-    const auto want = static_cast<int>(tasks);
-    for (int d = completed_.load(std::memory_order_acquire); d != want; d = completed_.load(std::memory_order_acquire))
-      await_change(completed_, d);
-    if (error_) {
-      std::exception_ptr e = error_;
-      error_ = nullptr;
-      std::rethrow_exception(e);
-    }
-  }
-
-private:
-  struct alignas(64) Home {
-    std::atomic<std::uint64_t> next{0};  // generation << 32 | next task of this home range
-  };
-  std::uint64_t home_begin(std::size_t h, std::size_t tasks) const { return h * tasks / nt_; }
-  static void relax() {
-#if defined(__x86_64__) || defined(__i386__)
-    _mm_pause();
-#endif
-  }
-  // Returns once a != old: spins ~50 us, then sleeps until notified.
-  static void await_change(const std::atomic<int>& a, int old) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
-    for (int k = 0;; ++k) {
-      if (a.load(std::memory_order_acquire) != old) return;
-      relax();
-      if ((k & 63) == 63 && std::chrono::steady_clock::now() > until) break;
-    }
-    while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
-  }
-  // Claims and runs tasks of generation g (of `tasks` tasks), its own home range first, until none is left.
-  void work_on(std::uint64_t g, std::size_t tasks, std::size_t self) {
-    for (std::size_t k = 0; k < nt_; ++k) {
-      const std::size_t h = (self + k) % nt_;
-      const std::uint64_t end = home_begin(h + 1, tasks);
-      std::atomic<std::uint64_t>& next = homes_[h].next;
-      std::uint64_t c = next.load(std::memory_order_acquire);
-      for (;;) {
-        if ((c >> 32) != g || (c & 0xffffffffULL) >= end) break;
-        if (!next.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
-        try {
-          job_(ctx_, static_cast<std::size_t>(c & 0xffffffffULL));
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(error_mutex_);
-          if (!error_) error_ = std::current_exception();
-        }
-        completed_.fetch_add(1, std::memory_order_acq_rel);
-        completed_.notify_all();
-        c = next.load(std::memory_order_acquire);
-      }
-    }
-  }
-  void work(std::size_t self) {
-    int seen = 0;
-    for (;;) {
-      await_change(go_, seen);
-      seen = go_.load(std::memory_order_acquire);
-      if (stop_.load(std::memory_order_relaxed)) return;
-      const std::uint64_t p = published_.load(std::memory_order_acquire);
-      work_on(p >> 32, static_cast<std::size_t>(p & 0xffffffffULL), self);
-    }
-  }
-
-  std::size_t nt_;
-  std::unique_ptr<Home[]> homes_;
-  std::vector<std::thread> workers_;
-  void (*job_)(void*, std::size_t) = nullptr;
-  void* ctx_ = nullptr;
-  std::uint64_t generation_ = 0;  // the caller's only
-  alignas(64) std::atomic<std::uint64_t> published_{0};  // generation << 32 | its task count
-  alignas(64) std::atomic<int> go_{0};
-  alignas(64) std::atomic<int> completed_{0};
-  std::atomic<bool> stop_{false};
-  std::mutex error_mutex_;
-  std::exception_ptr error_;
-};
-
 DemSystem::~DemSystem() = default;
 DemSystem::DemSystem(DemSystem&&) noexcept = default;
 DemSystem& DemSystem::operator=(DemSystem&&) noexcept = default;
 
-DemSystem::Team& DemSystem::team() {
+ThreadTeam& DemSystem::team() {
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
-  if (!team_ || team_->size() != nt) team_ = std::make_unique<Team>(nt);
+  if (!team_ || team_->size() != nt) team_ = std::make_unique<ThreadTeam>(nt);
   return *team_;
 }
 
@@ -1188,7 +1060,7 @@ void DemSystem::compute_forces() {
   if (nt == 1) {
     thread_forces(0, true);
   } else {
-    Team& tm = team();
+    ThreadTeam& tm = team();
     const std::size_t nb = row_split_.size() - 1;
     auto forces = [&](std::size_t bl) { thread_forces(bl, true); };
     tm.run(forces, nb);
@@ -1422,7 +1294,7 @@ void DemSystem::step(bool defer_kick) {
     // block; the rebuild is serial between them, the mesh walls run per block in the third. A
     // deferred kick takes its block's ghosts with it into the next drift
     // (without mesh walls, whose forces come after the ghosts): two phases.
-    Team& tm = team();
+    ThreadTeam& tm = team();
     std::size_t nb = row_split_.size() - 1;
     const bool ghosts_pending = ghosts_deferred_;
     auto drift = [&](std::size_t bl) {

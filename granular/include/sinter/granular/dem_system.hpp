@@ -17,6 +17,8 @@
 
 namespace sinter::granular {
 
+class ThreadTeam;  // thread_team.hpp
+
 struct MaterialType {
   double density = 1050.0;         // kg/m^3
   double youngs_modulus = 5e6;     // Pa (material form)
@@ -274,10 +276,9 @@ private:
   // The worker threads of a multi-threaded step (persistent, created at the
   // first such step). Each parallel phase of a step is one task per block,
   // run by whichever team threads are free (the caller too); waits spin
-  // briefly and then sleep (dem_system.cpp).
-  class Team;
-  std::unique_ptr<Team> team_;
-  Team& team();
+  // briefly and then sleep (thread_team.hpp).
+  std::unique_ptr<ThreadTeam> team_;
+  ThreadTeam& team();
 
   std::vector<PlaneWall> planes_;
   std::vector<CylinderWall> cylinders_;
