@@ -7,10 +7,12 @@ The paper's deposition (paper-data.toml [dem], [dem.schedule]) at three resoluti
   d6       d = 6 mm, the paper's timings
   d6short  d = 6 mm and every phase twice as fast (same displacements), the CI scene
   d6sealed d6short with the paper's fill rule: move 0 seals the container at 0.6; soft PS (E = 1e7 Pa)
+  d6rcp    d6short with the paper's whole fill: frictionless until the g-level is set (sequential generation
+           of RCP, frictionless spheres pack to random close packing), sealed at 0.6; the CI scene's PS
 Every scene fills the annulus between the inner cylinder and the outer tube by sequential
 generation, closes the bed with the closing disc (move 0), settles under +1 g, sets the
 g-level (granular.gravity.z_changes; +1 g by default, --set for 0 g and -1 g) and runs
-moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the five files).
+moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the six files).
 """
 import math
 import os
@@ -22,14 +24,16 @@ R_IN, R_OUT = 0.0325, 0.060  # paper: 65 mm and 120 mm diameters
 
 
 def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.05, youngs=5e7, youngs_note=None,
-          sealed=False):
+          sealed=False, frictionless_fill=False):
     """A scene's TOML text and the time its g-level is set."""
     """speed: 1 = the paper's timings; 2 = rotations and shaking at the paper's rates for half as long (twice
     the rate would put 15 m/s blade tips into the bed); translations always keep the paper's speed and travel,
     since powder must have the time to flow under the rising platform.
     sealed: move 0 is the paper's, a displacement that seals the container: the disc's face ends at bed_height,
     where the count fills the annulus at 0.6 (the paper's rule), instead of stopping on the bed's push. The
-    vanes then end below the screw's top after move 2b, so they cover 40 % of the gap, clear of the blades."""
+    vanes then end below the screw's top after move 2b, so they cover 40 % of the gap, clear of the blades.
+    frictionless_fill: every pair is frictionless until the g-level is set (granular.frictionless_until), so the
+    bed settles near random close packing and the seal squeezes it by a few per cent, not by a fifth."""
     t = lambda x: x / speed  # a duration at this speed
     v = lambda x: x * speed  # a velocity or frequency
     r = d / 2
@@ -76,8 +80,11 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
            "# (sinter dem SCENE --out DIR --from RUN --set ...; docs/dem.md, \"Branches\").",
            "[scene]", f'name = "{name}"', "",
            "[granular]", f"dt = {dt:g}", f"time = {end:.6g}", f"output_interval = {t(0.002):.6g}",
-           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", ("max_overlap_fraction = 2.5   # sealed at 0.6, soft spheres overlap by up to 0.82 r (docs/deposition.md)" if sealed
-            else "max_overlap_fraction = 0.45   # vane impacts and pinches in the screw's ring reach 0.36 r (docs/deposition.md)"), f"threads = {threads}", "",
+           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", ("max_overlap_fraction = 2.5   # sealed at 0.6, the compression (move 8) overlaps spheres by up to 0.87 r (docs/deposition.md)" if frictionless_fill
+            else "max_overlap_fraction = 2.5   # sealed at 0.6, soft spheres overlap by up to 0.82 r (docs/deposition.md)" if sealed
+            else "max_overlap_fraction = 0.45   # vane impacts and pinches in the screw's ring reach 0.36 r (docs/deposition.md)"), f"threads = {threads}",
+           (f"frictionless_until = {t_g:.6g}   # the fill: frictionless sequential generation of RCP (docs/deposition.md)"
+            if frictionless_fill else None), "",
            "[granular.gravity]", "z = -9.81", f"z_changes = [[{t_g:.6g}, -9.81]]   # the settled bed gets its g-level here", "",
            "[granular.insert]              # the annulus between the cylinders, above the inner cylinder's blades",
            f"x_min = {-R_OUT}", f"x_max = {R_OUT}", f"y_min = {-R_OUT}", f"y_max = {R_OUT}",
@@ -126,6 +133,8 @@ if __name__ == "__main__":
          "The CI scene: d = 6 mm, a 30 mm bed, every phase twice as fast with the same displacements."),
         ("deposition_d6sealed", "paper deposition, d = 6 mm, 2x faster, sealed", 0.006, None, 0.030, 2, 5.4e-6,
          "The CI scene with the paper's fill rule: move 0 seals the container at 0.6 (the disc's face at the bed's 30 mm), soft PS."),
+        ("deposition_d6rcp", "paper deposition, d = 6 mm, 2x faster, RCP fill, sealed", 0.006, None, 0.030, 2, 2.1e-6,
+         "The CI scene with the paper's whole fill: frictionless until the g-level is set (random close packing), sealed at 0.6."),
     ]
     # d = 4 mm needs a stiffer PS: at 5e7 Pa the screw's ring overlapped a 4 mm sphere by 0.385 r (limit 0.35);
     # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
@@ -134,7 +143,9 @@ if __name__ == "__main__":
              # pinch in the screw's ring once round-off moved their paths (session 6); 1e8 Pa peaked at 0.21 r.
              "deposition_d6short": (1e8, "stiffer than deposition_d6: at 5e7 pinches in the screw's ring reached 0.44 r"),
              # Sealing a bed that settles at ~0.49 to 0.6 needs soft spheres: at 1e8 Pa the disc jammed at 32.9 mm (0.45 r).
-             "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)")}
+             "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)"),
+             # A frictionless fill settles near 0.57, so the seal is a 5 % squeeze that the CI scene's PS takes (0.13 r).
+             "deposition_d6rcp": (1e8, "the CI scene's: the RCP fill seals at 0.6 with 0.13 r overlaps")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:
             count = count_for(d, bed)
@@ -142,7 +153,7 @@ if __name__ == "__main__":
             bed = count * math.pi / 6 * d ** 3 / 0.6 / (math.pi * (R_OUT ** 2 - R_IN ** 2))
         youngs, ynote = stiff.get(fname, (5e7, None))
         text, t_g = scene(name, d, count, bed, speed, dt, note, youngs=youngs, youngs_note=ynote,
-                          sealed=fname.endswith("sealed"))
+                          sealed=fname.endswith(("sealed", "rcp")), frictionless_fill=fname.endswith("rcp"))
         with open(os.path.join(CASES, fname + ".toml"), "w") as f:
             f.write(text)
         print(f"{fname}: {count} spheres, bed {bed * 1e3:.1f} mm, g set at {t_g:.4g} s")

@@ -125,6 +125,9 @@ const FileSchema& dem_schema() {
           boolean("mesh_lists_alone", true,
                   "a moving mesh wall that drifted half a skin rebuilds only its own particle list; false: every "
                   "such drift forces a full neighbour build (the forces are the same, docs/dem.md)"),
+          number("frictionless_until", 0.0, "s",
+                 "every pair slides and rolls without friction before this time, with its own after: a dense fill "
+                 "(frictionless spheres settle to random close packing; docs/deposition.md); 0 = never").at_least(0.0),
           number("max_impact_speed", 1.0, "m/s", "largest expected impact speed, for the stability check").above(0.0),
           boolean("check_time_step", true, "refuse a dt above the safe step"),
           number("max_overlap_fraction", 0.2, "", "stop with a diagnosis above this overlap / radius").above(0.0),
@@ -361,6 +364,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   set.reorder_interval = static_cast<int>(g.integer("reorder_interval"));
   set.mesh_lists_alone = g.boolean("mesh_lists_alone");
   set.max_impact_speed = g.number("max_impact_speed");
+  set.frictionless_until = g.number("frictionless_until");
   set.max_overlap_fraction = g.number("max_overlap_fraction");
   set.runaway_speed_factor = g.number("runaway_speed_factor");
   set.check_interval = static_cast<int>(g.integer("check_interval"));

@@ -146,6 +146,9 @@ DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, D
   coeffs_.resize(nt);
   params_.resize(nt);
   pair_set_.assign(nt, false);
+  if (!(settings_.frictionless_until >= 0.0) || !std::isfinite(settings_.frictionless_until))
+    throw std::invalid_argument("DEM: frictionless_until must be a finite time >= 0");
+  friction_off_ = !(settings_.frictionless_until <= time_ + 1e-15);
 }
 
 void DemSystem::derive_per_particle() {
@@ -198,13 +201,29 @@ void DemSystem::set_pair(std::int32_t t1, std::int32_t t2, const PairParameters&
     q.youngs_modulus_j = b.youngs_modulus;
     q.poisson_j = b.poisson;
   }
-  const PairCoefficients c = make_coefficients(q);
+  const PairCoefficients c = coefficients_now(q);
   for (auto [u, v] : {std::pair{t1, t2}, std::pair{t2, t1}}) {
     const auto k = static_cast<std::size_t>((u - 1) * ntypes_ + (v - 1));
     coeffs_[k] = c;
     params_[k] = q;
     pair_set_[k] = true;
   }
+}
+
+PairCoefficients DemSystem::coefficients_now(const PairParameters& q) const {
+  PairCoefficients c = make_coefficients(q);
+  if (friction_off_) c.friction = c.rolling_friction = 0.0;
+  return c;
+}
+
+// The same test as the gravity schedule's: the change takes effect at the first step that ends at or
+// after its time, so a branch started before it switches where the straight run does.
+void DemSystem::apply_friction_schedule() {
+  const bool off = !(settings_.frictionless_until <= time_ + 1e-15);
+  if (off == friction_off_) return;
+  friction_off_ = off;
+  for (std::size_t k = 0; k < coeffs_.size(); ++k)
+    if (pair_set_[k]) coeffs_[k] = coefficients_now(params_[k]);
 }
 
 void DemSystem::add_plane(const PlaneWall& w) {
@@ -1229,6 +1248,7 @@ bool DemSystem::advance_walls_and_time() {
     set_gravity(gravity_schedule_.front().g[0], gravity_schedule_.front().g[1], gravity_schedule_.front().g[2]);
     gravity_schedule_.erase(gravity_schedule_.begin());
   }
+  if (friction_off_) apply_friction_schedule();
   bool moved = false;
   for (std::size_t w = 0; w < planes_.size() && !moved && 3 * w + 2 < plane_points0_.size(); ++w) {
     const double dx = planes_[w].point[0] - plane_points0_[3 * w], dy = planes_[w].point[1] - plane_points0_[3 * w + 1],
@@ -1487,6 +1507,7 @@ void DemSystem::restore(const DemState& s) {
   gravity_schedule_.clear();
   for (std::size_t k = 0; k + 3 < s.gravity_schedule.size(); k += 4)
     gravity_schedule_.push_back({s.gravity_schedule[k], {s.gravity_schedule[k + 1], s.gravity_schedule[k + 2], s.gravity_schedule[k + 3]}});
+  apply_friction_schedule();
   nbr_offset_ = s.nbr_offset;
   nbr_ = s.nbr;
   shear_ = s.shear;

@@ -12,7 +12,8 @@ check_validation.py DIR [CLAIM]: DIR holds g+1_k1e-4, g0_k1e-4, g-1_k1e-4, g+1_k
 homogenisation, compression or peer (default: all). ctest runs each claim as its own test (tests/CMakeLists.txt);
 docs/deposition.md gives the measured numbers and why the homogenisation claim is not reproduced yet: on
 this scene the screw's spin empties the 0 g region after move 5 and the flat shaking disc cannot refill it;
-a container sealed at the paper's 0.6 (cases/deposition_d6sealed.toml) keeps the layer but then fails move 1.
+a container sealed at the paper's 0.6 (cases/deposition_d6sealed.toml; cases/deposition_d6rcp.toml, filled
+frictionless to random close packing) keeps the layer but then fails move 1.
 Any directory of bench/deposition/g_levels.py runs can be checked the same way."""
 import json
 import os

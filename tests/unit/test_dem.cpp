@@ -655,7 +655,7 @@ double sampled_packing(const ParticleStore& p, const double lo[3], const double 
   return static_cast<double>(inside) / static_cast<double>(total);
 }
 
-double settled_packing(double kappa, bool cohesion_reduces_friction = true) {
+double settled_packing(double kappa, bool cohesion_reduces_friction = true, double frictionless_until = 0.0) {
   InsertionRequest r;
   r.region = BoxRegion{{0, 0, 0}, {12e-3, 12e-3, 40e-3}};
   r.radius = 1e-3;
@@ -664,6 +664,7 @@ double settled_packing(double kappa, bool cohesion_reduces_friction = true) {
   DemSettings set;
   set.dt = 3e-6;
   set.max_impact_speed = 1.5;
+  set.frictionless_until = frictionless_until;
   DemSystem dem(insert_random(r), {MaterialType{kRho, 5e6, kNu}}, set);
   PairParameters p = material(0.5, false, 0.3);
   p.cohesion_energy_density = kappa;
@@ -703,6 +704,56 @@ TEST(DemCohesion, CohesionMakesASettledPackingLooser) {
   EXPECT_LT(cohesive, free_flowing - 0.03) << "free " << free_flowing << " cohesive " << cohesive;
   std::printf("settled packing: free %.4f, cohesive (contact-loaded friction) %.4f, cohesive (LIGGGHTS cap) %.4f\n",
               free_flowing, cohesive, unloaded);
+}
+
+// frictionless_until: before it a sphere slides on the plane without friction (its speed and spin stay as
+// they are), after it the pair's friction decelerates it at mu g, as in the test of the sliding phase above.
+TEST(DemFriction, ASphereSlidesFreelyUntilTheFrictionlessFillEndsThenDeceleratesAtMuG) {
+  const double mu = 0.3, v0 = 0.5, t_on = 0.02;
+  auto make = [&] {
+    ParticleStore s;
+    const double K = 4.0 / 3.0 * y_eff() * std::sqrt(kR);
+    s.push_back(0, 0, kR - std::pow(mass() * 9.81 / K, 2.0 / 3.0), kR, 1);
+    s.vx[0] = v0;
+    DemSettings set;
+    set.dt = 2e-7;
+    set.frictionless_until = t_on;
+    auto d = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
+    PairParameters p = material(0.5, false, mu);
+    p.rolling = RollingModel::EPSD2;
+    p.rolling_friction = 0.1;
+    d->set_pair(1, 1, p);
+    d->add_plane(PlaneWall{});
+    d->set_gravity(0, 0, -9.81);
+    return d;
+  };
+  auto dem = make();
+  dem->run(static_cast<long>(0.5 * t_on / 2e-7));
+  const DemState saved = dem->state();  // frictionless still: a branch or resume must switch at t_on too
+  dem->run(static_cast<long>(0.5 * t_on / 2e-7) - 1);
+  EXPECT_LT(dem->time(), t_on);
+  EXPECT_NEAR(dem->particles().vx[0], v0, 1e-12) << "no friction before t_on";
+  EXPECT_EQ(dem->particles().wy[0], 0.0) << "no torque before t_on";
+  const long n_slide = static_cast<long>(0.5 * 2.0 * v0 / (7.0 * mu * 9.81) / 2e-7);  // half the sliding phase
+  dem->run(n_slide + 1);
+  const double decel = (v0 - dem->particles().vx[0]) / (dem->time() - t_on);
+  EXPECT_NEAR(decel / (mu * 9.81), 1.0, 0.02) << "sliding at mu g once the friction is on";
+  auto resumed = make();
+  resumed->restore(saved);
+  resumed->run(static_cast<long>(0.5 * t_on / 2e-7) - 1 + n_slide + 1);
+  EXPECT_EQ(resumed->particles().vx, dem->particles().vx) << "a restored state switches at the same step";
+  EXPECT_EQ(resumed->particles().wy, dem->particles().wy);
+}
+
+// Frictionless spheres settle to random close packing (0.64, O'Hern et al. 2002, cited by the paper for its
+// 0.6), frictional ones (mu = 0.3) looser; a fill that is frictionless until it has settled and then gets
+// its friction packs like the frictionless one.
+TEST(DemFriction, AFrictionlessFillPacksDenserThanAFrictionalOne) {
+  const double frictional = settled_packing(0.0);
+  const double dense = settled_packing(0.0, true, 0.2);  // frictionless while pouring and settling (0.21 s)
+  std::printf("settled packing: frictional %.4f, frictionless fill %.4f\n", frictional, dense);
+  EXPECT_NEAR(dense, 0.64, 0.025);
+  EXPECT_GT(dense, frictional + 0.02);
 }
 
 TEST(DemWalls, FiniteDiscPlaneHoldsOnlyWhatIsAboveIt) {

@@ -97,6 +97,10 @@ struct DemSettings {
   // positions of the last neighbour build (the particle lists stay valid: the particles have not moved
   // that far); false: it forces a full neighbour build, as before. The forces are the same either way.
   bool mesh_lists_alone = true;
+  // Before this time (s) every pair slides and rolls without friction, from then on with its own: a dense
+  // fill, since frictionless spheres settle to random close packing and frictional ones stay looser (the
+  // paper's "sequential generation of RCP"). 0 = the pairs' own friction throughout.
+  double frictionless_until = 0.0;
 };
 
 class DemSystem {
@@ -211,7 +215,10 @@ private:
   std::vector<MaterialType> types_;
   int ntypes_;
   DemSettings settings_;
-  std::vector<PairCoefficients> coeffs_;
+  std::vector<PairCoefficients> coeffs_;  // in effect now: params_'s, without friction before frictionless_until
+  bool friction_off_ = false;             // time_ < settings_.frictionless_until
+  PairCoefficients coefficients_now(const PairParameters& q) const;
+  void apply_friction_schedule();         // switches coeffs_ when time_ crosses frictionless_until
   std::vector<PairParameters> params_;
   std::vector<bool> pair_set_;
   std::vector<double> mass_, inertia_, inv_mass_, inv_inertia_;
