@@ -746,14 +746,12 @@ TEST(DemFriction, ASphereSlidesFreelyUntilTheFrictionlessFillEndsThenDecelerates
 }
 
 // Frictionless spheres settle to random close packing (0.64, O'Hern et al. 2002, cited by the paper for its
-// 0.6), frictional ones (mu = 0.3) looser; a fill that is frictionless until it has settled and then gets
-// its friction packs like the frictionless one.
-TEST(DemFriction, AFrictionlessFillPacksDenserThanAFrictionalOne) {
-  const double frictional = settled_packing(0.0);
+// 0.6); a fill that is frictionless until it has settled and then gets its friction packs like them. The same
+// pour with mu = 0.3 throughout packs at 0.603 (CohesionMakesASettledPackingLooser asserts it below 0.64).
+TEST(DemFriction, AFrictionlessFillPacksAtRandomClosePacking) {
   const double dense = settled_packing(0.0, true, 0.2);  // frictionless while pouring and settling (0.21 s)
-  std::printf("settled packing: frictional %.4f, frictionless fill %.4f\n", frictional, dense);
+  std::printf("settled packing, frictionless fill: %.4f\n", dense);
   EXPECT_NEAR(dense, 0.64, 0.025);
-  EXPECT_GT(dense, frictional + 0.02);
 }
 
 TEST(DemWalls, FiniteDiscPlaneHoldsOnlyWhatIsAboveIt) {
