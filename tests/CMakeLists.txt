@@ -68,7 +68,7 @@ if(NOT SINTER_SANITIZE)
   # paper's 0.6 (cases/deposition_d6sealed.toml, session 12) keeps the 0 g layer (R = 0.04) but then fails the
   # move-1 claim (the preloaded bed springs into the gap at every g). Filled frictionless to random close packing
   # and sealed (cases/deposition_d6rcp.toml, session 13) it gives R = 0.009 with the CI scene's spheres, but the
-  # 5 % squeeze still puts 2-4 centres in the region in move 1: no one scene here meets both. Kept as a
+  # 3-5 % squeeze still puts 2-4 centres in the region in move 1: no one scene here meets both. Kept as a
   # strict expected failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()

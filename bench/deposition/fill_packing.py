@@ -6,14 +6,17 @@ monodispersed material", and seals it. Whether that seal squeezes the bed depend
 to in the annulus between the inner cylinder (r = 32.5 mm) and the outer tube (60 mm), whose walls loosen
 the spheres next to them: a larger share of the gap for larger spheres. For each diameter, this pours
 frictionless PS spheres (E = 5e7 Pa, e = 0.5) into that annulus on a flat bottom, with plain cylinder and
-plane walls (no apparatus, no moves), lets them settle, and prints the solid fraction of 2 d thick slabs
-and the bed's mean from the bottom to 2 d below its surface.
+plane walls (no apparatus, no moves), lets them settle, and prints the solid fraction of 2 d thick slabs,
+the bed's mean from the bottom to 2 d below its surface, and the kinetic energy left at the end (the bed is
+at rest when it is a small fraction of the spheres' potential energy, m g h ~ 0.02 J for every bed). E = 5e7 Pa
+(the scenes use 1e8-2e8): frictionless packing is set by geometry, the stiffness only sets the overlaps.
 
   python3 bench/deposition/fill_packing.py [--d 0.006,0.004,0.002] [--height 0.030] [--out DIR] [--sinter BIN]
 
 Runs that finished are kept. With the default 30 mm bed (the scenes'), d = 2 mm is 34,341 spheres and took 42 min on 1 thread.
 """
 import argparse
+import json
 import math
 import os
 import subprocess
@@ -99,7 +102,9 @@ def profile(run, d):
     slabs = [v[(z >= a) & (z < b)].sum() / (area * (b - a)) for a, b in zip(edges[:-1], edges[1:])]
     body = surface - 2 * d
     mean = v[z < body].sum() / (area * body)
-    return len(z), surface, mean, slabs
+    with open(os.path.join(run, "summary.json")) as sf:
+        ke = json.load(sf)["kinetic_translational"]
+    return len(z), surface, mean, slabs, ke
 
 
 def main():
@@ -110,8 +115,8 @@ def main():
     ap.add_argument("--sinter", default=os.path.join(ROOT, "build", "sinter"))
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    print("| d (mm) | gap / d | spheres | surface (mm) | mean sf, bottom to 2 d below the surface | 2 d slabs from the bottom |")
-    print("|---|---|---|---|---|---|")
+    print("| d (mm) | gap / d | spheres | surface (mm) | mean sf, bottom to 2 d below the surface | 2 d slabs from the bottom | kinetic energy at the end (J) |")
+    print("|---|---|---|---|---|---|---|")
     for d in (float(x) for x in a.d.split(",")):
         name = f"d{d * 1e3:g}mm"
         path = os.path.join(a.out, name + ".toml")
@@ -123,9 +128,9 @@ def main():
             p = subprocess.run([a.sinter, "dem", path, "-q", "-o", run], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             if p.returncode != 0:
                 sys.exit(f"{path}: sinter exited {p.returncode}:\n{p.stdout[-2000:]}")
-        n, surface, mean, slabs = profile(run, d)
+        n, surface, mean, slabs, ke = profile(run, d)
         print(f"| {d * 1e3:g} | {(R_OUT - R_IN) / d:.1f} | {n} | {surface * 1e3:.1f} | {mean:.3f} | "
-              + " ".join(f"{s:.2f}" for s in slabs) + " |", flush=True)
+              + " ".join(f"{s:.2f}" for s in slabs) + f" | {ke:.2g} |", flush=True)
 
 
 if __name__ == "__main__":

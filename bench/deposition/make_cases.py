@@ -144,7 +144,7 @@ if __name__ == "__main__":
              "deposition_d6short": (1e8, "stiffer than deposition_d6: at 5e7 pinches in the screw's ring reached 0.44 r"),
              # Sealing a bed that settles at ~0.49 to 0.6 needs soft spheres: at 1e8 Pa the disc jammed at 32.9 mm (0.45 r).
              "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)"),
-             # A frictionless fill settles near 0.57, so the seal is a 5 % squeeze that the CI scene's PS takes (0.13 r).
+             # A frictionless fill settles at 0.57-0.58, so the seal is a 3-5 % squeeze that the CI scene's PS takes (0.13 r).
              "deposition_d6rcp": (1e8, "the CI scene's: the RCP fill seals at 0.6 with 0.13 r overlaps")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:

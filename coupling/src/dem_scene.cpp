@@ -126,8 +126,8 @@ const FileSchema& dem_schema() {
                   "a moving mesh wall that drifted half a skin rebuilds only its own particle list; false: every "
                   "such drift forces a full neighbour build (the forces are the same, docs/dem.md)"),
           number("frictionless_until", 0.0, "s",
-                 "every pair slides and rolls without friction before this time, with its own after: a dense fill "
-                 "(frictionless spheres settle to random close packing; docs/deposition.md); 0 = never").at_least(0.0),
+                 "every pair slides and rolls without friction before this time, with its own after: a denser fill "
+                 "(frictionless spheres pour towards random close packing; docs/deposition.md); 0 = never").at_least(0.0),
           number("max_impact_speed", 1.0, "m/s", "largest expected impact speed, for the stability check").above(0.0),
           boolean("check_time_step", true, "refuse a dt above the safe step"),
           number("max_overlap_fraction", 0.2, "", "stop with a diagnosis above this overlap / radius").above(0.0),

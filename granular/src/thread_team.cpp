@@ -31,22 +31,34 @@ void await_change(const std::atomic<int>& a, int old) {
 
 ThreadTeam::ThreadTeam(std::size_t threads) : nt_(threads), homes_(new Home[threads > 0 ? threads : 1]) {
   if (threads == 0) throw std::invalid_argument("ThreadTeam: at least one thread (the caller) is required");
-  for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this, t] { work(t); });
+  try {
+    for (std::size_t t = 1; t < nt_; ++t) workers_.emplace_back([this, t] { work(t); });
+  } catch (...) {  // a thread could not be started: stop the ones that were, or their destructors terminate
+    stop_workers();
+    throw;
+  }
 }
 
-ThreadTeam::~ThreadTeam() {
+void ThreadTeam::stop_workers() {
   stop_.store(true, std::memory_order_relaxed);
   go_.fetch_add(1, std::memory_order_release);
   go_.notify_all();
   for (auto& w : workers_) w.join();
+  workers_.clear();
 }
+
+ThreadTeam::~ThreadTeam() { stop_workers(); }
 
 void ThreadTeam::run_job(Job job, void* ctx, std::size_t tasks) {
   if (tasks > 0x7fffffffULL) throw std::invalid_argument("ThreadTeam: more than 2^31 - 1 tasks in one job");
+  if (broken_) throw std::logic_error("ThreadTeam: the team ran a task twice earlier and cannot be trusted");
   job_ = job;
   ctx_ = ctx;
   completed_.store(0, std::memory_order_relaxed);
-  const std::uint64_t g = ++generation_;
+  // The generation lives in the upper 32 bits of each word: it wraps after 2^32 jobs, skipping 0, the
+  // words' initial generation.
+  if (++generation_ == 0) ++generation_;
+  const std::uint64_t g = generation_;
   for (std::size_t h = 0; h < nt_; ++h)  // publishes job_, ctx_
     homes_[h].next.store(g << 32 | home_begin(h, tasks), std::memory_order_release);
   // The generation and its task count in one word: a worker that reads a stale generation must also
@@ -60,9 +72,12 @@ void ThreadTeam::run_job(Job job, void* ctx, std::size_t tasks) {
   int done = completed_.load(std::memory_order_acquire);
   for (; done < want; done = completed_.load(std::memory_order_acquire)) await_change(completed_, done);
   // More completions than tasks means a task ran twice: a broken team, which must stop the run, not hang it.
-  if (done != want)
+  if (done != want) {
+    broken_ = true;
+    error_ = nullptr;
     throw std::logic_error("ThreadTeam: " + std::to_string(done) + " completions for a job of " +
                            std::to_string(want) + " tasks (a task ran twice)");
+  }
   if (error_) {
     std::exception_ptr e = error_;
     error_ = nullptr;

@@ -126,25 +126,35 @@ TEST(DemRolling, SlidingSphereEndsRollingAtFiveSeventhsIndependentOfFriction) {
   }
 }
 
-TEST(DemRolling, Epsd2RollingResistanceDecelerationMatchesTheModel) {
-  // Resisting torque mu_r |Fn| R on a rolling sphere: (m + I/R^2) dv/dt = -mu_r m g  =>  a = 5/7 mu_r g.
-  const double mur = 0.05;
+namespace {
+// A sphere resting on a plane under gravity (at its static overlap), rolling without slip at v0, with epsd2
+// rolling resistance mu_r (mu = 0.5), dt = 2e-7 s.
+std::unique_ptr<DemSystem> rolling_sphere(double v0, double mur, double frictionless_until = 0.0) {
   ParticleStore s;
   const double K = 4.0 / 3.0 * y_eff() * std::sqrt(kR);
   const double d0 = std::pow(mass() * 9.81 / K, 2.0 / 3.0);
   s.push_back(0, 0, kR - d0, kR, 1);
-  const double v0 = 0.2;
   s.vx[0] = v0;
   s.wy[0] = v0 / (kR - d0);
   DemSettings set;
   set.dt = 2e-7;
-  DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
+  set.frictionless_until = frictionless_until;
+  auto dem = std::make_unique<DemSystem>(s, std::vector<MaterialType>{MaterialType{kRho, kY, kNu}}, set);
   PairParameters p = material(0.5, false, 0.5);
   p.rolling = RollingModel::EPSD2;
   p.rolling_friction = mur;
-  dem.set_pair(1, 1, p);
-  dem.add_plane(PlaneWall{});
-  dem.set_gravity(0, 0, -9.81);
+  dem->set_pair(1, 1, p);
+  dem->add_plane(PlaneWall{});
+  dem->set_gravity(0, 0, -9.81);
+  return dem;
+}
+}  // namespace
+
+TEST(DemRolling, Epsd2RollingResistanceDecelerationMatchesTheModel) {
+  // Resisting torque mu_r |Fn| R on a rolling sphere: (m + I/R^2) dv/dt = -mu_r m g  =>  a = 5/7 mu_r g.
+  const double mur = 0.05;
+  auto owned = rolling_sphere(0.2, mur);
+  DemSystem& dem = *owned;
   dem.run(20000);  // let the rolling spring reach its plastic limit
   const double t1 = dem.time(), v1 = dem.particles().vx[0];
   dem.run(200000);
@@ -743,6 +753,27 @@ TEST(DemFriction, ASphereSlidesFreelyUntilTheFrictionlessFillEndsThenDecelerates
   resumed->run(static_cast<long>(0.5 * t_on / 2e-7) - 1 + n_slide + 1);
   EXPECT_EQ(resumed->particles().vx, dem->particles().vx) << "a restored state switches at the same step";
   EXPECT_EQ(resumed->particles().wy, dem->particles().wy);
+  // Rewound: the system that ran past t_on takes the early state back, so its friction must go off again.
+  const auto after = dem->particles().vx;
+  dem->restore(saved);
+  dem->run(static_cast<long>(0.5 * t_on / 2e-7) - 1 + n_slide + 1);
+  EXPECT_EQ(dem->particles().vx, after) << "a state from before t_on, restored after it, is frictionless again";
+}
+
+// Rolling friction is off too: a sphere rolling without slip keeps its speed until t_on (no sliding to
+// resist, so only the rolling resistance could slow it), then slows at 5/7 mu_r g as in the epsd2 test.
+TEST(DemFriction, ARollingSphereKeepsItsSpeedUntilTheFrictionlessFillEndsThenSlowsAtFiveSeventhsMuRG) {
+  const double mur = 0.05, v0 = 0.2, t_on = 0.004;
+  auto owned = rolling_sphere(v0, mur, t_on);
+  DemSystem& dem = *owned;
+  dem.run(static_cast<long>(t_on / 2e-7) - 1);
+  EXPECT_NEAR(dem.particles().vx[0], v0, 1e-12) << "no rolling resistance before t_on";
+  dem.run(20000);  // the rolling spring reaches its plastic limit
+  const double t1 = dem.time(), v1 = dem.particles().vx[0];
+  EXPECT_LT(v1, v0 - 1e-6) << "rolling resistance once the friction is on";
+  dem.run(200000);
+  const double decel = (v1 - dem.particles().vx[0]) / (dem.time() - t1);
+  EXPECT_NEAR(decel / (5.0 / 7.0 * mur * 9.81), 1.0, 0.02);
 }
 
 // Frictionless spheres settle to random close packing (0.64, O'Hern et al. 2002, cited by the paper for its
@@ -751,7 +782,7 @@ TEST(DemFriction, ASphereSlidesFreelyUntilTheFrictionlessFillEndsThenDecelerates
 TEST(DemFriction, AFrictionlessFillPacksAtRandomClosePacking) {
   const double dense = settled_packing(0.0, true, 0.2);  // frictionless while pouring and settling (0.21 s)
   std::printf("settled packing, frictionless fill: %.4f\n", dense);
-  EXPECT_NEAR(dense, 0.64, 0.025);
+  EXPECT_NEAR(dense, 0.64, 0.02);  // above the frictional 0.603 by more than this pour's seed scatter (~0.007)
 }
 
 TEST(DemWalls, FiniteDiscPlaneHoldsOnlyWhatIsAboveIt) {

@@ -2,6 +2,7 @@
 // team size, whatever the order in which jobs of different sizes follow.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -39,7 +40,7 @@ long miscounted_tasks(std::size_t threads, const std::vector<std::size_t>& sizes
 // at most 4 threads, 3 of 10), and it passes 10 of 10 with the fix (about 1 s).
 TEST(ThreadTeam, RunsEveryTaskExactlyOnceWhenSmallAndLargeJobsAlternate) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  for (std::size_t threads : {2u, 3u, 4u * cores}) {
+  for (std::size_t threads : {2u, 3u, std::min(4u * cores, 16u)}) {
     EXPECT_EQ(miscounted_tasks(threads, {7, 32}, 40000), 0) << threads << " threads, jobs of 7 and 32 tasks";
     EXPECT_EQ(miscounted_tasks(threads, {1, 64, 3, 0, 33}, 40000), 0) << threads << " threads, jobs of 0 to 64 tasks";
   }

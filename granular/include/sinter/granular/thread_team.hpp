@@ -47,13 +47,15 @@ private:
   std::uint64_t home_begin(std::size_t h, std::size_t tasks) const { return h * tasks / nt_; }
   void work_on(std::uint64_t generation, std::size_t tasks, std::size_t self);
   void work(std::size_t self);
+  void stop_workers();
 
   std::size_t nt_;
   std::unique_ptr<Home[]> homes_;
   std::vector<std::thread> workers_;
   Job job_ = nullptr;
   void* ctx_ = nullptr;
-  std::uint64_t generation_ = 0;  // the caller's only
+  std::uint32_t generation_ = 0;  // the caller's only
+  bool broken_ = false;           // a job had more completions than tasks: every later run() refuses
   alignas(64) std::atomic<std::uint64_t> published_{0};  // generation << 32 | its task count
   alignas(64) std::atomic<int> go_{0};
   alignas(64) std::atomic<int> completed_{0};
