@@ -12,6 +12,7 @@
 #include "progress.hpp"
 #include "scene_loader.hpp"
 #include "sinter/coupling/build.hpp"
+#include "sinter/coupling/dem_scene.hpp"
 
 namespace sinter::app {
 namespace fs = std::filesystem;
@@ -46,7 +47,29 @@ private:
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5"};
 }  // namespace
 
+namespace {
+// A DEM scene is checked by building it as `sinter dem` does (schema, cross-checks, insertion, walls, moves,
+// the time-step check) and running nothing.
+int check_dem_scene(const fs::path& scene, const std::vector<std::string>& overrides) {
+  const LoadedDemScene loaded = load_dem_scene(scene, overrides);
+  coupling::DemScene d;
+  try {
+    d = coupling::make_dem_scene(loaded.values, loaded.path.parent_path());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(locate_scene_error(loaded, e.what()));
+  } catch (const std::runtime_error& e) {  // unreadable particle file, insertion that cannot succeed
+    throw InputError(locate_scene_error(loaded, e.what()));
+  }
+  const auto st = d.system->stability();
+  fmt::print("{}: valid DEM scene, {} particles, dt {:g} s (safe dt {:.4g} s, limited by {}; scene hash {})\n",
+             scene.string(), d.system->particles().size(), d.system->dt(), st.safe_dt, st.limiting,
+             loaded.hash);
+  return 0;
+}
+}  // namespace
+
 int check_command(const fs::path& scene, const std::vector<std::string>& overrides) {
+  if (is_dem_scene(scene)) return check_dem_scene(scene, overrides);
   LoadedScene s = load_scene(scene, overrides);
   bool partial = false;
   try {

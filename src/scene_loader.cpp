@@ -486,6 +486,11 @@ std::string scene_key_unit(const std::string& key) {
   return "";
 }
 
+bool is_dem_scene(const std::filesystem::path& path) {
+  const toml::table doc = parse_file(path);
+  return doc["granular"].is_table();
+}
+
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   LoadedDemScene out;
   out.path = path;

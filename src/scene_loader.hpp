@@ -57,6 +57,8 @@ struct LoadedDemScene {
   std::map<std::string, std::string> set_keys;  // key -> the --set that gave it
 };
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+// True for a DEM scene (`sinter dem`): a top-level [granular] table, which no build scene has.
+bool is_dem_scene(const std::filesystem::path& path);
 // The hash of a resolved DEM scene's text and the files its values name (what a DEM checkpoint records).
 // Of a run's own scene.resolved.toml it is the hash the run computed, as long as its files are unchanged,
 // even when a later sinter resolves that text differently (a new key with its default).

@@ -80,6 +80,17 @@ expect(r.returncode == 2 and "unstable" in r.stderr and "use dt <=" in r.stderr,
 checks += 1
 r = run("dem", scene, "--out", tmpdir("dem_pair"), "--set", "granular.pairs.PS_PS.a=XX")
 expect(r.returncode == 2 and "'XX' is not a [granular.types.*] entry" in r.stderr, r.stderr)
+# sinter check takes a DEM scene too: built as sinter dem builds it, nothing run, nothing written.
+checks += 1
+r = run("check", scene)
+expect(r.returncode == 0 and "valid DEM scene, 300 particles" in r.stdout and "safe dt" in r.stdout,
+       f"check DEM scene: rc {r.returncode}: {r.stdout} {r.stderr}")
+checks += 1
+r = run("check", scene, "--set", "granular.dt=1e-4")
+expect(r.returncode == 2 and "unstable" in r.stderr and "use dt <=" in r.stderr, f"check unstable dt: {r.stderr}")
+checks += 1
+r = run("check", scene, "--set", "granular.frictionless_until=-1")
+expect(r.returncode == 2 and "granular.frictionless_until" in r.stderr, f"check negative frictionless_until: {r.stderr}")
 # A particle file with a non-finite value is bad input naming its line (it used to start the run and stop
 # at step 0 with a "non-finite position; reduce dt" blow-up, exit 1).
 nd = scene_dir()
