@@ -475,14 +475,7 @@ int dem_command(const RunOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   LoadedDemScene loaded = o.resume ? load_dem_scene(o.out / "scene.resolved.toml") : load_dem_scene(o.scene, o.overrides);
   if (o.resume && !o.overrides.empty()) throw InputError("--resume continues a run as it was: --set is not allowed");
-  coupling::DemScene scene;
-  try {
-    scene = coupling::make_dem_scene(loaded.values, loaded.path.parent_path());
-  } catch (const std::invalid_argument& e) {
-    throw InputError(locate_scene_error(loaded, e.what()));
-  } catch (const std::runtime_error& e) {  // unreadable particle file, insertion that cannot succeed
-    throw InputError(locate_scene_error(loaded, e.what()));
-  }
+  coupling::DemScene scene = build_dem_scene(loaded);
   auto& dem = *scene.system;
   std::vector<std::vector<double>> rows;
   std::vector<std::pair<double, std::string>> snaps;

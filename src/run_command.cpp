@@ -52,14 +52,7 @@ namespace {
 // the time-step check) and running nothing.
 int check_dem_scene(const fs::path& scene, const std::vector<std::string>& overrides) {
   const LoadedDemScene loaded = load_dem_scene(scene, overrides);
-  coupling::DemScene d;
-  try {
-    d = coupling::make_dem_scene(loaded.values, loaded.path.parent_path());
-  } catch (const std::invalid_argument& e) {
-    throw InputError(locate_scene_error(loaded, e.what()));
-  } catch (const std::runtime_error& e) {  // unreadable particle file, insertion that cannot succeed
-    throw InputError(locate_scene_error(loaded, e.what()));
-  }
+  const coupling::DemScene d = build_dem_scene(loaded);
   const auto st = d.system->stability();
   fmt::print("{}: valid DEM scene, {} particles, dt {:g} s (safe dt {:.4g} s, limited by {}; scene hash {})\n",
              scene.string(), d.system->particles().size(), d.system->dt(), st.safe_dt, st.limiting,

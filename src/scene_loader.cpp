@@ -486,6 +486,16 @@ std::string scene_key_unit(const std::string& key) {
   return "";
 }
 
+coupling::DemScene build_dem_scene(const LoadedDemScene& scene) {
+  try {
+    return coupling::make_dem_scene(scene.values, scene.path.parent_path());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(locate_scene_error(scene, e.what()));
+  } catch (const std::runtime_error& e) {  // unreadable particle file, insertion that cannot succeed
+    throw InputError(locate_scene_error(scene, e.what()));
+  }
+}
+
 bool is_dem_scene(const std::filesystem::path& path) {
   const toml::table doc = parse_file(path);
   return doc["granular"].is_table();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sinter/coupling/dem_scene.hpp"
 #include "sinter/coupling/parameters.hpp"
 
 namespace sinter::app {
@@ -66,6 +67,9 @@ std::string dem_scene_hash(const std::string& resolved_toml, const coupling::Par
 // A message from building the scene ("granular.moves.6.ramp_up: ...") located like a schema error:
 // "file:line:col: message", or "file (from --set k=v): message"; the file alone when the key is not found.
 std::string locate_scene_error(const LoadedDemScene& scene, const std::string& message);
+// Builds the DEM scene (insertion, walls, moves, the time-step check); its errors become InputErrors located
+// in the scene file (sinter dem, sinter check).
+coupling::DemScene build_dem_scene(const LoadedDemScene& scene);
 
 // A deposition library scene: validated against coupling::library_schema(); library.dem_scene made absolute.
 coupling::ParameterValues load_library_scene(const std::filesystem::path& path);

@@ -1,8 +1,11 @@
 // Bad scenes are refused with file, line, key and what was expected.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "scene_loader.hpp"
 
@@ -13,7 +16,9 @@ namespace {
 const fs::path kCases = fs::path(SINTER_SOURCE_DIR) / "cases";
 
 fs::path write_scene(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "sinter_scene_tests";
+  // One directory per process: ctest -j runs each test in its own process, and a materials.toml being
+  // rewritten by one was read half-written by another (SceneLoader.MissingMaterialIsNamed failed so).
+  const fs::path dir = fs::temp_directory_path() / ("sinter_scene_tests_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   fs::copy_file(kCases / "materials.toml", dir / "materials.toml", fs::copy_options::overwrite_existing);
   const fs::path p = dir / name;
