@@ -9,10 +9,12 @@ The paper's deposition (paper-data.toml [dem], [dem.schedule]) at three resoluti
   d6sealed d6short with the paper's fill rule: move 0 seals the container at 0.6; soft PS (E = 1e7 Pa)
   d6rcp    d6short with the paper's whole fill: frictionless until the g-level is set (sequential generation
            of RCP, frictionless spheres pack to random close packing), sealed at 0.6; the CI scene's PS
+  d4rcp    the paper's whole fill at d = 4 mm, phases as d6short: frictionless fill, sealed where it leaves the fill
+           unloaded as the paper's 0.6 leaves its own (0.6 / 0.64 of the fill's 0.605: 31.74 mm); E = 2e8 Pa
 Every scene fills the annulus between the inner cylinder and the outer tube by sequential
 generation, closes the bed with the closing disc (move 0), settles under +1 g, sets the
 g-level (granular.gravity.z_changes; +1 g by default, --set for 0 g and -1 g) and runs
-moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the six files).
+moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the seven files).
 """
 import math
 import os
@@ -24,7 +26,7 @@ R_IN, R_OUT = 0.0325, 0.060  # paper: 65 mm and 120 mm diameters
 
 
 def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.05, youngs=5e7, youngs_note=None,
-          sealed=False, frictionless_fill=False):
+          sealed=False, frictionless_fill=False, seal_height=None):
     """A scene's TOML text and the time its g-level is set."""
     """speed: 1 = the paper's timings; 2 = rotations and shaking at the paper's rates for half as long (twice
     the rate would put 15 m/s blade tips into the bed); translations always keep the paper's speed and travel,
@@ -33,7 +35,10 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
     where the count fills the annulus at 0.6 (the paper's rule), instead of stopping on the bed's push. The
     vanes then end below the screw's top after move 2b, so they cover 40 % of the gap, clear of the blades.
     frictionless_fill: every pair is frictionless until the g-level is set (granular.frictionless_until), so the
-    bed settles near random close packing and the seal squeezes it by a few per cent, not by a fifth."""
+    bed settles near random close packing and the seal squeezes it by a few per cent, not by a fifth.
+    seal_height: with sealed, the disc's face stops here instead of at bed_height (a seal that leaves the fill
+    unloaded, as the paper's 0.6 leaves its 0.62 fill); the g-level is still set when the 0.6 seal would set
+    it, so the settle is longer by the travel not made."""
     t = lambda x: x / speed  # a duration at this speed
     v = lambda x: x * speed  # a velocity or frequency
     r = d / 2
@@ -50,6 +55,7 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
     if sealed:
         disc_end = bed_height
     t_close = (disc0 - disc_end) / close_v        # never faster than the paper: it compacts the bed
+    t_stop = t_close if seal_height is None else (disc0 - seal_height) / close_v
     t_settle = 0.05
     t_g = t_fill + t_close + t_settle              # the g-level is set here
     moves = []
@@ -57,7 +63,7 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
     weight = count * 1050.0 * math.pi / 6 * d ** 3 * 9.81
     # Move 0 stops when the bed pushes back with a fifth of its weight (or at the end of its travel).
     if sealed:
-        moves.append(("0", dict(part="disc", motion="translate", velocity_z=-close_v, start=t_fill, duration=t_close)))
+        moves.append(("0", dict(part="disc", motion="translate", velocity_z=-close_v, start=t_fill, duration=t_stop)))
     else:
         moves.append(("0", dict(part="disc", motion="translate", velocity_z=-close_v, start=t_fill, duration=t_close,
                                 until="force", threshold=0.2 * weight)))
@@ -135,7 +141,13 @@ if __name__ == "__main__":
          "The CI scene with the paper's fill rule: move 0 seals the container at 0.6 (the disc's face at the bed's 30 mm), soft PS."),
         ("deposition_d6rcp", "paper deposition, d = 6 mm, 2x faster, RCP fill, sealed", 0.006, None, 0.030, 2, 2.1e-6,
          "The CI scene with the paper's whole fill: frictionless until the g-level is set (random close packing), sealed at 0.6."),
+        ("deposition_d4rcp", "paper deposition, d = 4 mm, 2x faster, RCP fill, sealed unloaded", 0.004, None, 0.030, 2, 1.05e-6,
+         "The paper's whole fill at d = 4 mm: frictionless until the g-level is set, sealed at 31.74 mm, where the fill is unloaded as the paper's (0.6 / 0.64 of its 0.605)."),
     ]
+    # Where the disc stops when it should not squeeze the fill: the paper counts 0.6 for a fill that packs to
+    # 0.64 (frictionless RCP), so the seal keeps that ratio to what our fill packs to in this annulus
+    # (bench/deposition/fill_packing_2026-12-21.md: 0.605 at d = 4 mm): 30 mm x 0.64 / 0.605 = 31.74 mm.
+    seals = {"deposition_d4rcp": 0.03174}
     # d = 4 mm needs a stiffer PS: at 5e7 Pa the screw's ring overlapped a 4 mm sphere by 0.385 r (limit 0.35);
     # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
     stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r"),
@@ -145,7 +157,8 @@ if __name__ == "__main__":
              # Sealing a bed that settles at ~0.49 to 0.6 needs soft spheres: at 1e8 Pa the disc jammed at 32.9 mm (0.45 r).
              "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)"),
              # A frictionless fill settles at 0.57-0.58, so the seal is a 3-5 % squeeze that the CI scene's PS takes (0.13 r).
-             "deposition_d6rcp": (1e8, "the CI scene's: the RCP fill seals at 0.6 with 0.13 r overlaps")}
+             "deposition_d6rcp": (1e8, "the CI scene's: the RCP fill seals at 0.6 with 0.13 r overlaps"),
+             "deposition_d4rcp": (2e8, "as deposition_d4: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:
             count = count_for(d, bed)
@@ -153,7 +166,8 @@ if __name__ == "__main__":
             bed = count * math.pi / 6 * d ** 3 / 0.6 / (math.pi * (R_OUT ** 2 - R_IN ** 2))
         youngs, ynote = stiff.get(fname, (5e7, None))
         text, t_g = scene(name, d, count, bed, speed, dt, note, youngs=youngs, youngs_note=ynote,
-                          sealed=fname.endswith(("sealed", "rcp")), frictionless_fill=fname.endswith("rcp"))
+                          sealed=fname.endswith(("sealed", "rcp")), frictionless_fill=fname.endswith("rcp"),
+                          seal_height=seals.get(fname))
         with open(os.path.join(CASES, fname + ".toml"), "w") as f:
             f.write(text)
         print(f"{fname}: {count} spheres, bed {bed * 1e3:.1f} mm, g set at {t_g:.4g} s")
