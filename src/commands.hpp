@@ -53,5 +53,8 @@ int sweep_command(const SweepOptions& o);
 int dem_command(const RunOptions& o);
 int analyze_command(const AnalyzeOptions& o);
 int deposition_library_command(const LibraryOptions& o);
+// A deposition library scene: a top-level [library] table. `check` plans it and builds each of its DEM runs.
+bool is_library_scene(const std::filesystem::path& path);
+int check_library_scene(const std::filesystem::path& scene);
 
 }  // namespace sinter::app

@@ -63,6 +63,12 @@ int check_dem_scene(const fs::path& scene, const std::vector<std::string>& overr
 
 int check_command(const fs::path& scene, const std::vector<std::string>& overrides) {
   if (is_dem_scene(scene)) return check_dem_scene(scene, overrides);
+  if (is_library_scene(scene)) {
+    if (!overrides.empty())
+      throw InputError(scene.string() + ": --set does not apply to a deposition library scene (sinter "
+                       "deposition-library takes none); set the DEM scene's keys in the file it names");
+    return check_library_scene(scene);
+  }
   LoadedScene s = load_scene(scene, overrides);
   bool partial = false;
   try {

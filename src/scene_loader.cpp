@@ -496,10 +496,12 @@ coupling::DemScene build_dem_scene(const LoadedDemScene& scene) {
   }
 }
 
-bool is_dem_scene(const std::filesystem::path& path) {
+bool scene_has_table(const std::filesystem::path& path, const std::string& table) {
   const toml::table doc = parse_file(path);
-  return doc["granular"].is_table();
+  return doc[table].is_table();
 }
+
+bool is_dem_scene(const std::filesystem::path& path) { return scene_has_table(path, "granular"); }
 
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   LoadedDemScene out;

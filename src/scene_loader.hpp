@@ -59,6 +59,8 @@ struct LoadedDemScene {
 };
 LoadedDemScene load_dem_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 // True for a DEM scene (`sinter dem`): a top-level [granular] table, which no build scene has.
+// Whether the scene's top level has this table (parses the file; a TOML error names file and line).
+bool scene_has_table(const std::filesystem::path& path, const std::string& table);
 bool is_dem_scene(const std::filesystem::path& path);
 // The hash of a resolved DEM scene's text and the files its values name (what a DEM checkpoint records).
 // Of a run's own scene.resolved.toml it is the hash the run computed, as long as its files are unchanged,

@@ -28,7 +28,7 @@ gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60)
 
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
-foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer deposition branch)
+foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer deposition branch cases)
   add_test(NAME cli.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})
@@ -68,7 +68,10 @@ if(NOT SINTER_SANITIZE)
   # paper's 0.6 (cases/deposition_d6sealed.toml, session 12) keeps the 0 g layer (R = 0.04) but then fails the
   # move-1 claim (the preloaded bed springs into the gap at every g). Filled frictionless to random close packing
   # and sealed (cases/deposition_d6rcp.toml, session 13) it gives R = 0.009 with the CI scene's spheres, but the
-  # 3-5 % squeeze still puts 2-4 centres in the region in move 1: no one scene here meets both. Kept as a
+  # 3-5 % squeeze still puts 2-4 centres in the region in move 1. Sealed unloaded at d = 4 mm
+  # (cases/deposition_d4rcp.toml, session 14; 5 min per g-level on 2 threads, too slow for the suite) it meets
+  # homogenisation (R = 0.092), compression and move 1 at +1 g and 0 g, but the full bed's free end falls onto the
+  # raised platform at -1 g (16 centres in the region): no one scene here meets every claim. Kept as a
   # strict expected failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()

@@ -11,10 +11,11 @@ The paper's deposition (paper-data.toml [dem], [dem.schedule]) at three resoluti
            of RCP, frictionless spheres pack to random close packing), sealed at 0.6; the CI scene's PS
   d4rcp    the paper's whole fill at d = 4 mm, phases as d6short: frictionless fill, sealed where it leaves the fill
            unloaded as the paper's 0.6 leaves its own (0.6 / 0.64 of the fill's 0.605: 31.74 mm); E = 2e8 Pa
+  d3rcp    the same at d = 3 mm (10,175 spheres), sealed at the fill's own surface among the parts (31.06 mm)
 Every scene fills the annulus between the inner cylinder and the outer tube by sequential
 generation, closes the bed with the closing disc (move 0), settles under +1 g, sets the
 g-level (granular.gravity.z_changes; +1 g by default, --set for 0 g and -1 g) and runs
-moves 1-8. Run: python3 bench/deposition/make_cases.py (rewrites the seven files).
+moves 1-8. Run: python3 bench/deposition/make_cases.py [DIR] (rewrites the eight files, in cases/ by default).
 """
 import math
 import os
@@ -86,7 +87,8 @@ def scene(name, d, count, bed_height, speed, dt, note, threads=1, checkpoint=0.0
            "# (sinter dem SCENE --out DIR --from RUN --set ...; docs/dem.md, \"Branches\").",
            "[scene]", f'name = "{name}"', "",
            "[granular]", f"dt = {dt:g}", f"time = {end:.6g}", f"output_interval = {t(0.002):.6g}",
-           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", ("max_overlap_fraction = 2.5   # sealed at 0.6, the compression (move 8) overlaps spheres by up to 0.87 r (docs/deposition.md)" if frictionless_fill
+           f"checkpoint_interval = {checkpoint:g}", "max_impact_speed = 10.0   # the screw's blade tips at 40 rev/s", ("max_overlap_fraction = 2.5   # sealed at the fill's surface, the compression (move 8) overlaps spheres by up to 0.62 r (docs/deposition.md)" if frictionless_fill and seal_height
+            else "max_overlap_fraction = 2.5   # sealed at 0.6, the compression (move 8) overlaps spheres by up to 0.87 r (docs/deposition.md)" if frictionless_fill
             else "max_overlap_fraction = 2.5   # sealed at 0.6, soft spheres overlap by up to 0.82 r (docs/deposition.md)" if sealed
             else "max_overlap_fraction = 0.45   # vane impacts and pinches in the screw's ring reach 0.36 r (docs/deposition.md)"), f"threads = {threads}",
            (f"frictionless_until = {t_g:.6g}   # the fill: frictionless sequential generation of RCP (docs/deposition.md)"
@@ -128,6 +130,8 @@ def count_for(d, bed_height):
 
 
 if __name__ == "__main__":
+    import sys
+    out_dir = sys.argv[1] if len(sys.argv) > 1 else CASES  # a test writes them elsewhere and compares
     specs = [
         ("deposition_full", "paper deposition, full scale", 0.002, 76000, None, 1, 5e-7,
          "The paper's deposition at full scale: 76,000 PS spheres, d = 2 mm, dt = 5e-7 s, all moves (a benchmark)."),
@@ -143,11 +147,15 @@ if __name__ == "__main__":
          "The CI scene with the paper's whole fill: frictionless until the g-level is set (random close packing), sealed at 0.6."),
         ("deposition_d4rcp", "paper deposition, d = 4 mm, 2x faster, RCP fill, sealed unloaded", 0.004, None, 0.030, 2, 1.05e-6,
          "The paper's whole fill at d = 4 mm: frictionless until the g-level is set, sealed at 31.74 mm, where the fill is unloaded as the paper's (0.6 / 0.64 of its 0.605)."),
+        ("deposition_d3rcp", "paper deposition, d = 3 mm, 2x faster, RCP fill, sealed at its surface", 0.003, None, 0.030, 2, 7.9e-7,
+         "The paper's whole fill at d = 3 mm: frictionless until the g-level is set, sealed at the fill's own surface (31.06 mm)."),
     ]
     # Where the disc stops when it should not squeeze the fill: the paper counts 0.6 for a fill that packs to
     # 0.64 (frictionless RCP), so the seal keeps that ratio to what our fill packs to in this annulus
     # (bench/deposition/fill_packing_2026-12-21.md: 0.605 at d = 4 mm): 30 mm x 0.64 / 0.605 = 31.74 mm.
-    seals = {"deposition_d4rcp": 0.03174}
+    # At d = 3 mm the seal is the fill's own surface among the parts: the top 2 % of the spheres' tops after the
+    # same fill with the disc parked at 40 mm (31.06 mm; at d = 4 mm the same measure gives 32.53 mm).
+    seals = {"deposition_d4rcp": 0.03174, "deposition_d3rcp": 0.03106}
     # d = 4 mm needs a stiffer PS: at 5e7 Pa the screw's ring overlapped a 4 mm sphere by 0.385 r (limit 0.35);
     # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
     stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r"),
@@ -158,7 +166,9 @@ if __name__ == "__main__":
              "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)"),
              # A frictionless fill settles at 0.57-0.58, so the seal is a 3-5 % squeeze that the CI scene's PS takes (0.13 r).
              "deposition_d6rcp": (1e8, "the CI scene's: the RCP fill seals at 0.6 with 0.13 r overlaps"),
-             "deposition_d4rcp": (2e8, "as deposition_d4: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r")}
+             "deposition_d4rcp": (2e8, "as deposition_d4: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r"),
+             # Overlap under an impact, δ/r ~ (ρ v² / E)^(2/5), does not depend on r: d = 4 mm's modulus serves.
+             "deposition_d3rcp": (2e8, "as deposition_d4: impact overlaps per radius do not depend on the size")}
     for fname, name, d, count, bed, speed, dt, note in specs:
         if count is None:
             count = count_for(d, bed)
@@ -168,6 +178,6 @@ if __name__ == "__main__":
         text, t_g = scene(name, d, count, bed, speed, dt, note, youngs=youngs, youngs_note=ynote,
                           sealed=fname.endswith(("sealed", "rcp")), frictionless_fill=fname.endswith("rcp"),
                           seal_height=seals.get(fname))
-        with open(os.path.join(CASES, fname + ".toml"), "w") as f:
+        with open(os.path.join(out_dir, fname + ".toml"), "w") as f:
             f.write(text)
         print(f"{fname}: {count} spheres, bed {bed * 1e3:.1f} mm, g set at {t_g:.4g} s")

@@ -184,6 +184,20 @@ for name, (text, needles) in bad.items():
     for n in needles + [path]:
         expect(n in r.stderr, f"library {name}: message lacks '{n}': {r.stderr.strip()}")
     expect(not os.path.exists(out), f"library {name}: a library file was written for bad input")
+    # sinter check plans the library as deposition-library does: the same refusal, before anything runs.
+    checks += 1
+    c = run("check", path)
+    expect(c.returncode == 2 and all(n in c.stderr for n in needles + [path]),
+           f"sinter check library {name}: exit {c.returncode}, expected 2 naming {needles}; stderr: {c.stderr}")
+
+# sinter check on a good library scene: valid, every DEM run's scene built; --set is refused (the library
+# command takes none).
+checks += 2
+c = run("check", lib_scene)
+expect(c.returncode == 0 and "valid deposition library scene, DEM runs: 1 " in c.stdout,
+       f"sinter check {lib_scene}: exit {c.returncode}: {c.stdout}{c.stderr}")
+c = run("check", lib_scene, "--set", "library.layers=2")
+expect(c.returncode == 2 and "--set" in c.stderr, f"sinter check library --set: exit {c.returncode}: {c.stderr}")
 
 # An output directory that does not exist is refused before any DEM run.
 checks += 1

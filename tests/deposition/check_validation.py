@@ -13,7 +13,8 @@ homogenisation, compression or peer (default: all). ctest runs each claim as its
 docs/deposition.md gives the measured numbers and why the homogenisation claim is not reproduced yet: on
 this scene the screw's spin empties the 0 g region after move 5 and the flat shaking disc cannot refill it;
 a container sealed at the paper's 0.6 (cases/deposition_d6sealed.toml; cases/deposition_d6rcp.toml, filled
-frictionless to random close packing) keeps the layer but then fails move 1.
+frictionless to random close packing) keeps the layer but then fails move 1; filled frictionless and sealed
+unloaded at d = 4 mm (cases/deposition_d4rcp.toml) it fails move 1 at -1 g only.
 Any directory of bench/deposition/g_levels.py runs can be checked the same way."""
 import json
 import os
