@@ -15,7 +15,8 @@ checks = 0
 scenes = sorted(f for f in glob.glob(os.path.join(CASES, "*.toml")) if os.path.basename(f) != "materials.toml")
 expect(len(scenes) >= 10, f"cases/ holds {len(scenes)} scenes, expected at least 10")
 for scene in scenes:
-    p = run("check", scene)
+    # A scene whose thermal model starts MPI runs with LeakSanitizer off (common.MPI_ENV says why).
+    p = run("check", scene, mpi='"fv3d"' in open(scene).read())
     checks += 2
     expect(p.returncode == 0, f"sinter check {os.path.basename(scene)}: exit {p.returncode}\n{p.stdout}{p.stderr}")
     expect(os.path.basename(scene) in p.stdout, f"sinter check {os.path.basename(scene)}: the report does not name it: {p.stdout!r}")
