@@ -70,8 +70,9 @@ if(NOT SINTER_SANITIZE)
   # and sealed (cases/deposition_d6rcp.toml, session 13) it gives R = 0.009 with the CI scene's spheres, but the
   # 3-5 % squeeze still puts 2-4 centres in the region in move 1. Sealed unloaded at d = 4 mm
   # (cases/deposition_d4rcp.toml, session 14; 5 min per g-level on 2 threads, too slow for the suite) it meets
-  # homogenisation (R = 0.092), compression and move 1 at +1 g and 0 g, but the full bed's free end falls onto the
-  # raised platform at -1 g (16 centres in the region): no one scene here meets every claim. Kept as a
+  # compression and move 1 at +1 g and 0 g, homogenisation only on its line (R = 0.101 +- 0.015 over three seeds),
+  # and the full bed's free end falls onto the raised platform at -1 g (16 centres in the region): no one scene
+  # here meets every claim. Kept as a
   # strict expected failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()
