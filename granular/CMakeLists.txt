@@ -46,3 +46,8 @@ if(SINTER_NATIVE)
     message(STATUS "SINTER_NATIVE: the compiler does not take -march=native; portable build")
   endif()
 endif()
+# The sanitizer build compiles at -O1 (top-level CMakeLists.txt); the DEM kernels keep -O2 there, since
+# the suite's long DEM tests run 1.6-2x slower at -O1 and the kernels are a small part of the build.
+if(SINTER_SANITIZE)
+  target_compile_options(sinter_granular PRIVATE -O2)
+endif()

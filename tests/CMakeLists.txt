@@ -47,12 +47,22 @@ endforeach()
 if(NOT SINTER_SANITIZE)
   set(dep_scene ${PROJECT_SOURCE_DIR}/cases/deposition_d6short.toml)
   set(dep_out ${CMAKE_CURRENT_BINARY_DIR}/deposition_out)
+  # The three g-levels at kappa 1e-4 branch from one bed settled under +1 g, as the paper runs them
+  # (bitwise the runs straight through; it saves two beds, ~50 s of the suite); cohesion acts from t = 0,
+  # so kappa 1e5 runs straight through.
+  set(dep_run ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/run_variant.py ${SINTER_EXE} ${dep_scene})
+  add_test(NAME deposition.bed COMMAND ${dep_run} ${dep_out}/bed_k1e-4 +1 1e-4 --bed)
+  set_tests_properties(deposition.bed PROPERTIES FIXTURES_SETUP deposition_bed TIMEOUT 900)
   foreach(v "+1;1e-4" "0;1e-4" "-1;1e-4" "+1;1e5")
     list(GET v 0 g)
     list(GET v 1 k)
-    add_test(NAME deposition.run_g${g}_k${k}
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/run_variant.py ${SINTER_EXE}
-                     ${dep_scene} ${dep_out}/g${g}_k${k} ${g} ${k})
+    if(k STREQUAL "1e-4")
+      add_test(NAME deposition.run_g${g}_k${k}
+               COMMAND ${dep_run} ${dep_out}/g${g}_k${k} ${g} ${k} --from ${dep_out}/bed_k1e-4)
+      set_tests_properties(deposition.run_g${g}_k${k} PROPERTIES FIXTURES_REQUIRED deposition_bed)
+    else()
+      add_test(NAME deposition.run_g${g}_k${k} COMMAND ${dep_run} ${dep_out}/g${g}_k${k} ${g} ${k})
+    endif()
     set_tests_properties(deposition.run_g${g}_k${k} PROPERTIES FIXTURES_SETUP deposition_runs TIMEOUT 900)
   endforeach()
   foreach(claim move1 homogenisation compression peer)
@@ -87,3 +97,13 @@ add_executable(test_dem unit/test_dem.cpp unit/test_thread_team.cpp)
 target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
 # Passive OpenMP waiting: ctest -j2 on 2 cores would otherwise spin against itself.
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The sanitizer build compiles the test sources themselves at -O0: they set up scenes and assert, the work
+# is in the libraries (compiled at -O1, granular/ at -O2), and -O0 halves their share of that build
+# (test_mesh_dem.cpp: 8.3 s at -O1, 4.6 s at -O0). Not test_dem: its tests drive the contact law's inline
+# templates from the test sources, and DemCohesion's settling ran 48 -> 71 s at -O0.
+if(SINTER_SANITIZE)
+  foreach(t test_unit test_thermal test_fv3d)
+    target_compile_options(${t} PRIVATE -O0)
+  endforeach()
+endif()

@@ -71,10 +71,26 @@ MeshContactFinder::MeshContactFinder(const TriangleMesh& mesh, double bin_size) 
       b0[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((tlo[a] - lo_[a]) / h_)), 0, n_[a] - 1);
       b1[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((thi[a] - lo_[a]) / h_)), 0, n_[a] - 1);
     }
+    // A triangle goes only into the bins it can touch: those whose circumscribed sphere it reaches. Its
+    // bounding box alone puts a long fan triangle of a disc (the window, the platform) into every bin of
+    // the box around its wedge.
+    // A triangle within reach of a centre has a point in one of the bins the query box covers, and that
+    // bin holds it (the mesh's points lie inside the grid, so the query's clamping never drops that bin):
+    // the gathered set still contains every triangle the exact test keeps.
+    const auto& tri = mesh.triangle(t);
+    const Vec3 &va = mesh.vertex(static_cast<std::size_t>(tri[0])), &vb = mesh.vertex(static_cast<std::size_t>(tri[1])),
+               &vc = mesh.vertex(static_cast<std::size_t>(tri[2]));
+    const double half_diagonal = 0.5 * std::sqrt(3.0) * h_ * (1.0 + 1e-9);
     for (std::int64_t i = b0[0]; i <= b1[0]; ++i)
       for (std::int64_t j = b0[1]; j <= b1[1]; ++j)
-        for (std::int64_t k = b0[2]; k <= b1[2]; ++k)
-          bins[static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k)].push_back(static_cast<std::int32_t>(t));
+        for (std::int64_t k = b0[2]; k <= b1[2]; ++k) {
+          const Vec3 centre{lo_[0] + (static_cast<double>(i) + 0.5) * h_, lo_[1] + (static_cast<double>(j) + 0.5) * h_,
+                            lo_[2] + (static_cast<double>(k) + 0.5) * h_};
+          int region = 0;
+          const Vec3 d = sub(centre, closest_point_on_triangle(centre, va, vb, vc, region));
+          if (dot(d, d) <= half_diagonal * half_diagonal)
+            bins[static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k)].push_back(static_cast<std::int32_t>(t));
+        }
   }
   plane_.resize(mesh.triangle_count(), {0.0, 0.0, 0.0, 0.0});
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {

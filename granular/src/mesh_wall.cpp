@@ -15,10 +15,18 @@ MeshWall::MeshWall(std::string name, TriangleMesh reference_mesh, PartKinematics
     : name_(std::move(name)), mesh_(std::make_shared<const TriangleMesh>(std::move(reference_mesh))),
       kin_(std::move(kinematics)), type_(type) {
   finder_ = std::make_unique<MeshContactFinder>(*mesh_, bin_size);
+  // A turn by d theta moves a point by 2 rho sin(|d theta|/2), rho its distance from the axis *line*; the
+  // distance from the axis point (which counts the part's height too) overstated the drift of a tall part
+  // (the outer tube by 1.7x, the inner cylinder by 2.7x) and rebuilt its list that much more often.
   const Vec3& c = kin_.axis_point();
+  const Vec3& a = kin_.axis();
+  const double a_len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
   for (std::size_t v = 0; v < mesh_->vertex_count(); ++v) {
     const Vec3& x = mesh_->vertex(v);
-    max_extent_ = std::max(max_extent_, std::hypot(x[0] - c[0], x[1] - c[1], x[2] - c[2]));
+    const double u[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    const double along = (u[0] * a[0] + u[1] * a[1] + u[2] * a[2]) / a_len;
+    const double u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    max_extent_ = std::max(max_extent_, std::sqrt(std::max(0.0, u2 - along * along)));
   }
 }
 

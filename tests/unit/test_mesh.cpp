@@ -199,6 +199,49 @@ TEST(MeshContact, BinningFindsWhatAFullSearchFinds) {
   EXPECT_GT(total, 100u);
 }
 
+TEST(MeshContact, BinningFindsWhatAFullSearchFindsForTrianglesSpanningManyBins) {
+  // A disc as a fan of 24 long triangles, and long tilted slivers: each spans many bins, and goes only into
+  // the bins it reaches (mesh_contact.cpp). The lists and contacts are those of a single bin.
+  std::vector<Vec3> v{{0.5, 0.5, 0.5}};
+  std::vector<std::array<std::int32_t, 3>> t;
+  for (int k = 0; k < 24; ++k) {
+    const double a = 2 * std::numbers::pi * k / 24;
+    v.push_back({0.5 + 0.5 * std::cos(a), 0.5 + 0.5 * std::sin(a), 0.5});
+    t.push_back({0, 1 + k, 1 + (k + 1) % 24});
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 20; ++k) {
+    const auto b = static_cast<std::int32_t>(v.size());
+    v.push_back({u(rng), u(rng), u(rng)});
+    v.push_back({u(rng), u(rng), u(rng)});
+    v.push_back({v[b][0] + 0.01, v[b][1] + 0.02 * u(rng), v[b][2] - 0.01});
+    t.push_back({b, b + 1, b + 2});
+  }
+  const TriangleMesh m(v, t);
+  const MeshContactFinder binned(m, 0.03), single(m, 10.0);
+  std::vector<MeshContact> a, b;
+  std::vector<std::int32_t> la, lb;
+  std::size_t total = 0, listed = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 c{u(rng), u(rng), k % 2 ? 0.5 + 0.05 * (u(rng) - 0.5) : u(rng)};
+    binned.find(c, 0.02, a);
+    single.find(c, 0.02, b);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].feature, b[i].feature);
+      EXPECT_EQ(a[i].distance, b[i].distance);
+    }
+    binned.triangles_within(c, 0.03, la);
+    single.triangles_within(c, 0.03, lb);
+    EXPECT_EQ(la, lb);
+    total += a.size();
+    listed += la.size();
+  }
+  EXPECT_GT(total, 500u);
+  EXPECT_GT(listed, total);
+}
+
 // ---- Part kinematics ------------------------------------------------------------------------------
 
 
@@ -394,6 +437,35 @@ TEST(MeshWall, FlatMeshPushesExactlyAsTheAnalyticPlane) {
       EXPECT_NEAR(f[3 + a], r.torque_i[a], 1e-12 * scale * 1e-3) << "trial " << trial;
     }
   }
+}
+
+TEST(MeshWall, ATurnMovesATallPartByItsDistanceFromTheAxisLine) {
+  // The list's drift bound: a point at rho from the axis line moves by 2 rho sin(d theta / 2) <= rho d theta,
+  // however high above the axis point it sits. A 60 mm tube 82 mm tall turning at 40 rev/s: rho = 60 mm,
+  // not the 101.6 mm from the axis point at its base.
+  ApparatusGeometry g;
+  PartKinematics k({0, 0, 0}, {0, 0, 1});
+  k.add({MotionKind::Rotation, {0, 0, 0}, 0.025, 0, 0, {1, 0, 0}, 0.0, 1e9});
+  MeshWall tube("tube", make_outer_tube(g), k, 1, 4e-3);
+  double rho = 0.0;
+  for (std::size_t i = 0; i < tube.mesh().vertex_count(); ++i)
+    rho = std::max(rho, std::hypot(tube.mesh().vertex(i)[0], tube.mesh().vertex(i)[1]));
+  ParticleStore p;
+  p.push_back(0.0, 0.0, 0.04, 1e-3, 1);
+  tube.resize(1);
+  tube.build_near(p, 1e-4, 0.0);
+  const double omega = 2 * std::numbers::pi / 0.025, dt = 1e-5;
+  EXPECT_NEAR(tube.drift_since_build(dt), rho * omega * dt, 1e-12);
+  EXPECT_NEAR(tube.max_point_speed(dt), rho * omega, 1e-9);
+  // No point moves farther, and the farthest vertex moves by the chord 2 rho sin(d theta / 2).
+  double farthest = 0.0;
+  const double c = std::cos(omega * dt), s = std::sin(omega * dt);
+  for (std::size_t i = 0; i < tube.mesh().vertex_count(); ++i) {
+    const Vec3& x = tube.mesh().vertex(i);
+    farthest = std::max(farthest, std::hypot(c * x[0] - s * x[1] - x[0], s * x[0] + c * x[1] - x[1]));
+  }
+  EXPECT_LE(farthest, tube.drift_since_build(dt));
+  EXPECT_NEAR(farthest, 2 * rho * std::sin(omega * dt / 2), 1e-15);
 }
 
 TEST(MeshWall, RotatingDiscDragsAParticleAlongItsSurfaceVelocity) {

@@ -116,7 +116,7 @@ private:
   PartKinematics kin_;
   std::unique_ptr<MeshContactFinder> finder_;
   std::int32_t type_;
-  double max_extent_ = 0.0;  // largest distance of a mesh vertex from the axis point (reference frame)
+  double max_extent_ = 0.0;  // largest distance of a mesh vertex from the axis line (reference frame)
   std::vector<std::int32_t> near_;
   // For each near particle, the triangles within its radius + skin at the build (CSR): only they can
   // touch it before the next build, so the force pass tests them alone, without the bins.
