@@ -170,6 +170,15 @@ TEST(MeshContact, InsideAFacetedCylinderASphereTouchesOneFacet) {
   }
 }
 
+// The binned and the single-bin search give the same contacts: features and distances, bit for bit.
+static void expect_same_contacts(const std::vector<MeshContact>& a, const std::vector<MeshContact>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].feature, b[i].feature);
+    EXPECT_EQ(a[i].distance, b[i].distance);
+  }
+}
+
 TEST(MeshContact, BinningFindsWhatAFullSearchFinds) {
   // A random triangle soup: the binned search and a single-bin search give the same contacts.
   std::mt19937_64 rng(11);
@@ -189,11 +198,7 @@ TEST(MeshContact, BinningFindsWhatAFullSearchFinds) {
     const Vec3 c{u(rng), u(rng), u(rng)};
     binned.find(c, 0.04, a);
     single.find(c, 0.04, b);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].feature, b[i].feature);
-      EXPECT_EQ(a[i].distance, b[i].distance);
-    }
+    expect_same_contacts(a, b);
     total += a.size();
   }
   EXPECT_GT(total, 100u);
@@ -227,11 +232,7 @@ TEST(MeshContact, BinningFindsWhatAFullSearchFindsForTrianglesSpanningManyBins) 
     const Vec3 c{u(rng), u(rng), k % 2 ? 0.5 + 0.05 * (u(rng) - 0.5) : u(rng)};
     binned.find(c, 0.02, a);
     single.find(c, 0.02, b);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].feature, b[i].feature);
-      EXPECT_EQ(a[i].distance, b[i].distance);
-    }
+    expect_same_contacts(a, b);
     binned.triangles_within(c, 0.03, la);
     single.triangles_within(c, 0.03, lb);
     EXPECT_EQ(la, lb);
