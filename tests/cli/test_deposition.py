@@ -56,6 +56,11 @@ refused("bad_dem", p, [os.path.join(d, "bad_dem.toml") + ":", "granular.pairs.PS
 p = scene("above", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml",
                                                           extra="region_bottom = 0.03\n")))
 refused("above", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("run",))
+# The same with a DEM run per layer: layer 1's empty region is refused before anything is written, as with
+# one run.
+p = scene("above_every_layer", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml",
+                                                                      extra='region_bottom = 0.03\nrerun = "every_layer"\n')))
+refused("above_every_layer", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("run",))
 
 # sinter check builds the DEM scene (walls, insertion, time-step check) but does not run it: a scene whose dt
 # the check would refuse is refused by both commands; one that only blows up when stepped (dt 100x the safe
