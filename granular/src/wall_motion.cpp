@@ -8,9 +8,6 @@
 namespace sinter::granular {
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 }  // namespace
 
@@ -104,31 +101,5 @@ Pose PartKinematics::pose(double t) const {
 }
 
 Vec3 PartKinematics::rotate(const Vec3& d, double angle) const { return rotate(d, std::cos(angle), std::sin(angle)); }
-
-// cos and sin are even and odd exactly (glibc), so rotating by -angle with (c, -s) gives the bits of rotate(d, -angle).
-Vec3 PartKinematics::rotate(const Vec3& d, double c, double s) const {
-  const Vec3 kd = cross(axis_, d);
-  const double k = dot(axis_, d) * (1.0 - c);
-  return {d[0] * c + kd[0] * s + axis_[0] * k, d[1] * c + kd[1] * s + axis_[1] * k, d[2] * c + kd[2] * s + axis_[2] * k};
-}
-
-Vec3 PartKinematics::to_world(const Vec3& ref, const Pose& p) const {
-  const Vec3 r = rotate({ref[0] - point_[0], ref[1] - point_[1], ref[2] - point_[2]}, p.cos_angle, p.sin_angle);
-  return {r[0] + point_[0] + p.offset[0], r[1] + point_[1] + p.offset[1], r[2] + point_[2] + p.offset[2]};
-}
-
-Vec3 PartKinematics::to_reference(const Vec3& world, const Pose& p) const {
-  const Vec3 r = rotate({world[0] - point_[0] - p.offset[0], world[1] - point_[1] - p.offset[1],
-                         world[2] - point_[2] - p.offset[2]},
-                        p.cos_angle, -p.sin_angle);
-  return {r[0] + point_[0], r[1] + point_[1], r[2] + point_[2]};
-}
-
-Vec3 PartKinematics::velocity_at(const Vec3& x, const Pose& p) const {
-  // The axis moves with the part's translation.
-  const Vec3 r{x[0] - point_[0] - p.offset[0], x[1] - point_[1] - p.offset[1], x[2] - point_[2] - p.offset[2]};
-  const Vec3 w = cross(axis_, r);
-  return {p.velocity[0] + p.omega * w[0], p.velocity[1] + p.omega * w[1], p.velocity[2] + p.omega * w[2]};
-}
 
 }  // namespace sinter::granular

@@ -77,4 +77,31 @@ private:
   std::vector<Motion> motions_;
 };
 
+// The per-contact transforms are inline: the mesh force pass calls them for every near particle each step.
+// cos and sin are even and odd exactly (glibc), so rotating by -angle with (c, -s) gives the bits of rotate(d, -angle).
+inline Vec3 PartKinematics::rotate(const Vec3& d, double c, double s) const {
+  const Vec3 kd = {axis_[1] * d[2] - axis_[2] * d[1], axis_[2] * d[0] - axis_[0] * d[2], axis_[0] * d[1] - axis_[1] * d[0]};
+  const double k = (axis_[0] * d[0] + axis_[1] * d[1] + axis_[2] * d[2]) * (1.0 - c);
+  return {d[0] * c + kd[0] * s + axis_[0] * k, d[1] * c + kd[1] * s + axis_[1] * k, d[2] * c + kd[2] * s + axis_[2] * k};
+}
+
+inline Vec3 PartKinematics::to_world(const Vec3& ref, const Pose& p) const {
+  const Vec3 r = rotate({ref[0] - point_[0], ref[1] - point_[1], ref[2] - point_[2]}, p.cos_angle, p.sin_angle);
+  return {r[0] + point_[0] + p.offset[0], r[1] + point_[1] + p.offset[1], r[2] + point_[2] + p.offset[2]};
+}
+
+inline Vec3 PartKinematics::to_reference(const Vec3& world, const Pose& p) const {
+  const Vec3 r = rotate({world[0] - point_[0] - p.offset[0], world[1] - point_[1] - p.offset[1],
+                         world[2] - point_[2] - p.offset[2]},
+                        p.cos_angle, -p.sin_angle);
+  return {r[0] + point_[0], r[1] + point_[1], r[2] + point_[2]};
+}
+
+inline Vec3 PartKinematics::velocity_at(const Vec3& x, const Pose& p) const {
+  // The axis moves with the part's translation.
+  const Vec3 r{x[0] - point_[0] - p.offset[0], x[1] - point_[1] - p.offset[1], x[2] - point_[2] - p.offset[2]};
+  const Vec3 w = {axis_[1] * r[2] - axis_[2] * r[1], axis_[2] * r[0] - axis_[0] * r[2], axis_[0] * r[1] - axis_[1] * r[0]};
+  return {p.velocity[0] + p.omega * w[0], p.velocity[1] + p.omega * w[1], p.velocity[2] + p.omega * w[2]};
+}
+
 }  // namespace sinter::granular
