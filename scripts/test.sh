@@ -6,20 +6,25 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
+# Each stage's wall time, printed at the end, so a slow CI run shows where its minutes went.
+stages=()
+stage() { local t0=$SECONDS; "$@"; stages+=("$(printf '%5d s  %s' $((SECONDS - t0)) "$*")"); }
+report() { printf 'test.sh: stage times\n'; printf '  %s\n' "${stages[@]}"; printf '%5d s  total\n' "$SECONDS"; }
+trap report EXIT
 
-scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs"
+stage scripts/install-deps.sh
+stage cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+stage cmake --build build -j"$jobs"
+stage ctest --test-dir build --output-on-failure -j"$jobs"
 
 if [[ "${1:-}" != "--fast" ]]; then
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSINTER_SANITIZE=ON
-  cmake --build build-asan -j"$jobs"
+  stage cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSINTER_SANITIZE=ON
+  stage cmake --build build-asan -j"$jobs"
   # Under the sanitizers, four long runs are left to the Release stage: their code runs here in shorter tests
   # (the SJKR law in DemCohesion.TwoSpheresSettle..., the DEM layer hand-off in the other DemDeposition tests,
   # loading and building the case scenes in cli.dem, cli.printer and cli.deposition), and together they took 180 s of the
   # stage's 550 s (2 cores, 2026-12-21), which CI's 20-minute budget cannot spare.
   asan_release_only='^(DemCohesion\.CohesionMakesASettledPackingLooser|DemDeposition\.OneDemRunServesEveryBuildOfTheSameSceneAndRegion|DemDeposition\.EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer|cli\.cases)$'
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$asan_release_only"
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  stage ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$asan_release_only"
 fi

@@ -98,12 +98,16 @@ target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
 # Passive OpenMP waiting: ctest -j2 on 2 cores would otherwise spin against itself.
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
-# The sanitizer build compiles the test sources themselves at -O0: they set up scenes and assert, the work
-# is in the libraries (compiled at -O1, granular/ at -O2), and -O0 halves their share of that build
-# (test_mesh_dem.cpp: 8.3 s at -O1, 4.6 s at -O0). Not test_dem: its tests drive the contact law's inline
-# templates from the test sources, and DemCohesion's settling ran 48 -> 71 s at -O0.
-if(SINTER_SANITIZE)
-  foreach(t test_unit test_thermal test_fv3d)
+# The test sources themselves compile at -O0 under the sanitizers and at -O1 in Release: they set up scenes
+# and assert, the work is in the libraries (at the build type's level; granular/ at -O2 under the
+# sanitizers). That cuts their share of each build by a quarter to a half (test_mesh_dem.cpp: 8.3 s at -O1,
+# 4.6 s at -O0 under ASan; test_sintering_models.cpp 6.1 s at -O3, 4.5 s at -O1). Not test_dem: its tests
+# drive the contact law's inline templates from the test sources (DemCohesion's settling ran 48 -> 71 s at
+# -O0).
+foreach(t test_unit test_thermal test_fv3d)
+  if(SINTER_SANITIZE)
     target_compile_options(${t} PRIVATE -O0)
-  endforeach()
-endif()
+  else()
+    target_compile_options(${t} PRIVATE -O1)
+  endif()
+endforeach()

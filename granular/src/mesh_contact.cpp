@@ -117,7 +117,8 @@ bool MeshContactFinder::beyond_plane(std::int32_t t, const Vec3& c, double reach
   return std::abs(p[0] * c[0] + p[1] * c[1] + p[2] * c[2] - p[3]) > reach * (1.0 + 1e-9);
 }
 
-void MeshContactFinder::gather(const Vec3& c, double reach, std::vector<std::int32_t>& candidates) const {
+void MeshContactFinder::gather(const Vec3& c, double reach, MeshQueryScratch& scratch) const {
+  std::vector<std::int32_t>& candidates = scratch.candidates;
   candidates.clear();
   std::int64_t b0[3], b1[3];
   for (std::size_t a = 0; a < 3; ++a) {
@@ -126,21 +127,34 @@ void MeshContactFinder::gather(const Vec3& c, double reach, std::vector<std::int
     b0[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(lo)), 0, n_[a] - 1);
     b1[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(hi)), 0, n_[a] - 1);
   }
+  // A new mark per query; on wrap-around the marks restart from a cleared array.
+  if (scratch.seen.size() != mesh_.triangle_count()) {
+    scratch.seen.assign(mesh_.triangle_count(), 0);
+    scratch.epoch = 0;
+  }
+  if (++scratch.epoch == 0) {
+    std::fill(scratch.seen.begin(), scratch.seen.end(), 0);
+    scratch.epoch = 1;
+  }
+  const std::uint32_t mark = scratch.epoch;
   for (std::int64_t i = b0[0]; i <= b1[0]; ++i)
     for (std::int64_t j = b0[1]; j <= b1[1]; ++j)
       for (std::int64_t k = b0[2]; k <= b1[2]; ++k) {
         const auto b = static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k);
-        candidates.insert(candidates.end(), bin_tri_.begin() + bin_off_[b], bin_tri_.begin() + bin_off_[b + 1]);
+        for (auto q = bin_off_[b]; q < bin_off_[b + 1]; ++q) {
+          const std::int32_t t = bin_tri_[static_cast<std::size_t>(q)];
+          if (scratch.seen[static_cast<std::size_t>(t)] == mark) continue;
+          scratch.seen[static_cast<std::size_t>(t)] = mark;
+          candidates.push_back(t);
+        }
       }
-  std::sort(candidates.begin(), candidates.end());
-  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 }
 
 void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out,
-                                         std::vector<std::int32_t>& candidates) const {
-  gather(c, reach, candidates);
+                                         MeshQueryScratch& scratch) const {
+  gather(c, reach, scratch);
   out.clear();
-  for (std::int32_t t : candidates) {
+  for (std::int32_t t : scratch.candidates) {
     if (beyond_plane(t, c, reach)) continue;
     const auto& tri = mesh_.triangle(static_cast<std::size_t>(t));
     int region = 0;
@@ -150,11 +164,14 @@ void MeshContactFinder::triangles_within(const Vec3& c, double reach, std::vecto
     const Vec3 d = sub(c, q);
     if (dot(d, d) < reach * reach) out.push_back(t);
   }
+  // Sorted ids, as the lists are kept; sorting the few kept (0.4 per query on the CI scene) instead of the
+  // dozen gathered is what the marks buy.
+  std::sort(out.begin(), out.end());
 }
 
 void MeshContactFinder::find(const Vec3& c, double reach, std::vector<MeshContact>& out) const {
-  gather(c, reach, candidates_);
-  find_among(c, reach, candidates_.data(), candidates_.size(), out);
+  gather(c, reach, scratch_);
+  find_among(c, reach, scratch_.candidates.data(), scratch_.candidates.size(), out);
 }
 
 void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32_t* triangles, std::size_t count,
@@ -192,7 +209,8 @@ void MeshContactFinder::find_among(const Vec3& c, double reach, const std::int32
     raw.push_back(m);
   }
   // Faces first (deepest first), then edges, then vertices; each feature once, from its lowest
-  // triangle (raw is in triangle order, so this is the order a stable sort gives, without its buffer).
+  // triangle. The order is total (ties end on the triangle), so it does not depend on the order the
+  // triangles came in: find() passes them in bin order, the kept lists in id order.
   std::sort(raw.begin(), raw.end(), [](const MeshContact& x, const MeshContact& y) {
     if (x.kind != y.kind) return x.kind < y.kind;
     if (x.kind == MeshFeature::Face && x.distance != y.distance) return x.distance < y.distance;

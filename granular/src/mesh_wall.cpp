@@ -81,7 +81,7 @@ void MeshWall::build_near_part(const double* x, const double* y, const double* z
   part.count.clear();
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3 c = kin_.to_reference({x[i], y[i], z[i]}, build_pose_);
-    finder_->triangles_within(c, radius[i] + skin, part.scratch, part.candidates);
+    finder_->triangles_within(c, radius[i] + skin, part.scratch, part.query);
     if (!part.scratch.empty()) {
       part.near.push_back(static_cast<std::int32_t>(i));
       part.tri.insert(part.tri.end(), part.scratch.begin(), part.scratch.end());

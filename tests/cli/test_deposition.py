@@ -52,15 +52,20 @@ with open(os.path.join(d, "bad_dem.toml"), "w") as f:
 p = scene("bad_dem_build", BUILD.format(kind="SS", dep=DEM.format(scene="bad_dem.toml", extra="")))
 refused("bad_dem", p, [os.path.join(d, "bad_dem.toml") + ":", "granular.pairs.PS_PS.fricton"], commands=("check",))
 
-# A printing region above the bed: its bins are empty, refused naming the bin and the DEM scene.
-p = scene("above", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml",
+# A printing region above the bed: its bins are empty, refused naming the bin and the DEM scene. The bed is
+# half the small layer's spheres inserted below 25 mm and stopped after 0.05 s, a fifth of its settling: none
+# can reach the region at 30 mm, and the refusal needs a bed, not a settled one.
+with open(os.path.join(d, "dem_short.toml"), "w") as f:
+    f.write(open(os.path.join(d, "dem_layer_small.toml")).read().replace("time = 0.25", "time = 0.05")
+            .replace("z_max = 0.05", "z_max = 0.025").replace("count = 300", "count = 150"))
+p = scene("above", BUILD.format(kind="SS", dep=DEM.format(scene="dem_short.toml",
                                                           extra="region_bottom = 0.03\n")))
-refused("above", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("run",))
+refused("above", p, ["holds no particle", "dem_short.toml", "region_bottom"], commands=("run",))
 # The same with a DEM run per layer: layer 1's empty region is refused before anything is written, as with
 # one run.
-p = scene("above_every_layer", BUILD.format(kind="SS", dep=DEM.format(scene="dem_layer_small.toml",
+p = scene("above_every_layer", BUILD.format(kind="SS", dep=DEM.format(scene="dem_short.toml",
                                                                       extra='region_bottom = 0.03\nrerun = "every_layer"\n')))
-refused("above_every_layer", p, ["holds no particle", "dem_layer_small.toml", "region_bottom"], commands=("run",))
+refused("above_every_layer", p, ["holds no particle", "dem_short.toml", "region_bottom"], commands=("run",))
 
 # sinter check builds the DEM scene (walls, insertion, time-step check) but does not run it: a scene whose dt
 # the check would refuse is refused by both commands; one that only blows up when stepped (dt 100x the safe

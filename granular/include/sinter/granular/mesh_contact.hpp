@@ -33,6 +33,15 @@ struct MeshContact {
 // 4-6 edges ab, bc, ca.
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region);
 
+// A caller's scratch for the finder's bin queries, so that several threads can query one finder at once.
+// `seen` marks the triangles already gathered by the current query (its `epoch`): a triangle spanning several
+// of the query's bins is taken once, without sorting the candidates.
+struct MeshQueryScratch {
+  std::vector<std::int32_t> candidates;
+  std::vector<std::uint32_t> seen;
+  std::uint32_t epoch = 0;
+};
+
 class MeshContactFinder {
 public:
   // bin_size: edge of the binning cells (about the particle diameter + skin).
@@ -47,11 +56,11 @@ public:
                   std::vector<MeshContact>& out, std::vector<MeshContact>& raw) const;
   // Triangles closer than `reach` to c (sorted ids).
   void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out) const {
-    triangles_within(c, reach, out, candidates_);
+    triangles_within(c, reach, out, scratch_);
   }
   // The same with the caller's scratch: safe from several threads at once.
   void triangles_within(const Vec3& c, double reach, std::vector<std::int32_t>& out,
-                        std::vector<std::int32_t>& candidates) const;
+                        MeshQueryScratch& scratch) const;
   const TriangleMesh& mesh() const { return mesh_; }
 
 private:
@@ -65,9 +74,10 @@ private:
   // plane than the reach is farther from the triangle, found with one dot product instead of its Voronoi regions.
   std::vector<std::array<double, 4>> plane_;
   bool beyond_plane(std::int32_t t, const Vec3& c, double reach) const;
-  mutable std::vector<std::int32_t> candidates_;  // scratch (not thread-safe: one finder per thread)
+  mutable MeshQueryScratch scratch_;  // not thread-safe: one finder per thread
   mutable std::vector<MeshContact> raw_;
-  void gather(const Vec3& c, double reach, std::vector<std::int32_t>& candidates) const;  // from the bins
+  // The triangles of the bins the box of half-width `reach` around c covers, each once, in bin order.
+  void gather(const Vec3& c, double reach, MeshQueryScratch& scratch) const;
 };
 
 }  // namespace sinter::granular

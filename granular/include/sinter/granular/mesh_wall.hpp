@@ -52,7 +52,8 @@ public:
   // build_near_part on disjoint ranges [begin, end) with a NearPart each (any
   // thread), then finish_near(parts) in range order: the same list as build_near.
   struct NearPart {
-    std::vector<std::int32_t> near, tri, scratch, candidates;
+    std::vector<std::int32_t> near, tri, scratch;
+    MeshQueryScratch query;
     std::vector<std::int64_t> count;  // triangles per near particle
   };
   void begin_near(double time);
