@@ -9,7 +9,8 @@ add_library(sinter_app STATIC
   dem_command.cpp
   analyze_command.cpp
   deposition_library.cpp
-  deposition_library_command.cpp)
+  deposition_library_command.cpp
+  dem_layer_store.cpp)
 target_include_directories(sinter_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinter_app PUBLIC sinter::coupling tomlplusplus::tomlplusplus fmt::fmt
                       nlohmann_json::nlohmann_json sinter_hdf5 Threads::Threads PRIVATE sinter_warnings)

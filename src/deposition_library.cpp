@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "atomic_file.hpp"
+#include "dem_layer_store.hpp"
 #include "hdf5_file.hpp"
 #include "scene_loader.hpp"
 
@@ -22,6 +23,59 @@ void attr(H5File& f, const std::string& obj, const std::string& name, double v, 
   f.attribute(obj, name + "_units", units);
 }
 }  // namespace
+
+void write_dem_layer(H5File& f, const std::string& g, const DemLayer& d) {
+  attr(f, g, "region_radius", d.region.radius, "m");
+  attr(f, g, "region_height", d.region.height, "m");
+  attr(f, g, "region_bottom", d.region.z_bottom, "m");
+  attr(f, g, "axis_x", d.region.axis_x, "m");
+  attr(f, g, "axis_y", d.region.axis_y, "m");
+  attr(f, g, "container_radius", d.region.container_radius, "m");
+  attr(f, g, "solid_volume", d.solid_volume, "m^3");
+  attr(f, g, "region_volume", d.region_volume, "m^3");
+  attr(f, g, "region_local_mean", d.region_local_mean, "1");
+  attr(f, g, "region_local_std", d.region_local_std, "1");
+  attr(f, g, "dem_time", d.dem_time, "s");
+  attr(f, g, "mean_diameter", d.mean_diameter, "m");
+  f.attribute(g, "region_particles", d.region_particles);
+  f.attribute(g, "dem_particles", d.dem_particles);
+  f.write(g + "/packing", d.packing, "1");
+  f.write(g + "/particles", d.particles, "1");
+  f.write(g + "/used", d.used, "1");
+  f.write(g + "/local_mean", d.local_mean, "1");
+  f.write(g + "/local_std", d.local_std, "1");
+  f.write(g + "/coverage", d.coverage, "1");
+}
+
+DemLayer read_dem_layer(const H5File& f, const std::string& g) {
+  DemLayer d;
+  d.region.radius = f.attribute_double(g, "region_radius");
+  d.region.height = f.attribute_double(g, "region_height");
+  d.region.z_bottom = f.attribute_double(g, "region_bottom");
+  d.region.axis_x = f.attribute_double(g, "axis_x");
+  d.region.axis_y = f.attribute_double(g, "axis_y");
+  d.region.container_radius = f.attribute_double(g, "container_radius");
+  d.solid_volume = f.attribute_double(g, "solid_volume");
+  d.region_volume = f.attribute_double(g, "region_volume");
+  d.region_local_mean = f.attribute_double(g, "region_local_mean");
+  d.region_local_std = f.attribute_double(g, "region_local_std");
+  d.dem_time = f.attribute_double(g, "dem_time");
+  d.mean_diameter = f.attribute_double(g, "mean_diameter");
+  d.region_particles = f.attribute_int(g, "region_particles");
+  d.dem_particles = f.attribute_int(g, "dem_particles");
+  d.packing = f.read_doubles(g + "/packing");
+  d.particles = f.read_int64(g + "/particles");
+  d.used = f.read_int64(g + "/used");
+  d.local_mean = f.read_doubles(g + "/local_mean");
+  d.local_std = f.read_doubles(g + "/local_std");
+  d.coverage = f.read_doubles(g + "/coverage");
+  d.region.bins = d.packing.size();
+  if (d.packing.empty() || d.particles.size() != d.packing.size() || d.used.size() != d.packing.size() ||
+      d.local_mean.size() != d.packing.size() || d.local_std.size() != d.packing.size() ||
+      d.coverage.size() != d.packing.size())
+    throw std::invalid_argument(g + ": inconsistent bin counts");
+  return d;
+}
 
 void write_deposition_library(const fs::path& path, const DemLibrary& lib, const std::string& dem_scene,
                               const std::string& library_scene) {
@@ -41,26 +95,7 @@ void write_deposition_library(const fs::path& path, const DemLibrary& lib, const
       attr(f, g, "kappa", e.kappa, "J/m^3");
       attr(f, g, "g_level", e.g_level, "g (the DEM scene's gravity = +1)");
       f.attribute(g, "layer", static_cast<std::int64_t>(e.layer));
-      attr(f, g, "region_radius", d.region.radius, "m");
-      attr(f, g, "region_height", d.region.height, "m");
-      attr(f, g, "region_bottom", d.region.z_bottom, "m");
-      attr(f, g, "axis_x", d.region.axis_x, "m");
-      attr(f, g, "axis_y", d.region.axis_y, "m");
-      attr(f, g, "container_radius", d.region.container_radius, "m");
-      attr(f, g, "solid_volume", d.solid_volume, "m^3");
-      attr(f, g, "region_volume", d.region_volume, "m^3");
-      attr(f, g, "region_local_mean", d.region_local_mean, "1");
-      attr(f, g, "region_local_std", d.region_local_std, "1");
-      attr(f, g, "dem_time", d.dem_time, "s");
-      attr(f, g, "mean_diameter", d.mean_diameter, "m");
-      f.attribute(g, "region_particles", d.region_particles);
-      f.attribute(g, "dem_particles", d.dem_particles);
-      f.write(g + "/packing", d.packing, "1");
-      f.write(g + "/particles", d.particles, "1");
-      f.write(g + "/used", d.used, "1");
-      f.write(g + "/local_mean", d.local_mean, "1");
-      f.write(g + "/local_std", d.local_std, "1");
-      f.write(g + "/coverage", d.coverage, "1");
+      write_dem_layer(f, g, d);
     }
   });
 }
@@ -81,31 +116,7 @@ DemLibrary read_deposition_library(const fs::path& path) {
       e.kappa = f.attribute_double(g, "kappa");
       e.g_level = f.attribute_double(g, "g_level");
       e.layer = static_cast<int>(f.attribute_int(g, "layer"));
-      d.region.radius = f.attribute_double(g, "region_radius");
-      d.region.height = f.attribute_double(g, "region_height");
-      d.region.z_bottom = f.attribute_double(g, "region_bottom");
-      d.region.axis_x = f.attribute_double(g, "axis_x");
-      d.region.axis_y = f.attribute_double(g, "axis_y");
-      d.region.container_radius = f.attribute_double(g, "container_radius");
-      d.solid_volume = f.attribute_double(g, "solid_volume");
-      d.region_volume = f.attribute_double(g, "region_volume");
-      d.region_local_mean = f.attribute_double(g, "region_local_mean");
-      d.region_local_std = f.attribute_double(g, "region_local_std");
-      d.dem_time = f.attribute_double(g, "dem_time");
-      d.mean_diameter = f.attribute_double(g, "mean_diameter");
-      d.region_particles = f.attribute_int(g, "region_particles");
-      d.dem_particles = f.attribute_int(g, "dem_particles");
-      d.packing = f.read_doubles(g + "/packing");
-      d.particles = f.read_int64(g + "/particles");
-      d.used = f.read_int64(g + "/used");
-      d.local_mean = f.read_doubles(g + "/local_mean");
-      d.local_std = f.read_doubles(g + "/local_std");
-      d.coverage = f.read_doubles(g + "/coverage");
-      d.region.bins = d.packing.size();
-      if (d.packing.empty() || d.particles.size() != d.packing.size() || d.used.size() != d.packing.size() ||
-          d.local_mean.size() != d.packing.size() || d.local_std.size() != d.packing.size() ||
-          d.coverage.size() != d.packing.size())
-        throw std::invalid_argument(g + ": inconsistent bin counts");
+      d = read_dem_layer(f, g);
       lib.entries.push_back(std::move(e));
     }
   } catch (const std::invalid_argument& e) {
@@ -126,6 +137,15 @@ coupling::ParameterValues AppDepositionInput::load_dem_scene(const fs::path& pat
 }
 
 DemLibrary AppDepositionInput::load_library(const fs::path& path) const { return read_deposition_library(path); }
+
+std::optional<DemLayer> AppDepositionInput::stored_dem_layer(const std::string& key) const {
+  DemLayerStore* s = dem_layer_store();
+  return s ? s->find(key) : std::nullopt;
+}
+
+void AppDepositionInput::keep_dem_layer(const std::string& key, const DemLayer& layer) const {
+  if (DemLayerStore* s = dem_layer_store()) s->keep(key, layer);
+}
 
 void install_deposition_input() {
   static const AppDepositionInput input;

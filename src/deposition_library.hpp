@@ -3,12 +3,20 @@
 // coupling/ reads no files, the app reads DEM scenes (scene_loader) and
 // libraries (here) for the `dem` and `library` deposition models.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sinter/coupling/dem_layer.hpp"
 
 namespace sinter::app {
+class H5File;
+
+// One coarse-grained DEM layer as a group of `f` (attributes with units, per-bin datasets): the library's
+// entries and the run's DEM layer store (dem_layer_store.hpp) share it. read throws std::invalid_argument
+// for inconsistent bin counts.
+void write_dem_layer(H5File& f, const std::string& group, const coupling::DemLayer& layer);
+coupling::DemLayer read_dem_layer(const H5File& f, const std::string& group);
 
 // Writes every entry, units as HDF5 attributes, atomically (temporary name, renamed into place).
 void write_deposition_library(const std::filesystem::path& path, const coupling::DemLibrary& lib,
@@ -21,6 +29,9 @@ public:
   coupling::ParameterValues load_dem_scene(const std::filesystem::path& path,
                                            const std::vector<std::string>& overrides) const override;
   coupling::DemLibrary load_library(const std::filesystem::path& path) const override;
+  // Through the store set_dem_layer_store installs (dem_layer_store.hpp); none: nothing kept.
+  std::optional<coupling::DemLayer> stored_dem_layer(const std::string& key) const override;
+  void keep_dem_layer(const std::string& key, const coupling::DemLayer& layer) const override;
 };
 
 // Installs the app's DepositionInput (once, for the process).

@@ -50,6 +50,9 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
   j["scene_name"] = info.scene_name;
   j["scene_hash"] = info.scene_hash;
   j["resumed"] = info.resumed;
+  if (info.dem_layers_computed + info.dem_layers_reused > 0)
+    j["dem_layers"] = {{"computed", info.dem_layers_computed}, {"reused", info.dem_layers_reused},
+                       {"file", "dem_layers.h5"}};
   j["wall_seconds"] = info.wall_seconds;
   j["units"] = {{"density", "1 (solid volume fraction)"}, {"temperature", "K"}, {"length", "m"},
                 {"energy_per_area", "J/m^2"}, {"energy", "J"}, {"time", "s"}, {"pressure", "Pa"},

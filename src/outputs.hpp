@@ -18,6 +18,8 @@ struct RunInfo {
   double printing_area = 0.0;  // m^2
   bool resumed = false;
   double degradation_temperature = 0.0;  // K, over-heating threshold of the powder (0: none)
+  long dem_layers_computed = 0;  // DEM depositions run by this process (deposition.model = "dem")
+  long dem_layers_reused = 0;    // taken from dem_layers.h5 on resume instead
 };
 
 std::string summary_json(const coupling::BuildState& state, const RunInfo& info);

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "atomic_file.hpp"
+#include "dem_layer_store.hpp"
 #include "commands.hpp"
 #include "sinter/thermal/petsc_session.hpp"
 #include "outputs.hpp"
@@ -44,7 +45,17 @@ private:
   bool writer_;
 };
 
-const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5"};
+const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
+                                "dem_layers.h5"};
+constexpr const char* kDemLayers = "dem_layers.h5";
+
+// The store is the app's DepositionInput's for the length of one run.
+struct StoreInstalled {
+  explicit StoreInstalled(DemLayerStore& s) { set_dem_layer_store(&s); }
+  ~StoreInstalled() { set_dem_layer_store(nullptr); }
+  StoreInstalled(const StoreInstalled&) = delete;
+  StoreInstalled& operator=(const StoreInstalled&) = delete;
+};
 }  // namespace
 
 namespace {
@@ -102,6 +113,15 @@ int run_command(const RunOptions& o) {
     state = read_checkpoint(o.out / "checkpoint.h5", scene.hash, &wall_before, scene.input_files);
     have_checkpoint = true;
   }
+  // The DEM layers computed before a stop are reused, not rerun (the checkpoint above has refused a
+  // changed DEM scene). Under mpirun (fv3d) every rank runs the build; only rank 0 writes.
+  const bool writer = thermal::PetscSession::rank() == 0;
+  DemLayerStore dem_layers;
+  const StoreInstalled installed(dem_layers);
+  if (o.resume) {
+    dem_layers.load(o.out / kDemLayers);
+    if (writer) dem_layers.attach(o.out / kDemLayers);
+  }
   std::unique_ptr<coupling::Build> build;
   try {
     build = std::make_unique<coupling::Build>(scene.scene, scene.materials);
@@ -109,8 +129,6 @@ int run_command(const RunOptions& o) {
     throw InputError(scene.path.string() + ": " + e.what());
   }
 
-  // Under mpirun (fv3d) every rank runs the build; only rank 0 writes.
-  const bool writer = thermal::PetscSession::rank() == 0;
   if (o.resume) {
     if (!have_checkpoint) state = build->initial_state();  // killed before the first layer finished
     if (fs::exists(o.out / "summary.json") && state.layers_done >= build->total_layers()) {
@@ -123,6 +141,7 @@ int run_command(const RunOptions& o) {
     for (const char* f : kOutputs) fs::remove(o.out / f);
     write_text_atomic(o.out / "materials.resolved.toml", scene.resolved_materials_toml);
     write_text_atomic(o.out / "scene.resolved.toml", scene.resolved_scene_toml);
+    dem_layers.attach(o.out / kDemLayers);  // the layer the build computed already, and those to come
     state = build->initial_state();
   } else {
     state = build->initial_state();
@@ -139,6 +158,8 @@ int run_command(const RunOptions& o) {
   info.scene_hash = scene.hash;
   info.printing_area = build->printing_area();
   info.resumed = o.resume;
+  info.dem_layers_computed = dem_layers.computed();
+  info.dem_layers_reused = dem_layers.reused();
   write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
   const auto* ps = build->context().powder_sintering;
   info.degradation_temperature = ps ? ps->degradation_temperature : 0.0;

@@ -81,10 +81,34 @@ edited = tmpdir("resume_dem_edited")
 shutil.rmtree(edited)
 shutil.copytree(dem_out, edited)
 
+# The DEM layer the killed run computed is in its dem_layers.h5 (units as attributes).
+with h5py.File(os.path.join(dem_out, "dem_layers.h5"), "r") as f:
+    checks += 1
+    expect(int(f.attrs["layers"]) == 1 and "dem_layer_small.toml" in str(f["layers/0000"].attrs["key"]) and
+           f["layers/0000/packing"].attrs["units"] in (b"1", "1") and
+           f["layers/0000"].attrs["region_height_units"] in (b"m", "m"),
+           f"dem_layers.h5 of the killed run: {dict(f.attrs)}")
+# A damaged store is refused before anything runs: exit 2 naming the file; the run is left as it was.
+damaged = tmpdir("resume_dem_damaged")
+shutil.rmtree(damaged)
+shutil.copytree(dem_out, damaged)
+with open(os.path.join(damaged, "dem_layers.h5"), "wb") as f:
+    f.write(b"not hdf5")
+r = run("run", "--resume", damaged, "-q")
+checks += 1
+expect(r.returncode == 2 and os.path.join(damaged, "dem_layers.h5") in r.stderr and "remove the file" in r.stderr
+       and not os.path.exists(os.path.join(damaged, "summary.json")),
+       f"resume with a damaged dem_layers.h5: exit {r.returncode}, expected 2 naming the file; {r.stderr}")
+
 run("run", "--resume", dem_out, "-q", check=0)
 a, b = load_summary(dem_ref), load_summary(dem_out)
 checks += 1
 expect(a["layers"] == b["layers"], "DEM build: per-layer results (deposited profiles included) differ after resume")
+# The resume took the DEM layer from dem_layers.h5 instead of rerunning the DEM.
+checks += 1
+expect(a["dem_layers"]["computed"] == 1 and a["dem_layers"]["reused"] == 0 and
+       b["dem_layers"]["computed"] == 0 and b["dem_layers"]["reused"] == 1,
+       f"DEM layers computed/reused: straight run {a['dem_layers']}, resumed {b['dem_layers']}")
 checks += 1
 expect(all(l["deposited"]["stats"] is not None for l in b["layers"]), "DEM build: resumed layers lost their statistics")
 with h5py.File(os.path.join(dem_ref, "fields.h5"), "r") as f1, h5py.File(os.path.join(dem_out, "fields.h5"), "r") as f2:

@@ -76,13 +76,21 @@ DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
       if (const auto it = g_layers.find(run_key); it != g_layers.end()) cached_ = it->second;
     }
     if (cached_.packing.empty()) {
-      cached_ = run(1);
+      cached_ = computed_or_stored(1);
       const std::lock_guard lock(g_layer_mutex);
       g_layers.emplace(run_key, cached_);
     }
     cached_layer_ = 1;
     fresh_layer_from_dem(cached_, proto_, scene_.string());  // refuse an empty bin now
   }
+}
+
+DemLayer DemDeposition::computed_or_stored(int layer_index) const {
+  const std::string key = layer_key(scene_, region_) + "|layer " + std::to_string(layer_index);
+  if (auto stored = deposition_input().stored_dem_layer(key)) return *std::move(stored);
+  DemLayer layer = run(layer_index);
+  deposition_input().keep_dem_layer(key, layer);
+  return layer;
 }
 
 DemLayer DemDeposition::run(int layer_index) const {
@@ -107,7 +115,7 @@ FreshLayer DemDeposition::deposit(const BuildState&, int layer_index) {
     return nominal;
   }
   if (every_layer_ && cached_layer_ != layer_index) {
-    cached_ = run(layer_index);
+    cached_ = computed_or_stored(layer_index);
     cached_layer_ = layer_index;
   }
   return fresh_layer_from_dem(cached_, proto_, scene_.string());

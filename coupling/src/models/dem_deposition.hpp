@@ -26,6 +26,8 @@ public:
 
 private:
   DemLayer run(int layer_index) const;
+  // The layer kept by this run before it was stopped (a resume), else run(layer_index), then kept.
+  DemLayer computed_or_stored(int layer_index) const;
   std::filesystem::path scene_;
   ParameterValues base_;          // the DEM scene as given
   bool every_layer_ = false;

@@ -9,6 +9,7 @@
 // HDF5 come through a DepositionInput the application installs.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,17 @@ public:
                                          const std::vector<std::string>& overrides) const = 0;
   // A deposition library (HDF5). Throws std::invalid_argument naming the file.
   virtual DemLibrary load_library(const std::filesystem::path& path) const = 0;
+  // The DEM layers of a run survive its stop: the `dem` model keeps each layer it computes under a key
+  // (its DEM scene, printing region and layer), and a resumed run gets it back instead of rerunning the
+  // DEM. The defaults keep nothing (a sweep, a library build).
+  virtual std::optional<DemLayer> stored_dem_layer(const std::string& key) const {
+    (void)key;
+    return std::nullopt;
+  }
+  virtual void keep_dem_layer(const std::string& key, const DemLayer& layer) const {
+    (void)key;
+    (void)layer;
+  }
 };
 
 // The application installs its reader once, before building models that need
