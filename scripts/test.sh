@@ -8,7 +8,12 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 # Each stage's wall time, printed at the end, so a slow CI run shows where its minutes went.
 stages=()
-stage() { local t0=$SECONDS; "$@"; stages+=("$(printf '%5d s  %s' $((SECONDS - t0)) "$*")"); }
+stage() {
+  local t0=$SECONDS rc=0
+  "$@" || rc=$?
+  stages+=("$(printf '%5d s  %s%s' $((SECONDS - t0)) "$*" "$( ((rc)) && echo " (failed: exit $rc)")")")
+  return $rc
+}
 report() { printf 'test.sh: stage times\n'; printf '  %s\n' "${stages[@]}"; printf '%5d s  total\n' "$SECONDS"; }
 trap report EXIT
 

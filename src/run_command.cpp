@@ -114,14 +114,10 @@ int run_command(const RunOptions& o) {
     have_checkpoint = true;
   }
   // The DEM layers computed before a stop are reused, not rerun (the checkpoint above has refused a
-  // changed DEM scene). Under mpirun (fv3d) every rank runs the build; only rank 0 writes.
-  const bool writer = thermal::PetscSession::rank() == 0;
+  // changed DEM scene).
   DemLayerStore dem_layers;
   const StoreInstalled installed(dem_layers);
-  if (o.resume) {
-    dem_layers.load(o.out / kDemLayers);
-    if (writer) dem_layers.attach(o.out / kDemLayers);
-  }
+  if (o.resume) dem_layers.load(o.out / kDemLayers);
   std::unique_ptr<coupling::Build> build;
   try {
     build = std::make_unique<coupling::Build>(scene.scene, scene.materials);
@@ -129,7 +125,11 @@ int run_command(const RunOptions& o) {
     throw InputError(scene.path.string() + ": " + e.what());
   }
 
+  // Under mpirun (fv3d) every rank runs the build; only rank 0 writes. Asked after the Build is made: the
+  // fv3d model is what starts MPI.
+  const bool writer = thermal::PetscSession::rank() == 0;
   if (o.resume) {
+    if (writer) dem_layers.attach(o.out / kDemLayers);  // kept layers from here on are written at once
     if (!have_checkpoint) state = build->initial_state();  // killed before the first layer finished
     if (fs::exists(o.out / "summary.json") && state.layers_done >= build->total_layers()) {
       fmt::print("{}: run already complete\n", o.out.string());

@@ -81,8 +81,8 @@ if(NOT SINTER_SANITIZE)
   # 3-5 % squeeze still puts 2-4 centres in the region in move 1. Sealed unloaded at d = 4 mm
   # (cases/deposition_d4rcp.toml, session 14; 5 min per g-level on 2 threads, too slow for the suite) it meets
   # compression and move 1 at +1 g and 0 g, homogenisation only on its line (R = 0.101 +- 0.015 over three seeds),
-  # and the full bed's free end falls onto the raised platform at -1 g (16 centres in the region): no one scene
-  # here meets every claim. Kept as a
+  # and the full bed's free end falls onto the raised platform at -1 g (16 centres in the region; at the
+  # paper's own d = 2 mm, sealed full, 189 in session 16): no one scene here meets every claim. Kept as a
   # strict expected failure: when the model reproduces the paper, this test fails and must be turned into a plain one.
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()
