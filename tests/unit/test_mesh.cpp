@@ -2,6 +2,8 @@
 // detection against the analytic plane, edge and vertex distances.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -241,6 +243,41 @@ TEST(MeshContact, BinningFindsWhatAFullSearchFindsForTrianglesSpanningManyBins) 
   }
   EXPECT_GT(total, 500u);
   EXPECT_GT(listed, total);
+}
+
+TEST(MeshContact, AQueryScratchGivesTheSameListsAcrossItsMarksWrapAround) {
+  // The marks that take a triangle once per query (MeshQueryScratch) restart from a cleared array when the
+  // 32-bit epoch wraps. Started 3 queries before the wrap, a scratch gives over 6 queries (a triangle seen
+  // before and after the wrap included) the lists a fresh scratch gives, which equal a single-bin search.
+  std::vector<Vec3> v;
+  std::vector<std::array<std::int32_t, 3>> t;
+  for (int k = 0; k < 8; ++k) {  // a strip of long triangles along x, each spanning several 0.1 bins
+    const double y = 0.1 * k;
+    const auto b = static_cast<std::int32_t>(v.size());
+    v.insert(v.end(), {{0.0, y, 0.0}, {1.0, y, 0.0}, {0.5, y + 0.05, 0.02}});
+    t.push_back({b, b + 1, b + 2});
+  }
+  const TriangleMesh m(v, t);
+  const MeshContactFinder binned(m, 0.1), single(m, 10.0);
+  MeshQueryScratch wrapping;
+  // Half the triangles marked by the last query before these, half never since the array was cleared (0):
+  // marks never exceed the epoch. A query that used 0 as its mark would skip the latter.
+  wrapping.epoch = std::numeric_limits<std::uint32_t>::max() - 3;
+  for (std::size_t k = 0; k < m.triangle_count(); ++k) wrapping.seen.push_back(k % 2 ? wrapping.epoch : 0u);
+  std::vector<std::int32_t> a, b, c;
+  std::size_t listed = 0;
+  for (int q = 0; q < 6; ++q) {
+    const Vec3 at{0.3 + 0.05 * q, 0.1 * (q % 3), 0.01};
+    binned.triangles_within(at, 0.15, a, wrapping);
+    MeshQueryScratch fresh;
+    binned.triangles_within(at, 0.15, b, fresh);
+    single.triangles_within(at, 0.15, c);
+    EXPECT_EQ(a, b) << "query " << q;
+    EXPECT_EQ(a, c) << "query " << q;
+    listed += a.size();
+  }
+  EXPECT_EQ(wrapping.epoch, 3u);  // wrapped once: 0 is skipped
+  EXPECT_GE(listed, 12u);        // each query lists 2-3 triangles, so the marks are exercised
 }
 
 // ---- Part kinematics ------------------------------------------------------------------------------

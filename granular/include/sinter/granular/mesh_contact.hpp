@@ -35,7 +35,8 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 
 // A caller's scratch for the finder's bin queries, so that several threads can query one finder at once.
 // `seen` marks the triangles already gathered by the current query (its `epoch`): a triangle spanning several
-// of the query's bins is taken once, without sorting the candidates.
+// of the query's bins is taken once, without sorting the candidates. Marks never exceed the epoch (only
+// gather writes them); when it wraps they are cleared.
 struct MeshQueryScratch {
   std::vector<std::int32_t> candidates;
   std::vector<std::uint32_t> seen;
