@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The deposition peer's comparison: our `sinter dem` branch and the LIGGGHTS run, after every move.
 
-  compare.py SINTER OURS LIG [--label TEXT]     (/usr/bin/python3: needs h5py)
+  compare.py SINTER OURS LIG [--label TEXT] [--diameter D] [--gap H] [--final]     (/usr/bin/python3: needs h5py)
 
 OURS is our branch's run directory (run with --set granular.snapshot_interval=0.001, so that every output
 step has a snapshot); LIG the LIGGGHTS working directory (post/after_<move>.txt and post/snap_*.txt,
@@ -11,7 +11,10 @@ printing region (r < 30 mm, z < 10 mm), under the platform (r < 32.5 mm, z < 20.
 kept cells from `sinter analyze` on a CSV of that state, with the container, region, rings, platform and
 cell rules of the scene's [granular.analysis] (checked first against OURS' own summary.json records). Then the
 mean radial and tangential velocity under the platform from the end of the screw's turn (move 5) on, as
-bench/deposition/spin_out.py prints them.
+bench/deposition/spin_out.py prints them (when the runs reach the end of move 6). D (default 0.006 m, the
+CI scene's) sets the analysis' region in diameters; H (default 0.0205 m, the CI scene's rise) the height of
+"under the platform". --final compares the runs' last states instead (OURS' checkpoint.h5 and its last
+packing record, LIG's post/end.txt), for a branch run without per-step snapshots; their steps may differ by one.
 """
 import argparse
 import glob
@@ -38,9 +41,9 @@ def ours_snapshots(run):
     return out
 
 
-def read_ours(path):
+def read_ours(path, group="/"):
     with h5py.File(path, "r") as h:
-        return {k: h[k][:] for k in ("x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "radius", "type")}
+        return {k: h[group][k][:] for k in ("x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "radius", "type")}
 
 
 def read_lig(path):
@@ -84,13 +87,40 @@ def analyze(sinter, p, platform_z, tmp):
     return j["phi_mean"], j["used"], j["particles"], j["solid_fraction"]
 
 
+def compare_final(a):
+    sched = json.load(open(os.path.join(a.lig, "schedule.json")))
+    rec = json.load(open(os.path.join(a.ours, "summary.json")))["packing_analysis"]["records"][-1]
+    ck = os.path.join(a.ours, "checkpoint.h5")
+    with h5py.File(ck, "r") as h:
+        step = int(h.attrs["steps"])
+    if abs(step - sched["end_step"]) > 1 or abs(rec["step"] - step) > 1:
+        sys.exit(f"ours ends at step {step} (last record {rec['step']}), the deck at {sched['end_step']}: not one state")
+    po, pl = read_ours(ck, "particles"), read_lig(os.path.join(a.lig, "post", "end.txt"))
+    with tempfile.TemporaryDirectory() as tmp:
+        o, l = analyze(a.sinter, po, rec["platform_z"], tmp), analyze(a.sinter, pl, rec["platform_z"], tmp)
+    co, cl = counts(po), counts(pl)
+    t = lambda phi: "-" if phi[1] == 0 else f"{phi[0]:.3f}"  # noqa: E731
+    print(f"{a.label}last state (ours step {step}, LIGGGHTS step {sched['end_step']}; region r < {R_REG * 1e3:g} mm, "
+          f"z < {H_REG * 1e3:g} mm; under the platform r < {R_PLAT * 1e3:g} mm, z < {GAP * 1e3:g} mm)")
+    print("| engine | region | under | <phi> | cells | sf |")
+    print("|---|---|---|---|---|---|")
+    for name, c, phi in (("ours", co, o), ("LIGGGHTS", cl, l)):
+        print(f"| {name} | {c[0]} | {c[1]} | {t(phi)} | {phi[1]} | {phi[3]:.3f} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("sinter")
     ap.add_argument("ours")
     ap.add_argument("lig")
     ap.add_argument("--label", default="")
+    ap.add_argument("--diameter", type=float, default=D)
+    ap.add_argument("--gap", type=float, default=GAP)
+    ap.add_argument("--final", action="store_true")
     a = ap.parse_args()
+    globals().update(D=a.diameter, GAP=a.gap)
+    if a.final:
+        return compare_final(a)
     sched = json.load(open(os.path.join(a.lig, "schedule.json")))
     summ = json.load(open(os.path.join(a.ours, "summary.json")))
     records = {r["step"]: r for r in summ["packing_analysis"]["records"]}
@@ -112,12 +142,14 @@ def main():
             rows.append((name, step, pz, counts(po), o_phi, counts(pl), analyze(a.sinter, pl, pz, tmp)))
     t = lambda phi: "-" if phi[1] == 0 else f"{phi[0]:.3f}"  # noqa: E731
     print(f"{a.label}after each move (both at the step where sinter dem analyses it; region r < 30 mm, z < 10 mm; "
-          f"under the platform r < 32.5 mm, z < 20.5 mm; <phi> over the kept Voronoi cells, sinter analyze)")
+          f"under the platform r < 32.5 mm, z < {GAP * 1e3:g} mm; <phi> over the kept Voronoi cells, sinter analyze)")
     print("| move | step | ours: region | under | <phi> | cells | sf | LIGGGHTS: region | under | <phi> | cells | sf |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, step, pz, co, po, cl, pl in rows:
         print(f"| {name} | {step} | {co[0]} | {co[1]} | {t(po)} | {po[1]} | {po[3]:.3f} | {cl[0]} | {cl[1]} | {t(pl)} | {pl[1]} | {pl[3]:.3f} |")
     # the spin-out after the screw: every LIGGGHTS snapshot from the end of move 5 to the end of move 6
+    if not {"5", "6"} <= set(sched["analysis_steps"]):
+        return
     s5, s6 = sched["analysis_steps"]["5"], sched["analysis_steps"]["6"]
     lig = {int(os.path.basename(f)[5:-4]): f for f in glob.glob(os.path.join(a.lig, "post", "snap_*.txt"))}
     steps = [s5] + sorted(s for s in lig if s5 < s <= s6)[1::2]  # every 10 ms

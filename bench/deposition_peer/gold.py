@@ -3,7 +3,7 @@
 
   gold.py [PEER_DIR] [--out FILE]     (/usr/bin/python3: compare.py needs h5py)
 
-Per g-level (0 and +1, each where its runs exist): the centres in the printing region (r < 30 mm,
+Per g-level (0, +1 and -1, each where its runs exist): the centres in the printing region (r < 30 mm,
 z < 10 mm) after every move, for LIGGGHTS at skins 1.0, 0.8 and 1.2 mm (lig_g{G}, lig_g{G}_skin*) and for our
 branch at reorder_interval 10, 7 and 13 (ours_g{G}, ours_g{G}_reorder*). These six runs differ only in the
 order of their sums; check_validation.py's `peer` claim compares the CI run with LIGGGHTS' mean within 3x
@@ -20,7 +20,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 from compare import counts, read_lig  # noqa: E402
 
-LEVELS = {"0": ("0", "g0_k1e-4"), "+1": ("1", "g+1_k1e-4")}  # gold key: (run.sh's G, the CI run it checks)
+LEVELS = {"0": ("0", "g0_k1e-4"), "+1": ("1", "g+1_k1e-4"), "-1": ("-1", "g-1_k1e-4")}  # gold key: (run.sh's G, the CI run it checks)
 LIG = {"skin 1.0 mm (reference)": "", "skin 0.8 mm": "_skin0.0008", "skin 1.2 mm": "_skin0.0012"}
 OURS = {"reorder_interval 10 (the scene's)": "", "reorder_interval 7": "_reorder7", "reorder_interval 13": "_reorder13"}
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Is the 0 g layer lost in LIGGGHTS 3.8.0 too? The CI deposition scene (cases/deposition_d6short.toml) run by
 # LIGGGHTS from our settled +1 g bed, against our own branch from the same bed, move by move (README.md).
-#   bench/deposition_peer/run.sh [BUILD_DIR] [G_LEVELS]      G_LEVELS: "0" (default) or "0 1" (+1 g control)
+#   bench/deposition_peer/run.sh [BUILD_DIR] [G_LEVELS]      G_LEVELS: "0" (default), "0 1" (+1 g control), "-1"
+# Another scene of the same apparatus: SCENE=cases/deposition_d4rcp.toml OUT=runs/peer_d4rcp UNTIL=0.402
+#   DIAMETER=0.004 GAP=0.020 run.sh build "-1 0 1"   (UNTIL: both engines stop there; default the scene's time)
 # Steps (each skipped when its output exists; delete runs/peer_dep to redo all): the bed (bench/deposition/
 # g_levels.py's: +1 g to 10 steps before T), the walls exported at the bed's time, the LIGGGHTS inputs, per
 # g-level LIGGGHTS and our branch (1 core each, nice 19, one at a time), then the comparison tables.
@@ -12,9 +14,11 @@ build=$(cd "${1:-$root/build}" && pwd)
 levels=${2:-0}
 sinter="$build/sinter"
 py=/usr/bin/python3   # h5py
-scene="$root/cases/deposition_d6short.toml"
-out="$root/runs/peer_dep"
+scene=$(realpath "${SCENE:-$root/cases/deposition_d6short.toml}")
+out=$(realpath -m "${OUT:-$root/runs/peer_dep}")
 mkdir -p "$out"
+until=${UNTIL:-$(sed -n 's/^time = \([0-9.eE+-]*\).*/\1/p' "$scene")}
+cmp_args=(--diameter "${DIAMETER:-0.006}" --gap "${GAP:-0.0205}")
 T=$(sed -n 's/^z_changes = \[\[\([0-9.eE+-]*\),.*/\1/p' "$scene")
 dt=$(sed -n 's/^dt = \([0-9.eE+-]*\).*/\1/p' "$scene")
 common=(--set granular.pairs.PS_PS.cohesion_energy_density=1e-4 --set granular.threads=1)
@@ -27,8 +31,10 @@ fi
 lig="$out/lig"
 mkdir -p "$lig"
 "$sinter" dem "$scene" "${common[@]}" --export-walls "$lig/walls" --from "$out/bed"
-$py "$here/make_inputs.py" "$scene" "$out/bed" "$lig"
-cp "$lig/in.deposition" "$here/in.deposition"   # the deck as generated, for reading (it reads bed.data and walls/)
+$py "$here/make_inputs.py" "$scene" "$out/bed" "$lig" "$until"
+if [ -z "${SCENE:-}" ]; then  # the CI scene's deck as generated, kept for reading (it reads bed.data and walls/)
+  cp "$lig/in.deposition" "$here/in.deposition"
+fi
 
 for g in $levels; do
   G=$($py -c "print(repr(9.81 * $g))")
@@ -47,11 +53,11 @@ for g in $levels; do
     echo "sinter at $g g (branch from the bed)"
     rm -rf "$ours"
     nice -n 19 "$sinter" dem "$scene" -q --from "$out/bed" -o "$ours" "${common[@]}" --set granular.snapshot_interval=0.001 \
-      --set "granular.gravity.z_changes=[[$T, $($py -c "print(repr(-9.81 * $g))")]]" > "$out/ours_g$g.log" 2>&1
+      --set "granular.time=$until" --set "granular.gravity.z_changes=[[$T, $($py -c "print(repr(-9.81 * $g))")]]" > "$out/ours_g$g.log" 2>&1
   fi
   echo
   echo "== $g g =="
   echo "wall seconds: LIGGGHTS $(cat "$lg/wall_seconds.txt") s (from T: $(grep -h 'Loop time' "$lg/log.liggghts" | awk '{s += $4} END {printf "%.1f", s}') s of loops);" \
        "sinter $($py -c "import json; s = json.load(open('$ours/summary.json')); print(round(s['wall_seconds'] - json.load(open('$out/bed/summary.json'))['wall_seconds'], 1))") s (the branch alone)"
-  $py "$here/compare.py" "$sinter" "$ours" "$lg" --label "$g g: "
+  $py "$here/compare.py" "$sinter" "$ours" "$lg" --label "$g g: " "${cmp_args[@]}"
 done

@@ -6,7 +6,7 @@
   - after homogenisation (moves 6-7) <phi> at +1 g and 0 g differ by less than 10 %;
   - after compression (move 8) <phi> is higher than after homogenisation, for every g-level and for
     kappa = 1e-4 and 1e5 J/m^3;
-  - peer: at 0 g and +1 g the region's centres after every move are LIGGGHTS 3.8.0's on the same scene and
+  - peer: at +1 g, 0 g and -1 g the region's centres after every move are LIGGGHTS 3.8.0's on the same scene and
     bed (tests/gold/deposition_liggghts.json, bench/deposition_peer), within the engines' round-off scatter.
 check_validation.py DIR [CLAIM]: DIR holds g+1_k1e-4, g0_k1e-4, g-1_k1e-4, g+1_k1e5; CLAIM is move1,
 homogenisation, compression or peer (default: all). ctest runs each claim as its own test (tests/CMakeLists.txt);
@@ -79,7 +79,7 @@ for name, moves in runs.items() if "compression" in claims else ():
     expect(a8 > a7, f"{name}: <phi> after compression {a8:.4f} > after homogenisation {a7:.4f}")
 
 # The peer: LIGGGHTS on the same scene from the same bed, at each g-level of the gold file: it loses the 0 g
-# layer as we do, and refills the +1 g one as we do (docs/deposition.md).
+# and -1 g layers as we do, and refills the +1 g one as we do (docs/deposition.md).
 if "peer" in claims:
     import statistics
     gold_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gold", "deposition_liggghts.json")
