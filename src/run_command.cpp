@@ -149,7 +149,17 @@ int run_command(const RunOptions& o) {
 
   Progress progress(build->total_layers(), state.layers_done + 1, o.quiet || !writer);
   RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer);
-  build->run(state, observer);
+  try {
+    build->run(state, observer);
+  } catch (const std::invalid_argument& e) {
+    // Input only a layer's own run reveals (a DEM layer whose seed leaves a bin empty): an input error,
+    // reported with what the run keeps. The layers before it are checkpointed; summary.json is not written.
+    const std::string kept = state.layers_done > 0 ? fmt::format("layers 1 to {} are kept in {}", state.layers_done,
+                                                                 (o.out / "checkpoint.h5").string())
+                                                   : std::string("no layer was finished");
+    throw InputError(fmt::format("{}: layer {} of {}: {} ({}; no summary.json was written)", scene.path.string(),
+                                 state.layers_done + 1, build->total_layers(), e.what(), kept));
+  }
   progress.finish();
 
   if (!writer) return 0;

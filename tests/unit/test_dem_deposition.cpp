@@ -264,3 +264,61 @@ TEST(DemDeposition, OneDemRunServesEveryBuildOfTheSameSceneAndRegion) {
   (void)deposition_of(context_of(lower))->deposit(coupling::BuildState{}, 1);
   EXPECT_EQ(coupling::dem_layer_runs_started(), before_lower + 1);
 }
+
+// With `rerun = "every_layer"` only a layer's own DEM run shows whether its seed fills every bin: layer 1 is
+// checked before anything is written, a later layer when the build reaches it. Such a layer stops `sinter run`
+// as an input error (exit 2) that names the layer, its seed, the bin and the key to change, and says what the
+// run keeps: the layers before it in checkpoint.h5, no summary.json. The DEM layers come from a stored-layer
+// input here (the app's store does the same on resume), so no DEM runs.
+TEST(DemDeposition, ALaterLayerWhoseSeedLeavesABinEmptyStopsTheRunAsAnInputErrorNamingIt) {
+  struct StoredLayers final : coupling::DepositionInput {
+    app::AppDepositionInput files;
+    coupling::DemLayer full, holed;
+    coupling::ParameterValues load_dem_scene(const fs::path& path, const std::vector<std::string>& ov) const override {
+      return files.load_dem_scene(path, ov);
+    }
+    coupling::DemLibrary load_library(const fs::path& path) const override { return files.load_library(path); }
+    std::optional<coupling::DemLayer> stored_dem_layer(const std::string& key) const override {
+      if (key.ends_with("|layer 1")) return full;
+      if (key.ends_with("|layer 2")) return holed;
+      return std::nullopt;
+    }
+  } input;
+  coupling::DemLayer& f = input.full;
+  f.region = case_region();
+  f.packing.assign(10, 0.55);
+  f.particles.assign(10, 30);
+  f.used.assign(10, 20);
+  f.local_mean.assign(10, 0.56);
+  f.local_std.assign(10, 0.05);
+  f.coverage.assign(10, 1.0);
+  f.region_volume = std::numbers::pi * 0.0085 * 0.0085 * 0.006;
+  f.solid_volume = 0.55 * f.region_volume;
+  f.region_particles = 300;
+  input.holed = f;
+  input.holed.packing[9] = 0.0;  // the region's top bin: the bed of seed 4 stops below it
+  input.holed.particles[9] = input.holed.used[9] = 0;
+  input.holed.region_particles = 270;
+
+  const fs::path out = temp_dir("holed_layer");
+  app::RunOptions o;
+  o.scene = kBuildScene;
+  o.out = out;
+  o.overrides = {"build.layers=2", "deposition.rerun=\"every_layer\""};
+  o.quiet = true;
+  coupling::set_deposition_input(&input);
+  std::string message;
+  try {
+    app::run_command(o);
+  } catch (const app::InputError& e) {
+    message = e.what();
+  }
+  app::install_deposition_input();
+  ASSERT_FALSE(message.empty()) << "the run did not stop";
+  for (const char* part : {"layer 2 of 2", "granular.insert.seed = 4", "bin 10 of the printing region has packing 0",
+                           "lower deposition.region_height", "layers 1 to 1 are kept in", "no summary.json"})
+    EXPECT_NE(message.find(part), std::string::npos) << "missing '" << part << "' in: " << message;
+  std::printf("%s\n", message.c_str());
+  EXPECT_TRUE(fs::exists(out / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}

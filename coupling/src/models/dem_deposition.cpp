@@ -114,11 +114,15 @@ FreshLayer DemDeposition::deposit(const BuildState&, int layer_index) {
     nominal.packing = std::numeric_limits<double>::quiet_NaN();
     return nominal;
   }
-  if (every_layer_ && cached_layer_ != layer_index) {
+  if (!every_layer_) return fresh_layer_from_dem(cached_, proto_, scene_.string());
+  if (cached_layer_ != layer_index) {
     cached_ = computed_or_stored(layer_index);
     cached_layer_ = layer_index;
   }
-  return fresh_layer_from_dem(cached_, proto_, scene_.string());
+  // A later layer's seed can leave a bin empty that layer 1's filled: the message names the layer and seed.
+  return fresh_layer_from_dem(cached_, proto_,
+                              scene_.string() + " (layer " + std::to_string(layer_index) + ", granular.insert.seed = " +
+                                  std::to_string(seed0_ + static_cast<std::int64_t>(layer_index - 1)) + ")");
 }
 
 FreshLayer fresh_layer_from_dem(const DemLayer& dem, FreshLayer layer, const std::string& what) {
@@ -137,7 +141,7 @@ FreshLayer fresh_layer_from_dem(const DemLayer& dem, FreshLayer layer, const std
     if (!(phi > 0.0) || !(phi < 1.0))
       throw std::invalid_argument(what + ": bin " + std::to_string(b + 1) + " of the printing region has packing " +
                                   std::to_string(phi) +
-                                  (phi > 0.0 ? " (>= 1)" : " (empty: the region reaches beyond the bed; lower region_height)"));
+                                  (phi > 0.0 ? " (>= 1)" : " (empty: the region reaches beyond the bed; lower deposition.region_height)"));
     sum += phi;
   }
   layer.packing_profile = dem.packing;
