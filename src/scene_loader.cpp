@@ -187,6 +187,13 @@ private:
     for (const auto& [key, spec] : allowed_) consider(key);
     for (const auto& tab : tables_) consider(tab);
     std::string msg = is_table ? "unknown table" : "unknown key";
+    // Keys that were renamed: say what they became, since an edit-distance guess cannot.
+    static const std::map<std::string, std::string> renamed = {
+        {"cohesion_reduces_friction",
+         "renamed 'tangential_reduce'; its default is now false, as LIGGGHTS 3.8.0's (the friction caps "
+         "leave the cohesive pull out)"}};
+    const auto leaf = full.substr(full.rfind('.') + 1);
+    if (auto r = renamed.find(leaf); r != renamed.end()) return msg + ": " + r->second;
     if (!best.empty()) msg += fmt::format(" (did you mean '{}'?)", best);
     else msg += " (see docs/scenes.md for the keys this table accepts)";
     return msg;

@@ -87,6 +87,15 @@ if(NOT SINTER_SANITIZE)
   set_tests_properties(deposition.validation_homogenisation PROPERTIES WILL_FAIL TRUE)
 endif()
 
+# Cohesion as LIGGGHTS 3.8.0 computes it: our cohesive 5,000-sphere settle against its recorded packing
+# (bench/cohesion_peer). ~1 min in Release; Release only, as the deposition runs.
+if(NOT SINTER_SANITIZE)
+  add_test(NAME peer.cohesion_settle_k1e5
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/peer/cohesion_settle.py ${SINTER_EXE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/peer_out/cohesion_k1e5 1e5)
+  set_tests_properties(peer.cohesion_settle_k1e5 PROPERTIES TIMEOUT 600 LABELS "peer;long")
+endif()
+
 # docs/scenes.md is generated from the schema; it must not drift.
 add_test(NAME docs.scenes_reference_is_current
          COMMAND ${CMAKE_COMMAND} -DSINTER=$<TARGET_FILE:sinter> -DDOC=${PROJECT_SOURCE_DIR}/docs/scenes.md

@@ -45,7 +45,7 @@ if PAPER:
 PAPER_DIAMETER = 2e-3
 PAPER_DENSITY = 1050.0
 KEEP = ("a", "b", "friction", "rolling", "rolling_friction", "cohesion_energy_density",
-        "cohesion_reduces_friction", "tangential")
+        "tangential_reduce", "tangential")
 
 
 def zeta(g, k, m_eff, r_eff, delta):

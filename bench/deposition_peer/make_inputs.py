@@ -43,7 +43,13 @@ def main():
     nu_ps = ps.get("poisson", 0.3)  # the scene leaves PS at the default 0.3 (scene.resolved.toml)
     nu_al = al.get("poisson", 0.3)
     pairs = g["pairs"]
+    # The pair laws as the bed ran them (its --set values included), where the bed wrote its resolved scene.
+    resolved = os.path.join(bed, "scene.resolved.toml")
+    if os.path.exists(resolved):
+        pairs = tomllib.load(open(resolved, "rb"))["granular"]["pairs"]
     pp, pa = pairs["PS_PS"], pairs["PS_Al"]
+    if pp.get("tangential_reduce", False) or pa.get("tangential_reduce", False):
+        sys.exit("tangential_reduce = true: the deck writes LIGGGHTS' default (off)")
     for p in (pp, pa):
         if p.get("rolling") != "epsd2" or p.get("model", "hertz") != "hertz":
             sys.exit("the deck writes hertz + epsd2: the scene's pairs differ")

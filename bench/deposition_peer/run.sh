@@ -2,6 +2,8 @@
 # Is the 0 g layer lost in LIGGGHTS 3.8.0 too? The CI deposition scene (cases/deposition_d6short.toml) run by
 # LIGGGHTS from our settled +1 g bed, against our own branch from the same bed, move by move (README.md).
 #   bench/deposition_peer/run.sh [BUILD_DIR] [G_LEVELS]      G_LEVELS: "0" (default), "0 1" (+1 g control), "-1"
+# KAPPA (default 1e-4 J/m^3, the scene's) sets the PS-PS cohesion of the bed, the branches and the deck:
+#   KAPPA=1e5 OUT=runs/peer_dep_k1e5 run.sh build "1 0 -1"
 # Another scene of the same apparatus: SCENE=cases/deposition_d4rcp.toml OUT=runs/peer_d4rcp UNTIL=0.402
 #   DIAMETER=0.004 GAP=0.020 run.sh build "-1 0 1"   (UNTIL: both engines stop there; default the scene's time)
 # Steps (each skipped when its output exists; delete runs/peer_dep to redo all): the bed (bench/deposition/
@@ -21,7 +23,7 @@ until=${UNTIL:-$(sed -n 's/^time = \([0-9.eE+-]*\).*/\1/p' "$scene")}
 cmp_args=(--diameter "${DIAMETER:-0.006}" --gap "${GAP:-0.0205}")
 T=$(sed -n 's/^z_changes = \[\[\([0-9.eE+-]*\),.*/\1/p' "$scene")
 dt=$(sed -n 's/^dt = \([0-9.eE+-]*\).*/\1/p' "$scene")
-common=(--set granular.pairs.PS_PS.cohesion_energy_density=1e-4 --set granular.threads=1)
+common=(--set granular.pairs.PS_PS.cohesion_energy_density=${KAPPA:-1e-4} --set granular.threads=1)
 
 if [ ! -f "$out/bed/summary.json" ]; then
   echo "bed: $scene under +1 g to T - 10 dt"
@@ -32,7 +34,7 @@ lig="$out/lig"
 mkdir -p "$lig"
 "$sinter" dem "$scene" "${common[@]}" --export-walls "$lig/walls" --from "$out/bed"
 $py "$here/make_inputs.py" "$scene" "$out/bed" "$lig" "$until"
-if [ -z "${SCENE:-}" ]; then  # the CI scene's deck as generated, kept for reading (it reads bed.data and walls/)
+if [ -z "${SCENE:-}" ] && [ "${KAPPA:-1e-4}" = 1e-4 ]; then  # the CI scene's deck as generated, kept for reading (it reads bed.data and walls/)
   cp "$lig/in.deposition" "$here/in.deposition"
 fi
 

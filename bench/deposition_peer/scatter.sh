@@ -23,7 +23,7 @@ T=$(sed -n 's/^z_changes = \[\[\([0-9.eE+-]*\),.*/\1/p' "$scene")
 ours="$out/ours_g${g}_reorder$reorder"
 if [ ! -f "$ours/summary.json" ]; then
   rm -rf "$ours"
-  nice -n 19 "$build/sinter" dem "$scene" -q --from "$out/bed" -o "$ours" --set granular.pairs.PS_PS.cohesion_energy_density=1e-4 \
+  nice -n 19 "$build/sinter" dem "$scene" -q --from "$out/bed" -o "$ours" --set granular.pairs.PS_PS.cohesion_energy_density=${KAPPA:-1e-4} \
     --set granular.threads=1 --set granular.snapshot_interval=0.001 --set granular.reorder_interval=$reorder --set "granular.time=$until" \
     --set "granular.gravity.z_changes=[[$T, $($py -c "print(repr(-9.81 * $g))")]]" > "$ours.log" 2>&1
 fi

@@ -23,8 +23,9 @@ std::vector<ParameterSpec> pair_common() {
           text("rolling", "none", "rolling friction model").one_of({"none", "cdt", "epsd2"}),
           number("rolling_friction", 0.0, "", "rolling friction coefficient mu_r").at_least(0.0),
           number("cohesion_energy_density", 0.0, "J/m^3", "SJKR cohesion kappa: F = -kappa A n").range(0.0, 1e9),
-          boolean("cohesion_reduces_friction", true,
-                  "friction and rolling caps use |F_n| including the cohesive pull (LIGGGHTS); false: the contact force only"),
+          boolean("tangential_reduce", false,
+                  "true: the friction and rolling caps use |F_n| with the SJKR pull added (LIGGGHTS' "
+                  "tangential_reduce on); false (LIGGGHTS 3.8.0's default): the contact's elastic + viscous force only"),
           boolean("tangential", true, "tangential (Mindlin) force with history; false: frictionless")};
 }
 std::vector<ParameterSpec> stiffness_form(const char* kn_unit, const char* gn_unit) {
@@ -388,7 +389,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     q.rolling_friction = p.number("rolling_friction");
     q.cohesion_energy_density = p.number("cohesion_energy_density");
     q.tangential = p.boolean("tangential");
-    q.cohesion_reduces_friction = p.boolean("cohesion_reduces_friction");
+    q.tangential_reduce = p.boolean("tangential_reduce");
     const int a = type_id(p.prefix() + ".a", p.text("a")), b = type_id(p.prefix() + ".b", p.text("b"));
     dem.set_pair(a, b, q);
     covered.insert({std::min(a, b), std::max(a, b)});

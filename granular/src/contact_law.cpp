@@ -80,7 +80,7 @@ PairCoefficients make_coefficients(const PairParameters& p) {
   c.rolling_friction = p.rolling_friction;
   c.cohesion = p.cohesion_energy_density;
   c.tangential = p.tangential;
-  c.cohesion_reduces_friction = p.cohesion_reduces_friction;
+  c.tangential_reduce = p.tangential_reduce;
   switch (p.normal) {
     case NormalModel::HertzMaterial: {
       const double Y = effective_youngs(p.youngs_modulus_i, p.poisson_i, p.youngs_modulus_j, p.poisson_j);

@@ -80,6 +80,12 @@ expect(r.returncode == 2 and "unstable" in r.stderr and "use dt <=" in r.stderr,
 checks += 1
 r = run("dem", scene, "--out", tmpdir("dem_pair"), "--set", "granular.pairs.PS_PS.a=XX")
 expect(r.returncode == 2 and "'XX' is not a [granular.types.*] entry" in r.stderr, r.stderr)
+checks += 1
+# The friction cap's switch was renamed when its default became LIGGGHTS 3.8.0's: the old key says so.
+ren = tmpdir("dem_renamed")
+r = run("dem", scene, "--out", ren, "--set", "granular.pairs.PS_PS.cohesion_reduces_friction=true")
+expect(r.returncode == 2 and "granular.pairs.PS_PS.cohesion_reduces_friction" in r.stderr
+       and "renamed 'tangential_reduce'" in r.stderr and not os.listdir(ren), f"rc {r.returncode}: {r.stderr}")
 # sinter check takes a DEM scene too: built as sinter dem builds it, nothing run, nothing written.
 checks += 1
 r = run("check", scene)

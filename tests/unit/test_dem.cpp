@@ -262,7 +262,7 @@ DemSystem dashpot_system(ParticleStore s, double dt, double kn, double gn, doubl
   p.tangential = gt > 0.0;
   p.friction = mu;
   p.cohesion_energy_density = kappa;
-  p.cohesion_reduces_friction = false;  // the cap is mu times the contact force, which holds the cohesion
+  p.tangential_reduce = false;  // the cap is mu times the contact force, which holds the cohesion
   dem.set_pair(1, 1, p);
   return dem;
 }
@@ -665,7 +665,7 @@ double sampled_packing(const ParticleStore& p, const double lo[3], const double 
   return static_cast<double>(inside) / static_cast<double>(total);
 }
 
-double settled_packing(double kappa, bool cohesion_reduces_friction = true, double frictionless_until = 0.0) {
+double settled_packing(double kappa, bool tangential_reduce = false, double frictionless_until = 0.0) {
   InsertionRequest r;
   r.region = BoxRegion{{0, 0, 0}, {12e-3, 12e-3, 40e-3}};
   r.radius = 1e-3;
@@ -678,7 +678,7 @@ double settled_packing(double kappa, bool cohesion_reduces_friction = true, doub
   DemSystem dem(insert_random(r), {MaterialType{kRho, 5e6, kNu}}, set);
   PairParameters p = material(0.5, false, 0.3);
   p.cohesion_energy_density = kappa;
-  p.cohesion_reduces_friction = cohesion_reduces_friction;
+  p.tangential_reduce = tangential_reduce;
   dem.set_pair(1, 1, p);
   add_box(dem, 12e-3, 12e-3, 40e-3);
   dem.set_gravity(0, 0, -9.81);
@@ -695,24 +695,25 @@ double settled_packing(double kappa, bool cohesion_reduces_friction = true, doub
 
 TEST(DemCohesion, CohesionMakesASettledPackingLooser) {
   const double free_flowing = settled_packing(0.0);
-  // Cohesion ~100x the weight per contact, friction loaded by the contact force.
-  const double cohesive = settled_packing(1e5, false);  // (computed twice: deterministic)
-  // With LIGGGHTS' friction cap (mu |F_n| including the pull) the same cohesion
-  // unloads friction at the cohesive equilibrium (F_n ~ 0) and the bed packs much
-  // denser than with contact-loaded friction: the trend of the paper's kappa = 1e5
-  // runs (0.56 vs 0.52 after move 7). Whether it is looser than the free-flowing bed
-  // is within this small bed's seed scatter (~0.007 for one pour; over seeds 11-13,
-  // 0.583 against 0.603), so only the ordering is asserted.
+  // Cohesion ~100x the weight per contact, friction loaded by the contact force (the default, LIGGGHTS 3.8.0's
+  // tangential_reduce off).
+  const double cohesive = settled_packing(1e5);
+  // With tangential_reduce on (mu |F_n| including the pull) the same cohesion unloads friction at the
+  // cohesive equilibrium (F_n ~ 0), and the bed packs much denser than with contact-loaded friction. Whether
+  // it is looser than the free-flowing bed is within this small bed's seed scatter (~0.007 for one pour), so
+  // only the ordering is asserted.
   const double unloaded = settled_packing(1e5, true);
-  EXPECT_GT(unloaded, settled_packing(1e5, false) + 0.03) << "unloaded " << unloaded;
+  EXPECT_GT(unloaded, cohesive + 0.03) << "unloaded " << unloaded;
   EXPECT_LT(unloaded, free_flowing + 0.01) << "unloaded " << unloaded;
   // A poured frictional (mu = 0.3) packing lies between random loose and random close packing.
   EXPECT_GT(free_flowing, 0.55);
   EXPECT_LT(free_flowing, 0.64);
   // Strong cohesion locks particles where they first touch: clearly looser (by more than the
-  // ~0.01 sampling and seed scatter of this small bed).
+  // ~0.01 sampling and seed scatter of this small bed). The 5,000-sphere bed against LIGGGHTS is ctest's
+  // peer.cohesion_settle_k1e5.
   EXPECT_LT(cohesive, free_flowing - 0.03) << "free " << free_flowing << " cohesive " << cohesive;
-  std::printf("settled packing: free %.4f, cohesive (contact-loaded friction) %.4f, cohesive (LIGGGHTS cap) %.4f\n",
+  std::printf("settled packing: free %.4f, cohesive (default: contact-loaded friction) %.4f, cohesive "
+              "(tangential_reduce) %.4f\n",
               free_flowing, cohesive, unloaded);
 }
 

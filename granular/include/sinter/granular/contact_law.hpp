@@ -44,11 +44,14 @@ struct PairParameters {
   RollingModel rolling = RollingModel::None;
   double rolling_friction = 0.0;
   double cohesion_energy_density = 0.0;  // J/m^3 (SJKR kappa)
-  // LIGGGHTS caps friction (and rolling) at mu |F_n| with the cohesive pull
-  // included, so strong cohesion unloads friction. false: the cap uses the
-  // contact (elastic + viscous) force only, as in adhesive-contact theory
-  // where adhesion does not lubricate the contact.
-  bool cohesion_reduces_friction = true;
+  // What the Coulomb cap mu |F_n| and the rolling cap mu_r |F_n| R* see.
+  // false (default, LIGGGHTS 3.8.0's default `tangential_reduce off`): the
+  // contact's elastic + viscous force only; the cohesive pull does not load or
+  // unload friction. true (LIGGGHTS `tangential_reduce on`): F_n includes the
+  // pull -kappa A, so strong cohesion unloads friction near F_n ~ 0.
+  // LIGGGHTS-PUBLIC cohesion_model_sjkr.h: registerOnOff("tangential_reduce",
+  // tangentialReduce_, false); ... if(tangentialReduce_) sidata.Fn += Fn_coh;
+  bool tangential_reduce = false;
   bool tangential = true;                // false: frictionless (normal force only)
 };
 
@@ -59,7 +62,7 @@ struct PairCoefficients {
   double a_gn = 0, a_gt = 0;   // damping prefactors, see contact_law.cpp
   double friction = 0, rolling_friction = 0, cohesion = 0;
   RollingModel rolling = RollingModel::None;
-  bool cohesion_reduces_friction = true;
+  bool tangential_reduce = false;
   bool tangential = true;
 };
 
@@ -151,7 +154,7 @@ inline void evaluate(const PairCoefficients& c, ContactBatch<N>& b, double dt) {
   }
   // 2. Normal force: elastic + viscous along en, SJKR cohesion -kappa A.
   const double kappa = c.cohesion;
-  const bool cohesive_load = c.cohesion_reduces_friction;
+  const bool cohesive_load = c.tangential_reduce;
 #pragma omp simd
   for (int l = 0; l < n; ++l) {
     const double vn = b.vx[l] * b.enx[l] + b.vy[l] * b.eny[l] + b.vz[l] * b.enz[l];
