@@ -1,5 +1,7 @@
 add_library(sinter_coupling STATIC
   src/parameters.cpp
+  src/atomic_file.cpp
+  src/hdf5_file.cpp
   src/schema.cpp
   src/build_state.cpp
   src/material_library.cpp
@@ -8,6 +10,9 @@ add_library(sinter_coupling STATIC
   src/build.cpp
   src/dem_scene.cpp
   src/dem_layer.cpp
+  src/dem_outputs.cpp
+  src/dem_checkpoint.cpp
+  src/dem_run.cpp
   src/models/uniform_deposition.cpp
   src/models/dem_deposition.cpp
   src/models/library_deposition.cpp
@@ -21,5 +26,6 @@ add_library(sinter_coupling STATIC
 add_library(sinter::coupling ALIAS sinter_coupling)
 target_include_directories(sinter_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(sinter_coupling PUBLIC sinter::thermal sinter::sintering sinter::granular
+target_link_libraries(sinter_coupling PUBLIC sinter::thermal sinter::sintering sinter::granular sinter_hdf5
+                      nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE sinter_warnings)

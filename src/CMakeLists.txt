@@ -1,7 +1,5 @@
 add_library(sinter_app STATIC
   scene_loader.cpp
-  atomic_file.cpp
-  hdf5_file.cpp
   outputs.cpp
   progress.cpp
   run_command.cpp
@@ -13,7 +11,7 @@ add_library(sinter_app STATIC
   dem_layer_store.cpp)
 target_include_directories(sinter_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sinter_app PUBLIC sinter::coupling tomlplusplus::tomlplusplus fmt::fmt
-                      nlohmann_json::nlohmann_json sinter_hdf5 Threads::Threads PRIVATE sinter_warnings)
+                      nlohmann_json::nlohmann_json Threads::Threads PRIVATE sinter_warnings)
 
 add_executable(sinter main.cpp)
 target_link_libraries(sinter PRIVATE sinter_app CLI11::CLI11 sinter_warnings)

@@ -12,14 +12,16 @@
 #include <numeric>
 #include <sstream>
 
-#include "atomic_file.hpp"
+#include "sinter/coupling/atomic_file.hpp"
 #include "commands.hpp"
-#include "hdf5_file.hpp"
+#include "sinter/coupling/hdf5_file.hpp"
 #include "scene_loader.hpp"
 #include "sinter/granular/particle_csv.hpp"
 #include "sinter/granular/packing_analysis.hpp"
 
 namespace sinter::app {
+using coupling::H5File;
+using coupling::write_text_atomic;
 namespace fs = std::filesystem;
 
 namespace {

@@ -4,12 +4,14 @@
 
 #include <atomic>
 
-#include "atomic_file.hpp"
+#include "sinter/coupling/atomic_file.hpp"
 #include "deposition_library.hpp"
-#include "hdf5_file.hpp"
+#include "sinter/coupling/hdf5_file.hpp"
 #include "scene_loader.hpp"
 
 namespace sinter::app {
+using coupling::H5File;
+using coupling::write_atomic;
 namespace fs = std::filesystem;
 
 namespace {

@@ -4,12 +4,14 @@
 
 #include <stdexcept>
 
-#include "atomic_file.hpp"
+#include "sinter/coupling/atomic_file.hpp"
 #include "dem_layer_store.hpp"
-#include "hdf5_file.hpp"
+#include "sinter/coupling/hdf5_file.hpp"
 #include "scene_loader.hpp"
 
 namespace sinter::app {
+using coupling::H5File;
+using coupling::write_atomic;
 namespace fs = std::filesystem;
 using coupling::DemLayer;
 using coupling::DemLibrary;

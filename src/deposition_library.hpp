@@ -9,8 +9,12 @@
 
 #include "sinter/coupling/dem_layer.hpp"
 
-namespace sinter::app {
+namespace sinter::coupling {
 class H5File;
+}
+
+namespace sinter::app {
+using coupling::H5File;
 
 // One coarse-grained DEM layer as a group of `f` (attributes with units, per-bin datasets): the library's
 // entries and the run's DEM layer store (dem_layer_store.hpp) share it. read throws std::invalid_argument

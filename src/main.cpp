@@ -17,12 +17,12 @@
 #include "deposition_library.hpp"
 #include "scene_loader.hpp"
 #include "sinter/coupling/schema.hpp"
-#include "version.hpp"
+#include "sinter/coupling/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace sinter::app;
   CLI::App app{"sinter: coupled granular-thermal sintering simulator for powder-based additive manufacturing"};
-  app.set_version_flag("--version", kVersion);
+  app.set_version_flag("--version", sinter::coupling::kVersion);
   app.require_subcommand(1);
 
   RunOptions run;

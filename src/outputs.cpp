@@ -5,11 +5,15 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "atomic_file.hpp"
-#include "hdf5_file.hpp"
-#include "version.hpp"
+#include "sinter/coupling/atomic_file.hpp"
+#include "sinter/coupling/hdf5_file.hpp"
+#include "sinter/coupling/version.hpp"
 
 namespace sinter::app {
+using coupling::kVersion;
+using coupling::H5File;
+using coupling::write_atomic;
+using coupling::write_text_atomic;
 using coupling::BuildState;
 using coupling::CellBody;
 

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "atomic_file.hpp"
+#include "sinter/coupling/atomic_file.hpp"
 #include "dem_layer_store.hpp"
 #include "commands.hpp"
 #include "sinter/thermal/petsc_session.hpp"
@@ -16,6 +16,7 @@
 #include "sinter/coupling/dem_scene.hpp"
 
 namespace sinter::app {
+using coupling::write_text_atomic;
 namespace fs = std::filesystem;
 
 namespace {

@@ -9,12 +9,13 @@
 #include <mutex>
 #include <thread>
 
-#include "atomic_file.hpp"
+#include "sinter/coupling/atomic_file.hpp"
 #include "commands.hpp"
 #include "scene_loader.hpp"
 #include "sinter/coupling/build.hpp"
 
 namespace sinter::app {
+using coupling::write_text_atomic;
 namespace fs = std::filesystem;
 
 namespace {

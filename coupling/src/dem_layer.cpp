@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "sinter/coupling/dem_run.hpp"
 #include "sinter/coupling/dem_scene.hpp"
 #include "sinter/granular/packing_field.hpp"
 
@@ -39,9 +40,10 @@ void check_dem_layer_scene(const ParameterValues& values, const std::filesystem:
 DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::path& scene_dir,
                        const DemLayerRegion& region, granular::ParticleStore* final_particles) {
   ++g_runs_started;
-  DemScene scene = build_dem_layer_scene(values, scene_dir);
-  granular::DemSystem& dem = *scene.system;
-  step_dem_scene(scene, dem_stepping(scene), nullptr);  // the stepping of `sinter dem`
+  // The run `sinter dem` makes of the scene, without its files.
+  DemRun run = DemRun::start(build_dem_layer_scene(values, scene_dir), {values, "", ""}, std::nullopt);
+  run.run();
+  const granular::DemSystem& dem = *run.scene().system;
 
   const granular::ParticleStore p = dem.particles();
   // Voronoi container: the particles' extent, grown to hold the printing region.

@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-namespace sinter::app {
+namespace sinter::coupling {
 
 // Writes `text` to `path` atomically. Throws std::runtime_error on failure.
 void write_text_atomic(const std::filesystem::path& path, const std::string& text);
@@ -14,4 +14,4 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
 // renames it to `path`. On exception the temporary is removed.
 void write_atomic(const std::filesystem::path& path, const std::function<void(const std::filesystem::path&)>& write);
 
-}  // namespace sinter::app
+}  // namespace sinter::coupling

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace sinter::app {
+namespace sinter::coupling {
 
 class H5Handle {
 public:
@@ -62,4 +62,4 @@ private:
   std::string path_;
 };
 
-}  // namespace sinter::app
+}  // namespace sinter::coupling

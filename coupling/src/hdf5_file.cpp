@@ -1,8 +1,8 @@
-#include "hdf5_file.hpp"
+#include "sinter/coupling/hdf5_file.hpp"
 
 #include <stdexcept>
 
-namespace sinter::app {
+namespace sinter::coupling {
 
 namespace {
 void check(herr_t status, const std::string& what) {
@@ -151,4 +151,4 @@ std::string H5File::attribute_string(const std::string& object, const std::strin
   return v;
 }
 
-}  // namespace sinter::app
+}  // namespace sinter::coupling

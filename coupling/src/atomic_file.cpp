@@ -1,4 +1,4 @@
-#include "atomic_file.hpp"
+#include "sinter/coupling/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace sinter::app {
+namespace sinter::coupling {
 
 namespace {
 std::filesystem::path temporary_for(const std::filesystem::path& path) {
@@ -47,4 +47,4 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
   });
 }
 
-}  // namespace sinter::app
+}  // namespace sinter::coupling
