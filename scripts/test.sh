@@ -25,11 +25,8 @@ stage ctest --test-dir build --output-on-failure -j"$jobs"
 if [[ "${1:-}" != "--fast" ]]; then
   stage cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSINTER_SANITIZE=ON
   stage cmake --build build-asan -j"$jobs"
-  # Under the sanitizers, four long runs are left to the Release stage: their code runs here in shorter tests
-  # (the SJKR law in DemCohesion.TwoSpheresSettle..., the DEM layer hand-off in the other DemDeposition tests,
-  # loading and building the case scenes in cli.dem, cli.printer and cli.deposition), and together they took 180 s of the
-  # stage's 550 s (2 cores, 2026-12-21), which CI's 20-minute budget cannot spare.
-  asan_release_only='^(DemCohesion\.CohesionMakesASettledPackingLooser|DemDeposition\.OneDemRunServesEveryBuildOfTheSameSceneAndRegion|DemDeposition\.EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer|cli\.cases)$'
+  # Under the sanitizers the tests labelled `long` are left to the Release stage (tests/CMakeLists.txt names
+  # them): their code runs here in shorter tests, and CI's 20-minute budget cannot spare their sanitized time.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  stage ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$asan_release_only"
+  stage ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE long
 fi

@@ -24,7 +24,12 @@ add_executable(test_unit
   unit/test_outputs.cpp)
 target_link_libraries(test_unit PRIVATE sinter_app GTest::gtest_main)
 target_compile_definitions(test_unit PRIVATE SINTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60)
+# Tests labelled `long` run in the Release stage of scripts/test.sh only (under the sanitizers their code runs
+# in shorter tests): the DEM hand-off's multi-run tests here, DemCohesion's 400-sphere pours, cli.cases, and
+# the deposition and peer runs below.
+set(long_unit_tests "DemDeposition.OneDemRunServesEveryBuildOfTheSameSceneAndRegion:DemDeposition.EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer")
+gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long_unit_tests}")
+gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_unit_tests}" PROPERTIES LABELS long)
 
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
@@ -33,6 +38,7 @@ foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer depos
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})
 endforeach()
+set_tests_properties(cli.cases PROPERTIES LABELS long)
 
 # Layer-count regression against tests/gold (see tests/gold/README.md).
 foreach(n 01 05 15 20)
@@ -41,6 +47,8 @@ foreach(n 01 05 15 20)
                    ${CMAKE_CURRENT_SOURCE_DIR}/regression/layers_${n}.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/layers_${n}.json
                    ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n})
 endforeach()
+
+add_test(NAME gold.checker COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/test_check_gold.py)
 
 # The deposition study's validation (issue 5) on the CI scene: four runs (g-levels, cohesion), then the
 # checks. Release only: under the sanitizers the runs take far longer than the suite's budget.
@@ -52,7 +60,7 @@ if(NOT SINTER_SANITIZE)
   # so kappa 1e5 runs straight through.
   set(dep_run ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deposition/run_variant.py ${SINTER_EXE} ${dep_scene})
   add_test(NAME deposition.bed COMMAND ${dep_run} ${dep_out}/bed_k1e-4 +1 1e-4 --bed)
-  set_tests_properties(deposition.bed PROPERTIES FIXTURES_SETUP deposition_bed TIMEOUT 900)
+  set_tests_properties(deposition.bed PROPERTIES FIXTURES_SETUP deposition_bed TIMEOUT 900 LABELS long)
   foreach(v "+1;1e-4" "0;1e-4" "-1;1e-4" "+1;1e5")
     list(GET v 0 g)
     list(GET v 1 k)
@@ -105,7 +113,11 @@ add_test(NAME docs.scenes_reference_is_current
 add_executable(test_dem unit/test_dem.cpp unit/test_thread_team.cpp)
 target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
 # Passive OpenMP waiting: ctest -j2 on 2 cores would otherwise spin against itself.
-gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+set(long_dem_tests "DemCohesion.CohesionMakesASettledPackingLooser")
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long_dem_tests}"
+                     PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_dem_tests}"
+                     PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE LABELS long)
 
 # The test sources themselves compile at -O0 under the sanitizers and at -O1 in Release: they set up scenes
 # and assert, the work is in the libraries (at the build type's level; granular/ at -O2 under the

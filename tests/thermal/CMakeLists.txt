@@ -27,14 +27,18 @@ target_link_libraries(test_fv3d PRIVATE sinter::thermal GTest::gtest sinter_warn
 # AddressSanitizer's other checks (and UBSan) stay on.
 set(FV3D_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 gtest_discover_tests(test_fv3d DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}")
-# 2 MPI ranks against the serial solve (mpirun here runs as root in containers).
+# 2 MPI ranks against the serial solve (mpirun here runs as root in containers). Without mpirun the MPI tests
+# report themselves skipped (exit 77), never a 1-rank run compared with itself.
 find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
 if(MPIEXEC_PROGRAM)
   add_test(NAME fv3d.mpi_two_ranks
            COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:test_fv3d>
                    --gtest_filter=Fv3dMpi.*)
-  set_tests_properties(fv3d.mpi_two_ranks PROPERTIES ENVIRONMENT "FV3D_EXPECT_RANKS=2;${FV3D_TEST_ENV}" TIMEOUT 120)
+else()
+  add_test(NAME fv3d.mpi_two_ranks COMMAND ${CMAKE_COMMAND} -E echo "mpirun not found: skipped")
+  set_tests_properties(fv3d.mpi_two_ranks PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
 endif()
+set_tests_properties(fv3d.mpi_two_ranks PROPERTIES ENVIRONMENT "FV3D_EXPECT_RANKS=2;${FV3D_TEST_ENV}" TIMEOUT 120)
 
 # bench/fv3d/run.sh drives this (not a test).
 add_executable(bench_fv3d ${PROJECT_SOURCE_DIR}/bench/fv3d/bench_fv3d.cpp)
@@ -49,4 +53,4 @@ set_tests_properties(fv3d.scene_pipeline PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV
 add_test(NAME fv3d.mpi_run
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fv3d_mpi_run.py $<TARGET_FILE:sinter>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fv3d_mpi_run)
-set_tests_properties(fv3d.mpi_run PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}" TIMEOUT 120)
+set_tests_properties(fv3d.mpi_run PROPERTIES ENVIRONMENT "${FV3D_TEST_ENV}" TIMEOUT 120 SKIP_RETURN_CODE 77)

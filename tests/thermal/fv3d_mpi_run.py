@@ -7,6 +7,9 @@ import subprocess
 import sys
 
 sinter, src, work = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
+if shutil.which("mpirun") is None:
+    print("mpirun not found: skipped (a 1-rank run would compare the serial solve with itself)")
+    sys.exit(77)  # ctest's SKIP_RETURN_CODE
 shutil.rmtree(work, ignore_errors=True)
 work.mkdir(parents=True)
 scene = str(src / "cases" / "paper_ss_fv3d.toml")

@@ -1,7 +1,6 @@
 // The same build layer on all ranks of PETSC_COMM_WORLD and on each rank alone
 // (PETSC_COMM_SELF): the temperatures must agree to the solver tolerance. ctest
-// runs this under `mpirun -np 2` (FV3D_EXPECT_RANKS=2); serially it still checks
-// that the world and the self solver coincide.
+// runs this under `mpirun -np 2` (FV3D_EXPECT_RANKS=2); without it the test is skipped.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,9 +17,12 @@ using thermal_test::append;
 using thermal_test::graded;
 
 TEST(Fv3dMpi, RanksAgreeWithSerial) {
-  if (const char* want = std::getenv("FV3D_EXPECT_RANKS")) {
-    ASSERT_EQ(PetscSession::size(), std::atoi(want)) << "run under mpirun -np " << want;
-  }
+  // On one rank the world and the self solve are the same solve: comparing them proves nothing, so the test
+  // runs only under mpirun (ctest's fv3d.mpi_two_ranks) and reports itself skipped otherwise.
+  const char* want = std::getenv("FV3D_EXPECT_RANKS");
+  if (!want) GTEST_SKIP() << "needs mpirun -np 2 with FV3D_EXPECT_RANKS=2 (ctest's fv3d.mpi_two_ranks)";
+  ASSERT_EQ(PetscSession::size(), std::atoi(want)) << "run under mpirun -np " << want;
+  ASSERT_GE(PetscSession::size(), 2) << "a 1-rank run compares the serial solve with itself";
   std::vector<ColumnCell> cells;
   append(cells, graded(10e-3, 8, 0.7), ColumnBody::Window, 1.0);
   append(cells, graded(2e-3, 12, 1.1), ColumnBody::Powder, 0.62);
