@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+namespace sinter::coupling {
+class DepositionInput;
+}
+
 namespace sinter::app {
 
 struct RunOptions {
@@ -14,6 +18,9 @@ struct RunOptions {
   bool quiet = false;
   std::filesystem::path branch_from;  // sinter dem --from RUN: start from RUN's checkpoint
   std::filesystem::path export_walls;  // sinter dem --export-walls DIR: write the mesh walls as STL and exit
+  // sinter run: the files the deposition models read; null: the program's own (files on disk, the run's
+  // DEM layer store). Tests hand in their own.
+  const coupling::DepositionInput* deposition_input = nullptr;
 };
 
 struct SweepOptions {

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 
 #include "sinter/coupling/atomic_file.hpp"
 #include "deposition_library.hpp"
@@ -16,7 +15,6 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kFormat = "sinter-dem-layer-store-1";
-std::atomic<DemLayerStore*> g_store{nullptr};
 }  // namespace
 
 void DemLayerStore::load(const fs::path& file) {
@@ -76,7 +74,5 @@ void DemLayerStore::write() const {
   });
 }
 
-void set_dem_layer_store(DemLayerStore* store) { g_store.store(store); }
-DemLayerStore* dem_layer_store() { return g_store.load(); }
 
 }  // namespace sinter::app

@@ -34,8 +34,4 @@ private:
   long computed_ = 0, reused_ = 0;
 };
 
-// The store the app's DepositionInput uses while a `sinter run` is building (null: none, nothing kept).
-void set_dem_layer_store(DemLayerStore* store);
-DemLayerStore* dem_layer_store();
-
 }  // namespace sinter::app

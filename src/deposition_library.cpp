@@ -141,17 +141,11 @@ coupling::ParameterValues AppDepositionInput::load_dem_scene(const fs::path& pat
 DemLibrary AppDepositionInput::load_library(const fs::path& path) const { return read_deposition_library(path); }
 
 std::optional<DemLayer> AppDepositionInput::stored_dem_layer(const std::string& key) const {
-  DemLayerStore* s = dem_layer_store();
-  return s ? s->find(key) : std::nullopt;
+  return store_ ? store_->find(key) : std::nullopt;
 }
 
 void AppDepositionInput::keep_dem_layer(const std::string& key, const DemLayer& layer) const {
-  if (DemLayerStore* s = dem_layer_store()) s->keep(key, layer);
-}
-
-void install_deposition_input() {
-  static const AppDepositionInput input;
-  coupling::set_deposition_input(&input);
+  if (store_) store_->keep(key, layer);
 }
 
 std::vector<std::string> with_absolute_deposition_paths(const fs::path& scene, std::vector<std::string> overrides) {

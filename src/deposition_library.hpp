@@ -28,18 +28,22 @@ void write_deposition_library(const std::filesystem::path& path, const coupling:
 // Throws std::invalid_argument naming the file (not a library, unreadable).
 coupling::DemLibrary read_deposition_library(const std::filesystem::path& path);
 
+class DemLayerStore;
+
+// The files a build's deposition models read, from disk, and the DEM layers of `store` (a run's
+// dem_layers.h5; null: nothing kept). Handed to each Build through coupling::BuildInputs.
 class AppDepositionInput final : public coupling::DepositionInput {
 public:
+  explicit AppDepositionInput(DemLayerStore* store = nullptr) : store_(store) {}
   coupling::ParameterValues load_dem_scene(const std::filesystem::path& path,
                                            const std::vector<std::string>& overrides) const override;
   coupling::DemLibrary load_library(const std::filesystem::path& path) const override;
-  // Through the store set_dem_layer_store installs (dem_layer_store.hpp); none: nothing kept.
   std::optional<coupling::DemLayer> stored_dem_layer(const std::string& key) const override;
   void keep_dem_layer(const std::string& key, const coupling::DemLayer& layer) const override;
-};
 
-// Installs the app's DepositionInput (once, for the process).
-void install_deposition_input();
+private:
+  DemLayerStore* store_;
+};
 
 // overrides + `key=<absolute path>` for every deposition file key the scene
 // sets to a relative path (relative to the scene file), so the resolved scene

@@ -104,7 +104,6 @@ int main(int argc, char** argv) {
   }
 
   try {
-    install_deposition_input();  // the dem and library deposition models read their files through the app
     if (*run_cmd) {
       if (!resume_dir.empty()) {
         if (!run.scene.empty() || !run.out.empty()) {  // the run's own resolved scene is what resumes

@@ -7,6 +7,7 @@
 
 #include "sinter/coupling/atomic_file.hpp"
 #include "dem_layer_store.hpp"
+#include "deposition_library.hpp"
 #include "commands.hpp"
 #include "sinter/thermal/petsc_session.hpp"
 #include "outputs.hpp"
@@ -49,14 +50,6 @@ private:
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
                                 "dem_layers.h5"};
 constexpr const char* kDemLayers = "dem_layers.h5";
-
-// The store is the app's DepositionInput's for the length of one run.
-struct StoreInstalled {
-  explicit StoreInstalled(DemLayerStore& s) { set_dem_layer_store(&s); }
-  ~StoreInstalled() { set_dem_layer_store(nullptr); }
-  StoreInstalled(const StoreInstalled&) = delete;
-  StoreInstalled& operator=(const StoreInstalled&) = delete;
-};
 }  // namespace
 
 namespace {
@@ -84,7 +77,8 @@ int check_command(const fs::path& scene, const std::vector<std::string>& overrid
   LoadedScene s = load_scene(scene, overrides);
   bool partial = false;
   try {
-    const coupling::Build build(s.scene, s.materials, /*validate_only=*/true);  // cross-checks between keys; runs nothing
+    const AppDepositionInput files;
+    const coupling::Build build(s.scene, s.materials, {&files, nullptr}, /*validate_only=*/true);  // runs nothing
     partial = build.checks_need_run();
   } catch (const std::invalid_argument& e) {
     throw InputError(scene.string() + ": " + e.what());
@@ -117,11 +111,12 @@ int run_command(const RunOptions& o) {
   // The DEM layers computed before a stop are reused, not rerun (the checkpoint above has refused a
   // changed DEM scene).
   DemLayerStore dem_layers;
-  const StoreInstalled installed(dem_layers);
   if (o.resume) dem_layers.load(o.out / kDemLayers);
+  const AppDepositionInput files(&dem_layers);
   std::unique_ptr<coupling::Build> build;
   try {
-    build = std::make_unique<coupling::Build>(scene.scene, scene.materials);
+    build = std::make_unique<coupling::Build>(scene.scene, scene.materials,
+                                              coupling::BuildInputs{o.deposition_input ? o.deposition_input : &files});
   } catch (const std::invalid_argument& e) {
     throw InputError(scene.path.string() + ": " + e.what());
   }

@@ -11,6 +11,8 @@
 
 #include "sinter/coupling/atomic_file.hpp"
 #include "commands.hpp"
+#include "deposition_library.hpp"
+#include "sinter/coupling/dem_layer.hpp"
 #include "scene_loader.hpp"
 #include "sinter/coupling/build.hpp"
 
@@ -83,6 +85,10 @@ int sweep_command(const SweepOptions& o) {
   if (points > 100000)  // each point holds a loaded scene before any runs
     throw InputError(fmt::format("sweep: the grid has {} points; at most 100,000 (split the sweep)", points));
 
+  // The points' builds read their files through one input and share one DEM layer cache: points that
+  // differ only in the lamp or the pressure share their DEM deposition.
+  const AppDepositionInput files;
+  const auto dem_layers = std::make_shared<coupling::DemLayerCache>();
   // Validate every point before running any: a bad value fails the whole sweep up front.
   std::vector<std::vector<std::string>> assignments(points);
   std::vector<LoadedScene> scenes(points);
@@ -97,7 +103,7 @@ int sweep_command(const SweepOptions& o) {
     assignments[p] = ov;
     scenes[p] = load_scene(o.scene, ov);
     try {
-      coupling::Build check(scenes[p].scene, scenes[p].materials);
+      coupling::Build check(scenes[p].scene, scenes[p].materials, {&files, dem_layers});
     } catch (const std::invalid_argument& e) {
       throw InputError(fmt::format("{}: point {}: {}", o.scene.string(), p, e.what()));
     }
@@ -123,7 +129,7 @@ int sweep_command(const SweepOptions& o) {
       const auto t0 = std::chrono::steady_clock::now();
       PointResult& r = results[p];
       try {
-        coupling::Build build(scenes[p].scene, scenes[p].materials);
+        coupling::Build build(scenes[p].scene, scenes[p].materials, {&files, dem_layers});
         coupling::BuildState state = build.initial_state();
         coupling::BuildObserver quiet;
         build.run(state, quiet);

@@ -1,5 +1,7 @@
 #include "sinter/coupling/build.hpp"
 
+#include "sinter/coupling/dem_layer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,8 +31,10 @@ std::unique_ptr<Model> make_stage(const Registry<Model>& reg, const std::string&
 }
 }  // namespace
 
-Build::Build(ParameterValues scene, ParameterValues materials, bool validate_only) {
+Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs inputs, bool validate_only) {
   ctx_.validate_only = validate_only;
+  ctx_.inputs = std::move(inputs);
+  if (!ctx_.inputs.dem_layers) ctx_.inputs.dem_layers = std::make_shared<DemLayerCache>();
   ctx_.scene = std::move(scene);
   ctx_.materials = make_material_library(materials);
   const ParameterView s(ctx_.scene, "");

@@ -1,7 +1,6 @@
 #include "sinter/coupling/dem_layer.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -15,11 +14,26 @@ namespace sinter::coupling {
 
 double DemLayer::mean() const { return region_volume > 0.0 ? solid_volume / region_volume : 0.0; }
 
-namespace {
-std::atomic<long> g_runs_started{0};
-}  // namespace
+std::optional<DemLayer> DemLayerCache::find(const std::string& key) const {
+  const std::lock_guard lock(mutex_);
+  const auto it = layers_.find(key);
+  return it == layers_.end() ? std::nullopt : std::optional<DemLayer>(it->second);
+}
 
-long dem_layer_runs_started() { return g_runs_started.load(); }
+void DemLayerCache::keep(const std::string& key, const DemLayer& layer) {
+  const std::lock_guard lock(mutex_);
+  layers_.emplace(key, layer);
+}
+
+long DemLayerCache::runs() const {
+  const std::lock_guard lock(mutex_);
+  return runs_;
+}
+
+void DemLayerCache::count_run() {
+  const std::lock_guard lock(mutex_);
+  ++runs_;
+}
 
 namespace {
 DemScene build_dem_layer_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
@@ -39,7 +53,6 @@ void check_dem_layer_scene(const ParameterValues& values, const std::filesystem:
 
 DemLayer run_dem_layer(const ParameterValues& values, const std::filesystem::path& scene_dir,
                        const DemLayerRegion& region, granular::ParticleStore* final_particles) {
-  ++g_runs_started;
   // The run `sinter dem` makes of the scene, without its files.
   DemRun run = DemRun::start(build_dem_layer_scene(values, scene_dir), {values, "", ""}, std::nullopt);
   run.run();
@@ -120,17 +133,6 @@ std::string DemLibrary::describe() const {
     s += (s.empty() ? "" : "; ") + e.powder_kind + buf;
   }
   return s.empty() ? "no entries" : s;
-}
-
-namespace {
-const DepositionInput* g_input = nullptr;
-}
-
-void set_deposition_input(const DepositionInput* input) { g_input = input; }
-
-const DepositionInput& deposition_input() {
-  if (!g_input) throw std::logic_error("no DepositionInput installed: the application must call set_deposition_input()");
-  return *g_input;
 }
 
 const std::vector<std::string>& deposition_file_keys() {

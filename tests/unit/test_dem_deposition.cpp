@@ -41,10 +41,16 @@ double sphere_slab_volume(double z, double r, double z0, double z1) {
   return F(hi) - F(lo);
 }
 
-coupling::BuildContext context_of(const app::LoadedScene& s) {
+// The files the models read, as the program reads them (no DEM layer store).
+const app::AppDepositionInput kFiles;
+
+// A build's context for models made directly: the scene, the program's files and `cache` (a fresh one: this
+// test's own).
+coupling::BuildContext context_of(const app::LoadedScene& s, std::shared_ptr<coupling::DemLayerCache> cache = {}) {
   coupling::BuildContext ctx;
   ctx.scene = s.scene;
   ctx.powder.name = std::get<std::string>(*s.scene.find("powder.kind"));
+  ctx.inputs = {&kFiles, cache ? cache : std::make_shared<coupling::DemLayerCache>()};
   return ctx;
 }
 
@@ -52,11 +58,6 @@ std::unique_ptr<coupling::DepositionModel> deposition_of(const coupling::BuildCo
   const coupling::ParameterView p(ctx.scene, "deposition");
   return coupling::deposition_registry().get(p.text("model")).make(p, ctx);
 }
-
-struct Installed {
-  Installed() { app::install_deposition_input(); }
-};
-const Installed installed;
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sinter_dem_deposition_" + name);
@@ -182,7 +183,7 @@ TEST(DemDeposition, TheBuildInsertsTheProfileCellByCellFromTheWindowUp) {
   // the window; the layer's solid per unit area is the profile's mean times the build's thickness.
   auto s = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(
                                             kBuildScene, {"build.layers=1", "compression.descent=0.0"}));
-  coupling::Build build(s.scene, s.materials);
+  coupling::Build build(s.scene, s.materials, {&kFiles});
   struct Probe : coupling::BuildObserver {
     std::vector<double> packing, thickness;
     void on_stage(const coupling::BuildState& st, int, const char* stage) override {
@@ -214,7 +215,7 @@ TEST(DemDeposition, EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer) {
   auto s = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(
                                             kBuildScene, {"build.layers=2", "compression.descent=0.0",
                                                           "deposition.rerun=\"every_layer\""}));
-  coupling::Build build(s.scene, s.materials);
+  coupling::Build build(s.scene, s.materials, {&kFiles});
   struct Probe : coupling::BuildObserver {
     std::vector<std::vector<double>> fresh;  // per layer, the fresh layer's cells from the window up
     void on_stage(const coupling::BuildState& st, int k, const char* stage) override {
@@ -239,18 +240,17 @@ TEST(DemDeposition, EveryLayerRerunsTheDemWithTheSeedOffsetByTheLayer) {
   EXPECT_GT(diff, 1e-4);
 }
 
-// A process runs a DEM scene once per printing region (`rerun = "once"`): a sweep validates and then runs each
-// point, and a lamp sweep's points share their DEM scene. The reused layer is bitwise the fresh run's; a
-// different region is a new run.
+// Builds that share a DEM layer cache run a DEM scene once per printing region (`rerun = "once"`): a sweep
+// validates and then runs each point, and a lamp sweep's points share their DEM scene. The reused layer is
+// bitwise the fresh run's; a different region is a new run; a build with its own cache runs its own.
 TEST(DemDeposition, OneDemRunServesEveryBuildOfTheSameSceneAndRegion) {
   const auto s = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(kBuildScene, {}));
-  const auto ctx = context_of(s);
-  const long before = coupling::dem_layer_runs_started();
+  const auto cache = std::make_shared<coupling::DemLayerCache>();
+  const auto ctx = context_of(s, cache);
   const coupling::FreshLayer a = deposition_of(ctx)->deposit(coupling::BuildState{}, 1);
-  const long after_first = coupling::dem_layer_runs_started();
-  EXPECT_LE(after_first - before, 1);  // 0 when an earlier test of this process ran it
+  EXPECT_EQ(cache->runs(), 1);
   const coupling::FreshLayer b = deposition_of(ctx)->deposit(coupling::BuildState{}, 1);
-  EXPECT_EQ(coupling::dem_layer_runs_started(), after_first);
+  EXPECT_EQ(cache->runs(), 1) << "the second build reuses the first's layer";
   ASSERT_EQ(a.packing_profile.size(), 10u);
   ASSERT_EQ(b.packing_profile.size(), 10u);
   for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(a.packing_profile[i], b.packing_profile[i]) << "cell " << i;
@@ -260,9 +260,11 @@ TEST(DemDeposition, OneDemRunServesEveryBuildOfTheSameSceneAndRegion) {
   for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(a.packing_profile[i], direct.packing[i]) << "cell " << i;
 
   const auto lower = app::load_scene(kBuildScene, app::with_absolute_deposition_paths(kBuildScene, {"deposition.region_height=0.005"}));
-  const long before_lower = coupling::dem_layer_runs_started();
-  (void)deposition_of(context_of(lower))->deposit(coupling::BuildState{}, 1);
-  EXPECT_EQ(coupling::dem_layer_runs_started(), before_lower + 1);
+  (void)deposition_of(context_of(lower, cache))->deposit(coupling::BuildState{}, 1);
+  EXPECT_EQ(cache->runs(), 2) << "another region is another run";
+  const auto own = std::make_shared<coupling::DemLayerCache>();
+  (void)deposition_of(context_of(s, own))->deposit(coupling::BuildState{}, 1);
+  EXPECT_EQ(own->runs(), 1) << "a build with a cache of its own does not see another's layers";
 }
 
 // With `rerun = "every_layer"` only a layer's own DEM run shows whether its seed fills every bin: layer 1 is
@@ -306,14 +308,13 @@ TEST(DemDeposition, ALaterLayerWhoseSeedLeavesABinEmptyStopsTheRunAsAnInputError
   o.out = out;
   o.overrides = {"build.layers=2", "deposition.rerun=\"every_layer\""};
   o.quiet = true;
-  coupling::set_deposition_input(&input);
+  o.deposition_input = &input;
   std::string message;
   try {
     app::run_command(o);
   } catch (const app::InputError& e) {
     message = e.what();
   }
-  app::install_deposition_input();
   ASSERT_FALSE(message.empty()) << "the run did not stop";
   for (const char* part : {"layer 2 of 2", "granular.insert.seed = 4", "bin 10 of the printing region has packing 0",
                            "lower deposition.region_height", "layers 1 to 1 are kept in", "no summary.json"})

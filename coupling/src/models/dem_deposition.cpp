@@ -9,13 +9,8 @@
 
 namespace sinter::coupling {
 namespace {
-// The layer-1 DEM runs of this process, by DEM scene file and printing region. A sweep builds each point
-// twice (to validate all points, then to run it), and a lamp or pressure sweep's points share their DEM
-// scene: the run is deterministic (same scene, seed and thread count), so one serves them all. The files
-// a scene names do not change during one sinter process.
-std::mutex g_layer_mutex;
-std::map<std::string, DemLayer> g_layers;
-
+// The key of a DEM layer: DEM scene file and printing region (the files a scene names do not change during
+// one sinter process).
 std::string layer_key(const std::filesystem::path& scene, const DemLayerRegion& r) {
   std::ostringstream k;
   k.precision(17);
@@ -25,6 +20,11 @@ std::string layer_key(const std::filesystem::path& scene, const DemLayerRegion& 
 }
 }  // namespace
 
+const DepositionInput& deposition_input_of(const BuildContext& ctx, const std::string& key) {
+  if (!ctx.inputs.deposition)
+    throw std::logic_error(key + ": the build was given no DepositionInput (BuildInputs::deposition) to read its files");
+  return *ctx.inputs.deposition;
+}
 
 ModelDescription DemDeposition::description() {
   std::vector<ParameterSpec> ps = {
@@ -47,7 +47,9 @@ DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
   const std::string key = p.prefix() + ".scene";
   if (!std::filesystem::is_regular_file(scene_))
     throw std::invalid_argument(key + ": DEM scene file '" + scene_.string() + "' does not exist");
-  base_ = deposition_input().load_dem_scene(scene_, {});
+  input_ = &deposition_input_of(ctx, p.prefix() + ".model");
+  layers_ = ctx.inputs.dem_layers ? ctx.inputs.dem_layers : std::make_shared<DemLayerCache>();
+  base_ = input_->load_dem_scene(scene_, {});
   every_layer_ = p.text("rerun") == "every_layer";
   if (every_layer_) {
     const Value* seed = base_.find("granular.insert.seed");
@@ -71,14 +73,11 @@ DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
   }
   if (!every_layer_) {
     const std::string run_key = layer_key(scene_, region_);
-    {
-      const std::lock_guard lock(g_layer_mutex);
-      if (const auto it = g_layers.find(run_key); it != g_layers.end()) cached_ = it->second;
-    }
-    if (cached_.packing.empty()) {
+    if (auto shared = layers_->find(run_key)) {
+      cached_ = *std::move(shared);
+    } else {
       cached_ = computed_or_stored(1);
-      const std::lock_guard lock(g_layer_mutex);
-      g_layers.emplace(run_key, cached_);
+      layers_->keep(run_key, cached_);
     }
     cached_layer_ = 1;
     fresh_layer_from_dem(cached_, proto_, scene_.string());  // refuse an empty bin now
@@ -87,16 +86,17 @@ DemDeposition::DemDeposition(const ParameterView& p, const BuildContext& ctx) {
 
 DemLayer DemDeposition::computed_or_stored(int layer_index) const {
   const std::string key = layer_key(scene_, region_) + "|layer " + std::to_string(layer_index);
-  if (auto stored = deposition_input().stored_dem_layer(key)) return *std::move(stored);
+  if (auto stored = input_->stored_dem_layer(key)) return *std::move(stored);
   DemLayer layer = run(layer_index);
-  deposition_input().keep_dem_layer(key, layer);
+  layers_->count_run();
+  input_->keep_dem_layer(key, layer);
   return layer;
 }
 
 DemLayer DemDeposition::run(int layer_index) const {
   ParameterValues v = base_;
   if (every_layer_ && layer_index > 1)
-    v = deposition_input().load_dem_scene(
+    v = input_->load_dem_scene(
         scene_, {"granular.insert.seed=" + std::to_string(seed0_ + static_cast<std::int64_t>(layer_index - 1))});
   try {
     return run_dem_layer(v, scene_.parent_path(), region_);

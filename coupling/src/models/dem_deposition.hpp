@@ -37,7 +37,12 @@ private:
   FreshLayer proto_;              // thickness, temperature, powder kind
   int cached_layer_ = 0;          // the layer cached_ belongs to (every layer: 0 = none yet)
   DemLayer cached_;
+  const DepositionInput* input_ = nullptr;   // the build's (BuildInputs::deposition)
+  std::shared_ptr<DemLayerCache> layers_;    // the build's (BuildInputs::dem_layers)
 };
+
+// The build's DepositionInput; throws std::logic_error when the application gave none (`key`: the model's).
+const DepositionInput& deposition_input_of(const BuildContext& ctx, const std::string& key);
 
 // Builds the FreshLayer of a coarse-grained DEM layer (shared with the library model).
 // Throws std::invalid_argument naming `what` for an empty bin or a packing >= 1.

@@ -32,7 +32,7 @@ LibraryDeposition::LibraryDeposition(const ParameterView& p, const BuildContext&
     throw std::invalid_argument(key + ": deposition library '" + path.string() + "' does not exist");
   DemLibrary lib;
   try {
-    lib = deposition_input().load_library(path);
+    lib = deposition_input_of(ctx, p.prefix() + ".model").load_library(path);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(key + ": " + e.what());
   }

@@ -26,7 +26,7 @@ public:
   // (e.g. a powder whose material has no sintering data).
   // validate_only: as `sinter check` needs it, every model built and checked, nothing run (see
   // BuildContext::validate_only); such a Build must not run().
-  Build(ParameterValues scene, ParameterValues materials, bool validate_only = false);
+  Build(ParameterValues scene, ParameterValues materials, BuildInputs inputs = {}, bool validate_only = false);
   ~Build();
 
   BuildState initial_state() const;

@@ -12,6 +12,20 @@
 
 namespace sinter::coupling {
 
+class DepositionInput;
+class DemLayerCache;
+
+// What a build reads from outside the scene, handed in by the application: no model finds it through a
+// process-wide global, so two builds (or two tests) never see each other's.
+struct BuildInputs {
+  // The files the deposition models read (DEM scenes, deposition libraries) and the DEM layers a resumed run
+  // kept. Null: a scene whose deposition reads none (uniform).
+  const DepositionInput* deposition = nullptr;
+  // DEM layers already computed, shared by the builds that pass the same cache (a sweep's points share their
+  // DEM scene). Null: the build keeps its own.
+  std::shared_ptr<DemLayerCache> dem_layers;
+};
+
 struct PolymerSintering {
   std::shared_ptr<const sintering::ViscosityModel> viscosity;
   sintering::SurfaceTension surface_tension;
@@ -47,6 +61,7 @@ struct BuildContext {
   // `sinter check`: models validate all their input but run nothing expensive at construction (a DEM
   // deposition builds its DEM scene, walls, insertion and time-step check included, and does not step it).
   bool validate_only = false;
+  BuildInputs inputs;
 };
 
 }  // namespace sinter::coupling

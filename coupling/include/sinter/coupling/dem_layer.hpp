@@ -6,7 +6,9 @@
 // relative height (docs/models.md, "DEM deposition").
 //
 // coupling/ reads no files: the DEM scene's TOML and the deposition library's
-// HDF5 come through a DepositionInput the application installs.
+// HDF5 come through the DepositionInput the application hands each build (BuildInputs).
+#include <map>
+#include <mutex>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -58,8 +60,6 @@ DemLayer run_dem_layer(const ParameterValues& dem_scene, const std::filesystem::
 // What run_dem_layer checks before it steps: the scene builds (walls, insertion, time-step check). Throws
 // as run_dem_layer does for bad input; runs nothing (`sinter check`).
 void check_dem_layer_scene(const ParameterValues& dem_scene, const std::filesystem::path& scene_dir);
-// How many DEM runs run_dem_layer has started in this process (what a sweep costs; tested).
-long dem_layer_runs_started();
 
 // One stored layer of a deposition library, keyed by powder kind, SJKR
 // cohesion energy density kappa and g-level.
@@ -111,11 +111,22 @@ public:
   }
 };
 
-// The application installs its reader once, before building models that need
-// it; it must outlive them. Not thread-safe against concurrent installs.
-void set_deposition_input(const DepositionInput* input);
-// Throws std::logic_error when none was installed.
-const DepositionInput& deposition_input();
+// DEM layers by key (DEM scene, printing region), for the builds that share the cache: a sweep builds each
+// point twice (to validate all points, then to run it), and a lamp or pressure sweep's points share their DEM
+// scene; the run is deterministic (same scene, seed and thread count), so one serves them all. Thread-safe.
+class DemLayerCache {
+public:
+  std::optional<DemLayer> find(const std::string& key) const;
+  void keep(const std::string& key, const DemLayer& layer);
+  // DEM runs made for the builds using this cache (what they cost; tested).
+  long runs() const;
+  void count_run();
+
+private:
+  mutable std::mutex mutex_;
+  std::map<std::string, DemLayer> layers_;
+  long runs_ = 0;
+};
 
 // Scene keys that name files relative to the scene (the application makes them
 // absolute before the scene is resolved, so a resumed run finds them).
