@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "sinter/coupling/choices.hpp"
 #include "sinter/granular/apparatus_meshes.hpp"
 #include "sinter/granular/insertion.hpp"
 #include "sinter/granular/mesh_contact.hpp"
@@ -16,11 +17,20 @@
 namespace sinter::coupling {
 
 namespace {
+// The scene's model tables: each choice's name with what it selects, read by make_dem_scene and listed by
+// the schema (an unknown name is refused, never a default).
+const Choices<granular::RollingModel>& rolling_models() {
+  static const Choices<granular::RollingModel> c{{"none", granular::RollingModel::None},
+                                                 {"cdt", granular::RollingModel::CDT},
+                                                 {"epsd2", granular::RollingModel::EPSD2}};
+  return c;
+}
+
 std::vector<ParameterSpec> pair_common() {
   return {text("a", std::nullopt, "first material type ([granular.types.*] name)"),
           text("b", std::nullopt, "second material type; the pair applies to both orders"),
           number("friction", 0.5, "", "sliding friction coefficient mu").at_least(0.0),
-          text("rolling", "none", "rolling friction model").one_of({"none", "cdt", "epsd2"}),
+          text("rolling", "none", "rolling friction model").one_of(rolling_models().names()),
           number("rolling_friction", 0.0, "", "rolling friction coefficient mu_r").at_least(0.0),
           number("cohesion_energy_density", 0.0, "J/m^3", "SJKR cohesion kappa: F = -kappa A n").range(0.0, 1e9),
           boolean("tangential_reduce", false,
@@ -36,76 +46,164 @@ std::vector<ParameterSpec> stiffness_form(const char* kn_unit, const char* gn_un
   v.push_back(number("gt", std::nullopt, gn_unit, "tangential damping constant").at_least(0.0));
   return v;
 }
+
+// The contact registry: a normal model's law (contact_law.hpp), its parameters and how they are read.
+struct NormalModelEntry {
+  granular::NormalModel model;
+  const char* description;
+  std::vector<ParameterSpec> (*parameters)();
+  void (*read)(const ParameterView& p, granular::PairParameters& q);
+};
+void read_stiffness_form(const ParameterView& p, granular::PairParameters& q) {
+  q.kn = p.number("kn"); q.kt = p.number("kt"); q.gn = p.number("gn"); q.gt = p.number("gt");
+}
+const Choices<NormalModelEntry>& normal_models() {
+  static const Choices<NormalModelEntry> c{
+      {"hertz",
+       {granular::NormalModel::HertzMaterial,
+        "Hertz-Mindlin from material properties (Y, nu of the types, e), as LIGGGHTS' hertz.",
+        [] {
+          auto v = pair_common();
+          v.push_back(number("restitution", 0.5, "", "coefficient of restitution e").range(0.0, 1.0).above(0.0));
+          return v;
+        },
+        [](const ParameterView& p, granular::PairParameters& q) { q.restitution = p.number("restitution"); }}},
+      {"hertz/stiffness",
+       {granular::NormalModel::HertzStiffness, "LIGGGHTS' hertz/stiffness: k = kn sqrt(R* d), g = gn m* sqrt(R* d).",
+        [] { return stiffness_form("N/m^2", "1/(m s)"); }, read_stiffness_form}},
+      {"hertz/paper",
+       {granular::NormalModel::HertzPaper, "The paper's printed form: F = kn d^1.5 - gn v d^0.25 (and t).",
+        [] { return stiffness_form("N/m^1.5", "kg/(m^0.25 s)"); }, read_stiffness_form}},
+  };
+  return c;
+}
+
+const Choices<granular::TriangleMesh (*)(const granular::ApparatusGeometry&)>& apparatus_parts() {
+  static const Choices<granular::TriangleMesh (*)(const granular::ApparatusGeometry&)> c{
+      {"inner_cylinder", granular::make_inner_cylinder}, {"closing_disc", granular::make_closing_disc},
+      {"outer_tube", granular::make_outer_tube}, {"bottom_disc", granular::make_bottom_disc}};
+  return c;
+}
+
+const Choices<bool>& screw_handedness() {  // true: left-handed
+  static const Choices<bool> c{{"right", false}, {"left", true}};
+  return c;
+}
+
+std::vector<ParameterSpec> wall_common() { return {text("type", std::nullopt, "material type of the wall")}; }
+std::vector<ParameterSpec> plane_parameters() {
+  auto plane = wall_common();
+  for (const char* k : {"point_x", "point_y", "point_z"}) plane.push_back(number(k, 0.0, "m", "a point of the plane"));
+  plane.push_back(number("normal_x", 0.0, "", "normal (into the granular domain), x"));
+  plane.push_back(number("normal_y", 0.0, "", "normal, y"));
+  plane.push_back(number("normal_z", 1.0, "", "normal, z"));
+  for (const char* k : {"velocity_x", "velocity_y", "velocity_z"}) plane.push_back(number(k, 0.0, "m/s", "translation velocity"));
+  plane.push_back(number("extent", 0.0, "m", "radius of a finite disc about the point; 0 = infinite plane").at_least(0.0));
+  return plane;
+}
+std::vector<ParameterSpec> cylinder_parameters() {
+  auto cyl = wall_common();
+  cyl.push_back(number("centre_x", 0.0, "m", "axis position x (axis along z)"));
+  cyl.push_back(number("centre_y", 0.0, "m", "axis position y"));
+  cyl.push_back(number("radius", std::nullopt, "m", "cylinder radius").above(0.0));
+  cyl.push_back(boolean("inside", true, "particles inside the cylinder"));
+  cyl.push_back(number("omega_z", 0.0, "rad/s", "rotation about +z"));
+  cyl.push_back(number("z_min", -1e30, "m", "lower end"));
+  cyl.push_back(number("z_max", 1e30, "m", "upper end"));
+  return cyl;
+}
+std::vector<ParameterSpec> apparatus_parameters() {
+  const granular::ApparatusGeometry g;
+  auto part = wall_common();
+  part.push_back(text("part", std::nullopt, "which part of the printer").one_of(apparatus_parts().names()));
+  part.push_back(number("inner_radius", g.inner_radius, "m", "(A) inner cylinder radius (paper: 65 mm diameter)").above(0.0));
+  part.push_back(number("outer_radius", g.outer_radius, "m", "(C) outer tube radius (paper: 120 mm diameter)").above(0.0));
+  part.push_back(number("height", g.height, "m", "container height").above(0.0));
+  part.push_back(integer("segments", g.segments, "facets around a circle").range(8, 4096));
+  part.push_back(integer("inner_blades", g.inner_blades, "(A) radial blades at the platform").range(0, 64));
+  part.push_back(number("inner_blade_width", g.inner_blade_width, "m", "(A) radial extent of the blades").above(0.0));
+  part.push_back(number("inner_blade_height", g.inner_blade_height, "m", "(A) blade height above the platform").above(0.0));
+  part.push_back(number("platform_height", g.platform_height, "m", "(A) initial platform height above the bottom").at_least(0.0));
+  part.push_back(number("closing_disc_height", g.closing_disc_height, "m", "(B) initial height of the closing disc").above(0.0));
+  part.push_back(integer("closing_vanes", g.closing_vanes, "(B) vanes below the disc").range(0, 64));
+  part.push_back(number("closing_vane_depth", g.closing_vane_depth, "m", "(B) vane depth").above(0.0));
+  part.push_back(number("closing_vane_span", g.closing_vane_span, "", "(B) fraction of the gap between the cylinders "
+                        "the vanes cover (centred)").range(0.0, 1.0).above(0.0));
+  part.push_back(integer("screw_starts", g.screw_starts, "(C) helical blades").range(0, 16));
+  part.push_back(number("screw_width", g.screw_width, "m", "(C) radial extent of the screw blades").above(0.0));
+  part.push_back(number("screw_pitch", g.screw_pitch, "m", "(C) rise per turn").above(0.0));
+  part.push_back(number("screw_bottom", g.screw_bottom, "m", "(C) lowest point of the blades").at_least(0.0));
+  part.push_back(number("screw_top", g.screw_top, "m", "(C) highest point of the blades").above(0.0));
+  part.push_back(text("screw_handedness", "right", "(C) right: the blades rise counter-clockwise seen from above, so a "
+                      "clockwise-turning tube lifts the powder on them; left: they rise clockwise, so it conveys powder down")
+                     .one_of(screw_handedness().names()));
+  return part;
+}
+std::vector<ParameterSpec> stl_parameters() {
+  auto stl = wall_common();
+  stl.push_back(text("file", std::nullopt, "ASCII or binary STL, relative to the scene"));
+  stl.push_back(number("scale", 1.0, "", "applied first (1e-3 for a CAD file in mm)").above(0.0));
+  for (const char* k : {"rotation_axis_x", "rotation_axis_y"}) stl.push_back(number(k, 0.0, "", "rotation axis"));
+  stl.push_back(number("rotation_axis_z", 1.0, "", "rotation axis, z"));
+  stl.push_back(number("rotation_angle", 0.0, "rad", "then a rotation about that axis"));
+  for (const char* k : {"offset_x", "offset_y", "offset_z"}) stl.push_back(number(k, 0.0, "m", "then a translation"));
+  for (const char* k : {"axis_point_x", "axis_point_y", "axis_point_z"})
+    stl.push_back(number(k, 0.0, "m", "a point of the axis the part's rotations turn about"));
+  for (const char* k : {"axis_x", "axis_y"}) stl.push_back(number(k, 0.0, "", "the part's rotation axis"));
+  stl.push_back(number("axis_z", 1.0, "", "the part's rotation axis, z"));
+  return stl;
+}
+
+// The wall registry: a wall model's kind in the engine, its description and its parameters.
+struct WallModelEntry {
+  DemWallInfo::Kind kind;
+  const char* description;
+  std::vector<ParameterSpec> (*parameters)();
+};
+const Choices<WallModelEntry>& wall_models() {
+  static const Choices<WallModelEntry> c{
+      {"plane", {DemWallInfo::Kind::Plane, "An infinite plane, static or translating.", plane_parameters}},
+      {"cylinder", {DemWallInfo::Kind::Cylinder, "A z-aligned cylinder, static or rotating about its axis.",
+                    cylinder_parameters}},
+      {"apparatus", {DemWallInfo::Kind::Mesh,
+                     "A part of the printer as a procedural triangle mesh (docs/printer.md); moves in [granular.moves.*].",
+                     apparatus_parameters}},
+      {"stl", {DemWallInfo::Kind::Mesh, "A triangle-mesh wall from an STL file; moves in [granular.moves.*].",
+               stl_parameters}},
+  };
+  return c;
+}
+
+const Choices<granular::MotionKind>& motions() {
+  static const Choices<granular::MotionKind> c{{"translate", granular::MotionKind::Translation},
+                                               {"rotate", granular::MotionKind::Rotation},
+                                               {"oscillate", granular::MotionKind::OscillatingRotation},
+                                               {"shake", granular::MotionKind::Shaking}};
+  return c;
+}
+
+const Choices<granular::MoveEnd>& move_ends() {
+  static const Choices<granular::MoveEnd> c{{"time", granular::MoveEnd::Duration},
+                                            {"coverage", granular::MoveEnd::Coverage},
+                                            {"torque", granular::MoveEnd::Torque},
+                                            {"force", granular::MoveEnd::Force}};
+  return c;
+}
+
+template <class T>
+std::vector<ModelDescription> describe(const Choices<T>& table) {
+  std::vector<ModelDescription> out;
+  for (const auto& name : table.names()) {
+    const auto& e = table.at(name, name);
+    out.push_back({name, e.description, e.parameters()});
+  }
+  return out;
+}
 }  // namespace
 
 std::vector<ModelDescription> dem_registry_models(const std::string& registry) {
-  if (registry == "contact") {
-    auto hertz = pair_common();
-    hertz.push_back(number("restitution", 0.5, "", "coefficient of restitution e").range(0.0, 1.0).above(0.0));
-    return {{"hertz", "Hertz-Mindlin from material properties (Y, nu of the types, e), as LIGGGHTS' hertz.", hertz},
-            {"hertz/stiffness", "LIGGGHTS' hertz/stiffness: k = kn sqrt(R* d), g = gn m* sqrt(R* d).",
-             stiffness_form("N/m^2", "1/(m s)")},
-            {"hertz/paper", "The paper's printed form: F = kn d^1.5 - gn v d^0.25 (and t).",
-             stiffness_form("N/m^1.5", "kg/(m^0.25 s)")}};
-  }
-  if (registry == "wall") {
-    const std::vector<ParameterSpec> common = {text("type", std::nullopt, "material type of the wall")};
-    auto plane = common;
-    for (const char* k : {"point_x", "point_y", "point_z"}) plane.push_back(number(k, 0.0, "m", "a point of the plane"));
-    plane.push_back(number("normal_x", 0.0, "", "normal (into the granular domain), x"));
-    plane.push_back(number("normal_y", 0.0, "", "normal, y"));
-    plane.push_back(number("normal_z", 1.0, "", "normal, z"));
-    for (const char* k : {"velocity_x", "velocity_y", "velocity_z"}) plane.push_back(number(k, 0.0, "m/s", "translation velocity"));
-    plane.push_back(number("extent", 0.0, "m", "radius of a finite disc about the point; 0 = infinite plane").at_least(0.0));
-    auto cyl = common;
-    cyl.push_back(number("centre_x", 0.0, "m", "axis position x (axis along z)"));
-    cyl.push_back(number("centre_y", 0.0, "m", "axis position y"));
-    cyl.push_back(number("radius", std::nullopt, "m", "cylinder radius").above(0.0));
-    cyl.push_back(boolean("inside", true, "particles inside the cylinder"));
-    cyl.push_back(number("omega_z", 0.0, "rad/s", "rotation about +z"));
-    cyl.push_back(number("z_min", -1e30, "m", "lower end"));
-    cyl.push_back(number("z_max", 1e30, "m", "upper end"));
-    const granular::ApparatusGeometry g;
-    auto part = common;
-    part.push_back(text("part", std::nullopt, "which part of the printer").one_of(
-        {"inner_cylinder", "closing_disc", "outer_tube", "bottom_disc"}));
-    part.push_back(number("inner_radius", g.inner_radius, "m", "(A) inner cylinder radius (paper: 65 mm diameter)").above(0.0));
-    part.push_back(number("outer_radius", g.outer_radius, "m", "(C) outer tube radius (paper: 120 mm diameter)").above(0.0));
-    part.push_back(number("height", g.height, "m", "container height").above(0.0));
-    part.push_back(integer("segments", g.segments, "facets around a circle").range(8, 4096));
-    part.push_back(integer("inner_blades", g.inner_blades, "(A) radial blades at the platform").range(0, 64));
-    part.push_back(number("inner_blade_width", g.inner_blade_width, "m", "(A) radial extent of the blades").above(0.0));
-    part.push_back(number("inner_blade_height", g.inner_blade_height, "m", "(A) blade height above the platform").above(0.0));
-    part.push_back(number("platform_height", g.platform_height, "m", "(A) initial platform height above the bottom").at_least(0.0));
-    part.push_back(number("closing_disc_height", g.closing_disc_height, "m", "(B) initial height of the closing disc").above(0.0));
-    part.push_back(integer("closing_vanes", g.closing_vanes, "(B) vanes below the disc").range(0, 64));
-    part.push_back(number("closing_vane_depth", g.closing_vane_depth, "m", "(B) vane depth").above(0.0));
-    part.push_back(number("closing_vane_span", g.closing_vane_span, "", "(B) fraction of the gap between the cylinders "
-                          "the vanes cover (centred)").range(0.0, 1.0).above(0.0));
-    part.push_back(integer("screw_starts", g.screw_starts, "(C) helical blades").range(0, 16));
-    part.push_back(number("screw_width", g.screw_width, "m", "(C) radial extent of the screw blades").above(0.0));
-    part.push_back(number("screw_pitch", g.screw_pitch, "m", "(C) rise per turn").above(0.0));
-    part.push_back(number("screw_bottom", g.screw_bottom, "m", "(C) lowest point of the blades").at_least(0.0));
-    part.push_back(number("screw_top", g.screw_top, "m", "(C) highest point of the blades").above(0.0));
-    part.push_back(text("screw_handedness", "right", "(C) right: the blades rise counter-clockwise seen from above, so a "
-                        "clockwise-turning tube lifts the powder on them; left: they rise clockwise, so it conveys powder down")
-                       .one_of({"right", "left"}));
-    auto stl = common;
-    stl.push_back(text("file", std::nullopt, "ASCII or binary STL, relative to the scene"));
-    stl.push_back(number("scale", 1.0, "", "applied first (1e-3 for a CAD file in mm)").above(0.0));
-    for (const char* k : {"rotation_axis_x", "rotation_axis_y"}) stl.push_back(number(k, 0.0, "", "rotation axis"));
-    stl.push_back(number("rotation_axis_z", 1.0, "", "rotation axis, z"));
-    stl.push_back(number("rotation_angle", 0.0, "rad", "then a rotation about that axis"));
-    for (const char* k : {"offset_x", "offset_y", "offset_z"}) stl.push_back(number(k, 0.0, "m", "then a translation"));
-    for (const char* k : {"axis_point_x", "axis_point_y", "axis_point_z"})
-      stl.push_back(number(k, 0.0, "m", "a point of the axis the part's rotations turn about"));
-    for (const char* k : {"axis_x", "axis_y"}) stl.push_back(number(k, 0.0, "", "the part's rotation axis"));
-    stl.push_back(number("axis_z", 1.0, "", "the part's rotation axis, z"));
-    return {{"plane", "An infinite plane, static or translating.", plane},
-            {"cylinder", "A z-aligned cylinder, static or rotating about its axis.", cyl},
-            {"apparatus", "A part of the printer as a procedural triangle mesh (docs/printer.md); moves in [granular.moves.*].", part},
-            {"stl", "A triangle-mesh wall from an STL file; moves in [granular.moves.*].", stl}};
-  }
+  if (registry == "contact") return describe(normal_models());
+  if (registry == "wall") return describe(wall_models());
   throw std::invalid_argument("unknown registry '" + registry + "'");
 }
 
@@ -195,7 +293,7 @@ const FileSchema& dem_schema() {
         {"granular.walls.*", "A wall.", {}, "wall", "", true},
         {"granular.moves.*", "A move of a mesh part in the process schedule (docs/printer.md).",
          {text("part", std::nullopt, "the [granular.walls.*] mesh wall that moves"),
-          text("motion", std::nullopt, "what it does").one_of({"translate", "rotate", "oscillate", "shake"}),
+          text("motion", std::nullopt, "what it does").one_of(motions().names()),
           number("velocity_x", 0.0, "m/s", "translate: velocity"), number("velocity_y", 0.0, "m/s", "translate: velocity"),
           number("velocity_z", 0.0, "m/s", "translate: velocity"),
           number("period", 0.0, "s", "rotate: period about the part's axis (negative: clockwise)"),
@@ -210,7 +308,7 @@ const FileSchema& dem_schema() {
           text("after", "", "start when this move ends (plus delay)"),
           number("delay", 0.0, "s", "after `after` ends").at_least(0.0),
           number("duration", 1e30, "s", "how long it runs; with until = coverage or torque, its cap").above(0.0),
-          text("until", "time", "end after the duration, or earlier on a condition").one_of({"time", "coverage", "torque", "force"}),
+          text("until", "time", "end after the duration, or earlier on a condition").one_of(move_ends().names()),
           number("threshold", 0.0, "1, N m or N", "coverage fraction, |torque| about the watched part's axis, or |force| along it").at_least(0.0),
           text("torque_part", "", "part whose torque or force is watched (default: the moving part)"),
           number("coverage_radius", 0.0325, "m", "printing disc seen by the camera").above(0.0),
@@ -266,7 +364,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   std::map<std::string, std::pair<granular::TriangleMesh, granular::PartKinematics>> meshes;
   for (const auto& name : values.children("granular.walls")) {
     const ParameterView w(values, "granular.walls." + name);
-    if (w.text("model") != "apparatus" && w.text("model") != "stl") continue;
+    if (wall_models().at(w.prefix() + ".model", w.text("model")).kind != DemWallInfo::Kind::Mesh) continue;
     granular::TriangleMesh mesh;
     granular::PartKinematics kin({0, 0, 0}, {0, 0, 1});
     try {
@@ -283,13 +381,9 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
         ag.screw_starts = static_cast<int>(w.integer("screw_starts"));
         ag.screw_width = w.number("screw_width"); ag.screw_pitch = w.number("screw_pitch");
         ag.screw_bottom = w.number("screw_bottom"); ag.screw_top = w.number("screw_top");
-        ag.screw_left_handed = w.text("screw_handedness") == "left";
-        const std::string part_name = w.text("part");
-        mesh = part_name == "inner_cylinder" ? granular::make_inner_cylinder(ag)
-               : part_name == "closing_disc" ? granular::make_closing_disc(ag)
-               : part_name == "outer_tube"   ? granular::make_outer_tube(ag)
-                                             : granular::make_bottom_disc(ag);
-      } else {
+        ag.screw_left_handed = screw_handedness().at(w.prefix() + ".screw_handedness", w.text("screw_handedness"));
+        mesh = apparatus_parts().at(w.prefix() + ".part", w.text("part"))(ag);
+      } else {  // "stl", the other mesh wall of wall_models()
         const std::string f = w.text("file");
         const auto path = std::filesystem::path(f).is_absolute() ? std::filesystem::path(f) : scene_dir / f;
         granular::MeshTransform tr;
@@ -376,16 +470,11 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   for (const auto& name : values.children("granular.pairs")) {
     const ParameterView p(values, "granular.pairs." + name);
     granular::PairParameters q;
-    const std::string model = p.text("model");
-    q.normal = model == "hertz" ? granular::NormalModel::HertzMaterial
-               : model == "hertz/stiffness" ? granular::NormalModel::HertzStiffness
-                                            : granular::NormalModel::HertzPaper;
-    if (model == "hertz") q.restitution = p.number("restitution");
-    else { q.kn = p.number("kn"); q.kt = p.number("kt"); q.gn = p.number("gn"); q.gt = p.number("gt"); }
+    const NormalModelEntry& normal = normal_models().at(p.prefix() + ".model", p.text("model"));
+    q.normal = normal.model;
+    normal.read(p, q);
     q.friction = p.number("friction");
-    const std::string rolling = p.text("rolling");
-    q.rolling = rolling == "cdt" ? granular::RollingModel::CDT
-                : rolling == "epsd2" ? granular::RollingModel::EPSD2 : granular::RollingModel::None;
+    q.rolling = rolling_models().at(p.prefix() + ".rolling", p.text("rolling"));
     q.rolling_friction = p.number("rolling_friction");
     q.cohesion_energy_density = p.number("cohesion_energy_density");
     q.tangential = p.boolean("tangential");
@@ -400,7 +489,8 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     const ParameterView w(values, "granular.walls." + name);
     const int t = type_id(w.prefix() + ".type", w.text("type"));
     wall_types.insert(t);
-    if (w.text("model") == "plane") {
+    const DemWallInfo::Kind kind = wall_models().at(w.prefix() + ".model", w.text("model")).kind;
+    if (kind == DemWallInfo::Kind::Plane) {
       granular::PlaneWall pw;
       pw.point[0] = w.number("point_x"); pw.point[1] = w.number("point_y"); pw.point[2] = w.number("point_z");
       pw.normal[0] = w.number("normal_x"); pw.normal[1] = w.number("normal_y"); pw.normal[2] = w.number("normal_z");
@@ -412,7 +502,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(w.prefix() + ": " + e.what());
       }
-    } else if (w.text("model") == "apparatus" || w.text("model") == "stl") {
+    } else if (kind == DemWallInfo::Kind::Mesh) {
       auto& [mesh, kin] = meshes.at(name);
       double rmax = 0.0;
       for (double r : dem.particles().radius) rmax = std::max(rmax, r);
@@ -428,16 +518,16 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   // The engine's wall order: planes, cylinders, meshes, each in scene order.
   std::size_t np = 0, nc = 0, nm = 0;
   std::map<std::string, std::size_t> mesh_of;
-  for (const auto& name : values.children("granular.walls")) {
-    const std::string model = ParameterView(values, "granular.walls." + name).text("model");
-    if (model == "plane") scene.walls.push_back({name, DemWallInfo::Kind::Plane, np++});
-  }
+  auto kind_of = [&](const std::string& name) {
+    return wall_models().at("granular.walls." + name + ".model",
+                            ParameterView(values, "granular.walls." + name).text("model")).kind;
+  };
   for (const auto& name : values.children("granular.walls"))
-    if (ParameterView(values, "granular.walls." + name).text("model") == "cylinder")
-      scene.walls.push_back({name, DemWallInfo::Kind::Cylinder, nc++});
+    if (kind_of(name) == DemWallInfo::Kind::Plane) scene.walls.push_back({name, DemWallInfo::Kind::Plane, np++});
+  for (const auto& name : values.children("granular.walls"))
+    if (kind_of(name) == DemWallInfo::Kind::Cylinder) scene.walls.push_back({name, DemWallInfo::Kind::Cylinder, nc++});
   for (const auto& name : values.children("granular.walls")) {
-    const std::string model = ParameterView(values, "granular.walls." + name).text("model");
-    if (model == "apparatus" || model == "stl") {
+    if (kind_of(name) == DemWallInfo::Kind::Mesh) {
       mesh_of[name] = nm;
       scene.walls.push_back({name, DemWallInfo::Kind::Mesh, nm++});
     }
@@ -453,10 +543,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       throw std::invalid_argument(m.prefix() + ".part: '" + m.text("part") + "' is not a mesh wall (apparatus or stl)");
     s.mesh = part->second;
     const std::string motion = m.text("motion");
-    s.motion.kind = motion == "translate" ? granular::MotionKind::Translation
-                    : motion == "rotate"  ? granular::MotionKind::Rotation
-                    : motion == "oscillate" ? granular::MotionKind::OscillatingRotation
-                                            : granular::MotionKind::Shaking;
+    s.motion.kind = motions().at(m.prefix() + ".motion", motion);
     s.motion.velocity = {m.number("velocity_x"), m.number("velocity_y"), m.number("velocity_z")};
     s.motion.period = m.number("period");
     s.motion.ramp_up = m.number("ramp_up");
@@ -476,10 +563,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     if (s.motion.ramp_up + s.motion.ramp_down > s.duration)
       throw std::invalid_argument(m.prefix() + ".ramp_up: ramp_up + ramp_down (" + short_number(s.motion.ramp_up + s.motion.ramp_down) +
                                   " s) exceed the duration (" + short_number(s.duration) + " s)");
-    const std::string until = m.text("until");
-    s.until = until == "time" ? granular::MoveEnd::Duration
-              : until == "coverage" ? granular::MoveEnd::Coverage
-              : until == "force"    ? granular::MoveEnd::Force : granular::MoveEnd::Torque;
+    s.until = move_ends().at(m.prefix() + ".until", m.text("until"));
     s.threshold = m.number("threshold");
     s.torque_mesh = s.mesh;
     if (!m.text("torque_part").empty()) {

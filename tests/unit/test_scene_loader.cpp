@@ -8,6 +8,7 @@
 #include <string>
 
 #include "scene_loader.hpp"
+#include "sinter/coupling/choices.hpp"
 
 using namespace sinter::app;
 namespace fs = std::filesystem;
@@ -121,4 +122,18 @@ TEST(SceneLoader, ResolvedSceneReloadsToTheSameHash) {
   const auto r = load_scene(dir / "scene.resolved.toml");
   EXPECT_EQ(r.hash, s.hash);
   EXPECT_EQ(std::get<double>(*r.scene.find("thermal.lamp.power")), 450.5);
+}
+
+// A choice table refuses a name it does not hold, naming the key and every choice: no value falls through to
+// a default (the DEM scene's contact, rolling, wall, part, motion and move-end tables are such tables).
+TEST(Choices, AnUnknownNameIsAnErrorNamingTheKeyAndTheChoices) {
+  const sinter::coupling::Choices<int> c{{"none", 0}, {"cdt", 1}, {"epsd2", 2}};
+  EXPECT_EQ(c.at("k", "epsd2"), 2);
+  EXPECT_EQ(c.names(), (std::vector<std::string>{"none", "cdt", "epsd2"}));
+  try {
+    (void)c.at("granular.pairs.PS_PS.rolling", "spin");
+    FAIL() << "an unknown choice was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "granular.pairs.PS_PS.rolling: unknown choice 'spin', expected one of none, cdt, epsd2");
+  }
 }
