@@ -83,30 +83,10 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
     losses += l.boundary_losses;
     stored += l.stored_heat_change;
     worst = std::max(worst, std::abs(l.energy_residual));
-    layers.push_back({{"index", l.index},
-                      {"density_mean", l.density_mean},
-                      {"density_std", l.density_std},
-                      {"packing_deposited", l.packing_deposited},
-                      {"packing_compressed", l.packing_compressed},
-                      {"thickness_deposited", l.thickness_deposited},
-                      {"escaped_solid_fraction", l.escaped_solid_fraction},
-                      {"max_temperature", l.max_temperature},
-                      {"max_window_temperature", l.max_window_temperature},
-                      {"sintered_depth", l.sintered_depth},
-                      {"overheated_thickness", l.overheated_thickness},
-                      {"sintering_shrinkage", l.sintering_shrinkage},
-                      {"applied_pressure", l.applied_pressure},
-                      {"part_height", l.part_height},
-                      {"absorbed_powder", l.absorbed_powder},
-                      {"absorbed_window", l.absorbed_window},
-                      {"boundary_losses", l.boundary_losses},
-                      {"stored_heat_change", l.stored_heat_change},
-                      {"lamp_incident", l.lamp_incident},
-                      {"lamp_reflected", l.lamp_reflected},
-                      {"lamp_transmitted", l.lamp_transmitted},
-                      {"energy_residual", l.energy_residual},
-                      {"solver_steps", l.solver_steps},
-                      {"deposited", deposited_json(l)}});
+    nlohmann::ordered_json row;
+    for (const auto& f : coupling::layer_fields()) std::visit([&](auto m) { row[f.name] = l.*m; }, f.member);
+    row["deposited"] = deposited_json(l);
+    layers.push_back(std::move(row));
   }
   j["energy"] = {{"absorbed_per_area", absorbed},
                  {"boundary_losses_per_area", losses},
@@ -152,6 +132,19 @@ std::string timeseries_csv(const BuildState& state) {
     out += fmt::format("{:.6f},{},{},{:.6g},{:.6f},{:.6f},{:.6f},{:.6f},{:.8f}\n", r.time, r.layer, r.stage,
                        r.lamp_power, r.window_outer_temperature, r.window_inner_temperature, r.fresh_layer_temperature,
                        r.max_temperature, r.density_mean);
+  return out;
+}
+
+std::string layers_csv(const BuildState& state) {
+  std::string out;
+  for (const auto& f : coupling::layer_fields()) out += fmt::format("{}{}[{}]", out.empty() ? "" : ",", f.name, f.unit);
+  out += "\n";
+  for (const auto& l : state.layers) {
+    std::string row;
+    for (const auto& f : coupling::layer_fields())
+      row += fmt::format("{}{:.10g}", row.empty() ? "" : ",", coupling::layer_value(l, f));
+    out += row + "\n";
+  }
   return out;
 }
 
@@ -321,35 +314,11 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/cells/temperature", c.temperature, "K");
     f.write("/cells/peak_temperature", c.peak_temperature, "K");
     f.create_group("/layers");
-    auto col = [&](auto member) {
+    for (const auto& field : coupling::layer_fields()) {
       std::vector<double> v;
-      for (const auto& l : s.layers) v.push_back(static_cast<double>(l.*member));
-      return v;
-    };
-    using L = coupling::LayerResult;
-    f.write("/layers/index", col(&L::index), "1");
-    f.write("/layers/density_mean", col(&L::density_mean), "1");
-    f.write("/layers/density_std", col(&L::density_std), "1");
-    f.write("/layers/packing_deposited", col(&L::packing_deposited), "1");
-    f.write("/layers/packing_compressed", col(&L::packing_compressed), "1");
-    f.write("/layers/escaped_solid_fraction", col(&L::escaped_solid_fraction), "1");
-    f.write("/layers/max_temperature", col(&L::max_temperature), "K");
-    f.write("/layers/max_window_temperature", col(&L::max_window_temperature), "K");
-    f.write("/layers/sintered_depth", col(&L::sintered_depth), "m");
-    f.write("/layers/overheated_thickness", col(&L::overheated_thickness), "m");
-    f.write("/layers/sintering_shrinkage", col(&L::sintering_shrinkage), "m");
-    f.write("/layers/applied_pressure", col(&L::applied_pressure), "Pa");
-    f.write("/layers/absorbed_powder", col(&L::absorbed_powder), "J/m^2");
-    f.write("/layers/absorbed_window", col(&L::absorbed_window), "J/m^2");
-    f.write("/layers/boundary_losses", col(&L::boundary_losses), "J/m^2");
-    f.write("/layers/stored_heat_change", col(&L::stored_heat_change), "J/m^2");
-    f.write("/layers/lamp_incident", col(&L::lamp_incident), "J/m^2");
-    f.write("/layers/lamp_reflected", col(&L::lamp_reflected), "J/m^2");
-    f.write("/layers/lamp_transmitted", col(&L::lamp_transmitted), "J/m^2");
-    f.write("/layers/energy_residual", col(&L::energy_residual), "1");
-    f.write("/layers/part_height", col(&L::part_height), "m");
-    f.write("/layers/solver_steps", col(&L::solver_steps), "1");
-    f.write("/layers/thickness_deposited", col(&L::thickness_deposited), "m");
+      for (const auto& l : s.layers) v.push_back(coupling::layer_value(l, field));
+      f.write(std::string("/layers/") + field.name, v, field.unit);
+    }
     // The deposited profiles, concatenated layer by layer; *_cells holds each layer's count.
     std::vector<std::int64_t> cells, stat_cells, particles, used;
     std::vector<double> packing, local_mean, local_std, coverage;
@@ -445,37 +414,15 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
   c.peak_temperature = f.read_doubles("/cells/peak_temperature");
   const auto idx = f.read_doubles("/layers/index");
   s.layers.resize(idx.size());
-  auto lcol = [&](const char* name, auto member) {
-    const auto v = f.read_doubles(std::string("/layers/") + name);
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      auto& m = s.layers[i].*member;
-      m = static_cast<std::remove_reference_t<decltype(m)>>(v[i]);
-    }
-  };
-  using L = coupling::LayerResult;
-  lcol("index", &L::index);
-  lcol("density_mean", &L::density_mean);
-  lcol("density_std", &L::density_std);
-  lcol("packing_deposited", &L::packing_deposited);
-  lcol("packing_compressed", &L::packing_compressed);
-  lcol("escaped_solid_fraction", &L::escaped_solid_fraction);
-  lcol("max_temperature", &L::max_temperature);
-  lcol("max_window_temperature", &L::max_window_temperature);
-  lcol("sintered_depth", &L::sintered_depth);
-  lcol("overheated_thickness", &L::overheated_thickness);
-  lcol("sintering_shrinkage", &L::sintering_shrinkage);
-  lcol("applied_pressure", &L::applied_pressure);
-  lcol("absorbed_powder", &L::absorbed_powder);
-  lcol("absorbed_window", &L::absorbed_window);
-  lcol("boundary_losses", &L::boundary_losses);
-  lcol("stored_heat_change", &L::stored_heat_change);
-  lcol("lamp_incident", &L::lamp_incident);
-  lcol("lamp_reflected", &L::lamp_reflected);
-  lcol("lamp_transmitted", &L::lamp_transmitted);
-  lcol("energy_residual", &L::energy_residual);
-  lcol("part_height", &L::part_height);
-  lcol("solver_steps", &L::solver_steps);
-  if (f.exists("/layers/thickness_deposited")) lcol("thickness_deposited", &L::thickness_deposited);
+  for (const auto& field : coupling::layer_fields()) {
+    const std::string name = std::string("/layers/") + field.name;
+    if (!field.in_every_checkpoint && !f.exists(name)) continue;  // an earlier version's checkpoint
+    const auto v = f.read_doubles(name);
+    if (v.size() != s.layers.size())
+      throw std::runtime_error(path.string() + ": " + name + " has " + std::to_string(v.size()) + " entries, /layers/index " +
+                               std::to_string(s.layers.size()) + ": the checkpoint is damaged");
+    for (std::size_t i = 0; i < v.size(); ++i) coupling::set_layer_value(s.layers[i], field, v[i]);
+  }
   if (f.exists("/layers/deposited_cells")) {
     const auto cells = f.read_int64("/layers/deposited_cells");
     const auto stat_cells = f.read_int64("/layers/deposited_stat_cells");

@@ -24,6 +24,8 @@ struct RunInfo {
 
 std::string summary_json(const coupling::BuildState& state, const RunInfo& info);
 std::string timeseries_csv(const coupling::BuildState& state);
+// One row per finished layer, a column per coupling::layer_fields() entry (units in the header).
+std::string layers_csv(const coupling::BuildState& state);
 void write_fields(const std::filesystem::path& dir, const coupling::BuildState& state,
                   double degradation_temperature);
 // `files`: the scene's input files (LoadedScene::input_files), stored with their hashes so that

@@ -47,7 +47,7 @@ private:
   bool writer_;
 };
 
-const char* const kOutputs[] = {"summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
+const char* const kOutputs[] = {"summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
                                 "dem_layers.h5"};
 constexpr const char* kDemLayers = "dem_layers.h5";
 }  // namespace
@@ -167,6 +167,7 @@ int run_command(const RunOptions& o) {
   info.dem_layers_computed = dem_layers.computed();
   info.dem_layers_reused = dem_layers.reused();
   write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
+  write_text_atomic(o.out / "layers.csv", layers_csv(state));
   const auto* ps = build->context().powder_sintering;
   info.degradation_temperature = ps ? ps->degradation_temperature : 0.0;
   write_fields(o.out, state, info.degradation_temperature);

@@ -1,10 +1,49 @@
 #include "sinter/coupling/build_state.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "sinter/coupling/stages.hpp"
 
 namespace sinter::coupling {
+
+const std::vector<LayerField>& layer_fields() {
+  using L = LayerResult;
+  static const std::vector<LayerField> f = {
+      {"index", &L::index, "1"},
+      {"density_mean", &L::density_mean, "1"},
+      {"density_std", &L::density_std, "1"},
+      {"packing_deposited", &L::packing_deposited, "1"},
+      {"packing_compressed", &L::packing_compressed, "1"},
+      {"thickness_deposited", &L::thickness_deposited, "m", false},
+      {"escaped_solid_fraction", &L::escaped_solid_fraction, "1"},
+      {"max_temperature", &L::max_temperature, "K"},
+      {"max_window_temperature", &L::max_window_temperature, "K"},
+      {"sintered_depth", &L::sintered_depth, "m"},
+      {"overheated_thickness", &L::overheated_thickness, "m"},
+      {"sintering_shrinkage", &L::sintering_shrinkage, "m"},
+      {"applied_pressure", &L::applied_pressure, "Pa"},
+      {"part_height", &L::part_height, "m"},
+      {"absorbed_powder", &L::absorbed_powder, "J/m^2"},
+      {"absorbed_window", &L::absorbed_window, "J/m^2"},
+      {"boundary_losses", &L::boundary_losses, "J/m^2"},
+      {"stored_heat_change", &L::stored_heat_change, "J/m^2"},
+      {"lamp_incident", &L::lamp_incident, "J/m^2"},
+      {"lamp_reflected", &L::lamp_reflected, "J/m^2"},
+      {"lamp_transmitted", &L::lamp_transmitted, "J/m^2"},
+      {"energy_residual", &L::energy_residual, "1"},
+      {"solver_steps", &L::solver_steps, "1"},
+  };
+  return f;
+}
+
+double layer_value(const LayerResult& l, const LayerField& f) {
+  return std::visit([&](auto m) { return static_cast<double>(l.*m); }, f.member);
+}
+
+void set_layer_value(LayerResult& l, const LayerField& f, double v) {
+  std::visit([&](auto m) { l.*m = static_cast<std::remove_reference_t<decltype(l.*m)>>(v); }, f.member);
+}
 
 namespace {
 template <class F>

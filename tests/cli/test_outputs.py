@@ -13,7 +13,7 @@ out = tmpdir("outputs")
 p = run("run", scene, "--out", out, "--set", "build.layers=3", *FAST, check=0)
 checks = 1
 expect("predicted part density" in p.stdout, "run does not print the predicted density")
-for f in ("summary.json", "timeseries.csv", "fields.h5", "fields.xdmf", "checkpoint.h5", "scene.resolved.toml",
+for f in ("summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.xdmf", "checkpoint.h5", "scene.resolved.toml",
           "materials.resolved.toml"):
     checks += 1
     expect(os.path.exists(os.path.join(out, f)), f"missing output {f}")
@@ -27,6 +27,23 @@ for k in ("version", "scene_hash", "wall_seconds", "layers", "density_mean", "de
 checks += 1
 expect(len(s["layers"]) == 3 and all("density_mean" in l and "density_std" in l for l in s["layers"]),
        "layers[] must have one entry per layer with density_mean and density_std")
+
+# layers.csv holds summary.json's per-layer numbers, one row per layer, every column with its unit.
+with open(os.path.join(out, "layers.csv")) as f:
+    rows = list(csv.reader(f))
+header = rows[0]
+checks += 1
+expect(len(rows) == 4 and all("[" in h and h.endswith("]") for h in header), f"layers.csv: {rows[:2]}")
+units = dict(h[:-1].split("[") for h in header)
+checks += 1
+expect(units.get("max_temperature") == "K" and units.get("applied_pressure") == "Pa" and units.get("part_height") == "m",
+       f"layers.csv units: {units}")
+for row, layer in zip(rows[1:], s["layers"]):
+    for h, v in zip(header, row):
+        name = h.split("[")[0]
+        checks += 1
+        expect(abs(float(v) - layer[name]) <= 1e-9 * max(1.0, abs(layer[name])),
+               f"layers.csv {name} = {v}, summary.json {layer[name]}")
 
 # The lamp's radiation is accounted for: the column integrates what the window (12 %) and the powder
 # (20 % of the 81 % that reaches it) absorb; reflection (window faces, powder) and transmission complete it.

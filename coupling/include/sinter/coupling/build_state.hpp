@@ -3,6 +3,7 @@
 // checkpoint is exactly this struct, so a resumed build continues bit for bit.
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace sinter::coupling {
@@ -70,6 +71,19 @@ struct LayerResult {
   double part_height = 0.0;             // m, printed layers only, after this layer
   long solver_steps = 0;
 };
+
+// LayerResult's scalars as one table (name, member, unit), in summary.json's order: summary.json's layers[],
+// layers.csv and the checkpoint's /layers group are written from it and the checkpoint is read back through it,
+// so a new result is one member and one row here.
+struct LayerField {
+  const char* name;
+  std::variant<int LayerResult::*, long LayerResult::*, double LayerResult::*> member;
+  const char* unit;
+  bool in_every_checkpoint = true;  // false: checkpoints of earlier versions lack it (read as 0)
+};
+const std::vector<LayerField>& layer_fields();
+double layer_value(const LayerResult& layer, const LayerField& field);
+void set_layer_value(LayerResult& layer, const LayerField& field, double value);
 
 struct TimeseriesRow {
   double time = 0.0;                    // s
