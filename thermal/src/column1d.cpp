@@ -50,11 +50,7 @@ namespace {
 
 std::string at_cell(std::size_t i) { return " (cell " + std::to_string(i) + ")"; }
 
-std::string format_time(double t) {
-  std::ostringstream os;
-  os << std::setprecision(10) << t;
-  return os.str();
-}
+using detail::format_time;
 
 bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 bool in_unit(double v) { return v >= 0.0 && v <= 1.0; }  // false for NaN
@@ -367,34 +363,10 @@ void Column1D::advance(std::span<double> T, double t0, double t1, double irradia
 
   detail::check_cvode(CVodeReInit(mem, t0, m.y.get()), "CVodeReInit");
   detail::check_cvode(CVodeSVtolerances(mem, m.opt.rtol, m.abstol.get()), "CVodeSVtolerances");
-  detail::check_cvode(CVodeSetStopTime(mem, t1), "CVodeSetStopTime");
-
-  // CVodeSetMaxNumSteps limits the steps of one CVode call; keep the limit per segment.
-  auto integrate_to = [&](double tout) {
-    long steps = 0;
-    detail::check_cvode(CVodeGetNumSteps(mem, &steps), "CVodeGetNumSteps");
-    const long left = m.opt.max_steps - steps;
-    if (left <= 0) {
-      throw std::runtime_error("CVode failed: CV_TOO_MUCH_WORK: Column1D used max_steps = " +
-                               std::to_string(m.opt.max_steps) + " before t = " +
-                               format_time(tout) + " s");
-    }
-    detail::check_cvode(CVodeSetMaxNumSteps(mem, left), "CVodeSetMaxNumSteps");
-    double tret = t0;
-    const int flag = CVode(mem, tout, m.y.get(), &tret, CV_NORMAL);
-    if (flag < 0) m.fail(flag, "CVode", tret);
-    return tret;
-  };
-
-  if (observer && sample_dt > 0.0) {
-    for (long j = 1;; ++j) {
-      const double tout = t0 + static_cast<double>(j) * sample_dt;
-      if (tout >= t1 - 1e-9 * sample_dt) break;  // t1 itself is reported below
-      const double tret = integrate_to(tout);
-      observer(tret, std::span<const double>(y + 1, m.n));
-    }
-  }
-  integrate_to(t1);
+  std::function<void(double)> sample;
+  if (observer) sample = [&](double t) { observer(t, std::span<const double>(y + 1, m.n)); };
+  detail::integrate_segment(mem, m.y.get(), t0, t1, sample_dt, m.opt.max_steps, "Column1D", sample,
+                            [&](int flag, double t) { m.fail(flag, "CVode", t); });
 
   // Energy tally of the segment.
   const double dt = t1 - t0;

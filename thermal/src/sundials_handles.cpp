@@ -1,5 +1,9 @@
 #include "sundials_handles.hpp"
 
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
 #include <cvode/cvode_ls.h>
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
@@ -71,6 +75,43 @@ UniqueCvode make_cvode_bdf(SUNContext ctx) {
   UniqueCvode mem(CVodeCreate(CV_BDF, ctx));
   if (!mem) throw std::runtime_error("CVodeCreate failed");
   return mem;
+}
+
+std::string format_time(double t) {
+  std::ostringstream os;
+  os << std::setprecision(10) << t;
+  return os.str();
+}
+
+void integrate_segment(void* mem, N_Vector y, double t0, double t1, double sample_dt, long max_steps,
+                       const char* solver, const std::function<void(double)>& on_sample,
+                       const std::function<void(int, double)>& fail) {
+  check_cvode(CVodeSetStopTime(mem, t1), "CVodeSetStopTime");
+  // CVodeSetMaxNumSteps limits the steps of one CVode call; keep the limit per segment.
+  auto integrate_to = [&](double tout) {
+    long steps = 0;
+    check_cvode(CVodeGetNumSteps(mem, &steps), "CVodeGetNumSteps");
+    const long left = max_steps - steps;
+    if (left <= 0)
+      throw std::runtime_error(std::string("CVode failed: CV_TOO_MUCH_WORK: ") + solver + " used max_steps = " +
+                               std::to_string(max_steps) + " before t = " + format_time(tout) + " s");
+    check_cvode(CVodeSetMaxNumSteps(mem, left), "CVodeSetMaxNumSteps");
+    double tret = t0;
+    const int flag = CVode(mem, tout, y, &tret, CV_NORMAL);
+    if (flag < 0) {
+      fail(flag, tret);
+      throw std::runtime_error(std::string(solver) + ": CVode failed at t = " + format_time(tret) + " s");
+    }
+    return tret;
+  };
+  if (on_sample && sample_dt > 0.0) {
+    for (long j = 1;; ++j) {
+      const double tout = t0 + static_cast<double>(j) * sample_dt;
+      if (tout >= t1 - 1e-9 * sample_dt) break;  // t1 itself is the caller's
+      on_sample(integrate_to(tout));
+    }
+  }
+  integrate_to(t1);
 }
 
 }  // namespace sinter::thermal::detail

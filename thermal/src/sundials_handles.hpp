@@ -7,6 +7,7 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -52,5 +53,17 @@ UniqueCvode make_cvode_bdf(SUNContext ctx);
 void check_cvode(int flag, const char* function, const std::string& detail = {});
 void check_cvls(int flag, const char* function, const std::string& detail = {});
 void check_sundials(int flag, const char* function);
+
+// A solver's time in seconds to 10 significant digits, for messages.
+std::string format_time(double t);
+
+// One segment of a CVODE integration, the stepping loop of every solver written once: from t0 (the problem
+// reinitialised there with its tolerances) to t1, stopping exactly at t1, calling on_sample(t) at every
+// multiple of sample_dt after t0 strictly before t1 (none when on_sample is empty or sample_dt <= 0), within
+// max_steps steps over the whole segment (CV_TOO_MUCH_WORK otherwise, naming `solver`). A CVode error goes
+// to fail(flag, t), which throws the solver's own diagnosis.
+void integrate_segment(void* mem, N_Vector y, double t0, double t1, double sample_dt, long max_steps,
+                       const char* solver, const std::function<void(double t)>& on_sample,
+                       const std::function<void(int flag, double t)>& fail);
 
 }  // namespace sinter::thermal::detail
