@@ -10,6 +10,7 @@
 
 namespace sinter::app {
 using coupling::H5File;
+using coupling::write_h5_atomic;
 using coupling::write_atomic;
 namespace fs = std::filesystem;
 
@@ -59,8 +60,7 @@ void DemLayerStore::keep(const std::string& key, const coupling::DemLayer& layer
 
 // The whole store, every time: a few layers of a few dozen bins each.
 void DemLayerStore::write() const {
-  write_atomic(file_, [&](const fs::path& tmp) {
-    auto f = H5File::create(tmp);
+  write_h5_atomic(file_, [&](H5File& f) {
     f.attribute("/", "format", std::string(kFormat));
     f.attribute("/", "layers", static_cast<std::int64_t>(layers_.size()));
     f.create_group("/layers");

@@ -11,6 +11,7 @@
 
 namespace sinter::app {
 using coupling::H5File;
+using coupling::write_h5_atomic;
 using coupling::write_atomic;
 namespace fs = std::filesystem;
 using coupling::DemLayer;
@@ -81,8 +82,7 @@ DemLayer read_dem_layer(const H5File& f, const std::string& g) {
 
 void write_deposition_library(const fs::path& path, const DemLibrary& lib, const std::string& dem_scene,
                               const std::string& library_scene) {
-  write_atomic(path, [&](const fs::path& tmp) {
-    auto f = H5File::create(tmp);
+  write_h5_atomic(path, [&](H5File& f) {
     f.attribute("/", "format", std::string(kFormat));
     f.attribute("/", "dem_scene", dem_scene);
     f.attribute("/", "library_scene", library_scene);

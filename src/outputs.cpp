@@ -12,6 +12,7 @@
 namespace sinter::app {
 using coupling::kVersion;
 using coupling::H5File;
+using coupling::write_h5_atomic;
 using coupling::write_atomic;
 using coupling::write_text_atomic;
 using coupling::BuildState;
@@ -242,8 +243,7 @@ void write_fields(const std::filesystem::path& dir, const BuildState& state, dou
     overheated[i] = degradation_temperature > 0.0 && c.body[i] == static_cast<std::int32_t>(CellBody::Layer) &&
                     c.peak_temperature[i] > degradation_temperature;
   }
-  write_atomic(dir / "fields.h5", [&](const std::filesystem::path& tmp) {
-    auto f = H5File::create(tmp);
+  write_h5_atomic(dir / "fields.h5", [&](H5File& f) {
     f.attribute("/", "description",
                 std::string("sinter column fields at the end of the build; z = 0 at the window's inner face, "
                             "window below, part above"));
@@ -279,8 +279,7 @@ std::int32_t stage_code(const std::string& s) {
 
 void write_checkpoint(const std::filesystem::path& path, const BuildState& s, const std::string& hash,
                       double wall_seconds, const std::vector<InputFile>& files) {
-  write_atomic(path, [&](const std::filesystem::path& tmp) {
-    auto f = H5File::create(tmp);
+  write_h5_atomic(path, [&](H5File& f) {
     f.attribute("/", "format", std::string("sinter-checkpoint-1"));
     f.attribute("/", "scene_hash", hash);
     f.attribute("/", "layers_done", static_cast<std::int64_t>(s.layers_done));

@@ -30,9 +30,24 @@ public:
         wall_before_(wall_before), start_(start), writer_(writer) {}
   void on_stage(const coupling::BuildState&, int layer, const char* stage) override { progress_.stage(layer, stage); }
   void on_layer_done(const coupling::BuildState& s) override {
-    if (writer_) write_checkpoint(checkpoint_, s, hash_, wall(), files_);
+    if (writer_) {
+      try {
+        write_checkpoint(checkpoint_, s, hash_, wall(), files_);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("writing {} failed: {}; {}", checkpoint_.string(), e.what(), intact()));
+      }
+      checkpointed_ = s.layers_done;
+    }
     progress_.layer_done(s.layers_done);
   }
+  // What survives a failed write (every file is replaced atomically), and how to go on.
+  std::string intact() const {
+    const std::string dir = checkpoint_.parent_path().string();
+    return (checkpointed_ > 0 ? fmt::format("{} (layers 1 to {}) is intact", checkpoint_.string(), checkpointed_)
+                              : std::string("no checkpoint was written yet: --resume starts from the first layer")) +
+           "; free space and run sinter run --resume " + dir;
+  }
+  void set_checkpointed(int layers) { checkpointed_ = layers; }
   double wall() const {
     return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
@@ -45,6 +60,7 @@ private:
   double wall_before_;
   std::chrono::steady_clock::time_point start_;
   bool writer_;
+  int checkpointed_ = 0;  // layers in the last checkpoint written (or resumed from)
 };
 
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
@@ -145,6 +161,7 @@ int run_command(const RunOptions& o) {
 
   Progress progress(build->total_layers(), state.layers_done + 1, o.quiet || !writer);
   RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer);
+  observer.set_checkpointed(have_checkpoint ? state.layers_done : 0);
   try {
     build->run(state, observer);
   } catch (const std::invalid_argument& e) {
@@ -166,13 +183,18 @@ int run_command(const RunOptions& o) {
   info.resumed = o.resume;
   info.dem_layers_computed = dem_layers.computed();
   info.dem_layers_reused = dem_layers.reused();
-  write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
-  write_text_atomic(o.out / "layers.csv", layers_csv(state));
   const auto* ps = build->context().powder_sintering;
   info.degradation_temperature = ps ? ps->degradation_temperature : 0.0;
-  write_fields(o.out, state, info.degradation_temperature);
-  info.wall_seconds = observer.wall();
-  write_text_atomic(o.out / "summary.json", summary_json(state, info));  // last: its presence means complete
+  try {
+    write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
+    write_text_atomic(o.out / "layers.csv", layers_csv(state));
+    write_fields(o.out, state, info.degradation_temperature);
+    info.wall_seconds = observer.wall();
+    write_text_atomic(o.out / "summary.json", summary_json(state, info));  // last: its presence means complete
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("writing the outputs in {} failed: {}; {}", o.out.string(), e.what(),
+                                         observer.intact()));
+  }
 
   const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
   fmt::print("predicted part density {:.4f} +/- {:.4f} over {} layers (max temperature {:.1f} K); outputs in {}\n",

@@ -39,6 +39,10 @@ foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer depos
                    ${PROJECT_SOURCE_DIR})
 endforeach()
 set_tests_properties(cli.cases PROPERTIES LABELS long)
+# A full disk (a tmpfs mounted for the test; skipped where it cannot be mounted).
+add_test(NAME cli.disk_full
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_disk_full.py ${SINTER_EXE} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.disk_full PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Layer-count regression against tests/gold (see tests/gold/README.md).
 foreach(n 01 05 15 20)

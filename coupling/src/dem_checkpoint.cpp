@@ -67,8 +67,7 @@ std::vector<std::int64_t> read_vector(const H5File& f, const std::string& path) 
 
 void write_dem_checkpoint(const fs::path& path, const DemState& s, const std::string& hash,
                           const granular::MoveSchedule& schedule, const DemRunRecords& r) {
-  write_atomic(path, [&](const fs::path& tmp) {
-    auto f = H5File::create(tmp);
+  write_h5_atomic(path, [&](H5File& f) {
     f.attribute("/", "format", std::string(kFormat));
     f.attribute("/", "scene_hash", hash);
     for (const auto& sc : kScalars)

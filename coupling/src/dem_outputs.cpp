@@ -47,8 +47,7 @@ std::vector<double> dem_timeseries_row(const DemScene& s) {
 }
 
 void write_dem_snapshot(const fs::path& path, const granular::DemSystem& d) {
-  write_atomic(path, [&](const fs::path& tmp) {
-    auto f = H5File::create(tmp);
+  write_h5_atomic(path, [&](H5File& f) {
     ParticleStore p = d.particles();
     f.attribute("/", "time", d.time());
     f.attribute("/", "time_units", std::string("s"));

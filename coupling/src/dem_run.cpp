@@ -77,6 +77,7 @@ DemRun DemRun::resume(DemScene scene, DemRunScene identity, const fs::path& dir,
   dem.restore(c.state);
   r.records_ = std::move(c.records);
   r.wall_before_ = r.records_.wall_seconds;
+  r.last_checkpoint_ = c.state.time;
   if (r.complete()) return r;
   if (!r.records_.timeseries.empty() && r.records_.timeseries.front().size() != dem_timeseries_header(r.scene_).size())
     throw DemRunInputError(fmt::format("{}: its timeseries has {} columns, this sinter writes {}: resume it with the "
@@ -213,8 +214,10 @@ void DemRun::prepare_directory() {
     fs::remove_all(out / "snapshots");
     write_text_atomic(out / "scene.resolved.toml", identity_.resolved_toml);
     // A branch checkpoints its start at once, so that --resume never restarts it from t = 0.
-    if (!records_.branched_from.is_null())
+    if (!records_.branched_from.is_null()) {
       write_dem_checkpoint(out / "checkpoint.h5", scene_.system->state(), identity_.hash, scene_.schedule, records_);
+      last_checkpoint_ = scene_.system->time();
+    }
   }
   fs::create_directories(out / "snapshots");
 }
@@ -270,9 +273,26 @@ nlohmann::ordered_json DemRun::run(const std::function<void(const DemRunProgress
       next_interval_ = scene_.analysis->interval * (std::floor(last_output / scene_.analysis->interval + 1e-9) + 1.0);
     }
   }
+  // An output that cannot be written (a full disk, an I/O error) stops the run saying what survives: every
+  // file is replaced atomically, so the last checkpoint written is intact and --resume continues from it.
+  auto io = [&](const std::string& what, const auto& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      const std::string intact =
+          last_checkpoint_ >= 0.0
+              ? fmt::format("{} (t = {:.9g} s) is intact", (out / "checkpoint.h5").string(), last_checkpoint_)
+              : std::string("no checkpoint was written yet: --resume starts it again from its beginning");
+      throw std::runtime_error(fmt::format("writing {} failed: {}; {}; free space and run sinter dem --resume {}", what,
+                                           e.what(), intact, out.string()));
+    }
+  };
   auto checkpoint = [&] {
     records_.wall_seconds = wall();
-    write_dem_checkpoint(out / "checkpoint.h5", dem.state(), identity_.hash, scene_.schedule, records_);
+    io((out / "checkpoint.h5").string(), [&] {
+      write_dem_checkpoint(out / "checkpoint.h5", dem.state(), identity_.hash, scene_.schedule, records_);
+    });
+    last_checkpoint_ = dem.time();
   };
   try {
     // A run without files or progress steps as a build's DEM layer always has: without events.
@@ -294,8 +314,10 @@ nlohmann::ordered_json DemRun::run(const std::function<void(const DemRunProgress
       if (snap_every && s % snap_every == 0 && s != end_step) {
         snapshots_.emplace_back(dem.time(), dem_snapshot_name(snapshots_.size()));
         records_.snapshot_times.push_back(dem.time());
-        write_dem_snapshot(out / snapshots_.back().second, dem);
-        write_text_atomic(out / "particles.xdmf", dem_xdmf_series(snapshots_, dem.particles().size()));
+        io((out / snapshots_.back().second).string(), [&] {
+          write_dem_snapshot(out / snapshots_.back().second, dem);
+          write_text_atomic(out / "particles.xdmf", dem_xdmf_series(snapshots_, dem.particles().size()));
+        });
       }
       if (cp_every && s % cp_every == 0) checkpoint();
     };
@@ -317,20 +339,21 @@ nlohmann::ordered_json DemRun::run(const std::function<void(const DemRunProgress
   if (!files) return {};
   if (scene_.analysis && (records_.analyses.empty() || records_.analyses.back()["step"].get<long>() != dem.steps_done()))
     analyse_if_due(true);
-  if (scene_.analysis) write_dem_packing_tables(out, records_.analyses);
-
   snapshots_.emplace_back(dem.time(), dem_snapshot_name(snapshots_.size()));
   records_.snapshot_times.push_back(dem.time());
-  write_dem_snapshot(out / snapshots_.back().second, dem);
-  write_text_atomic(out / "particles.xdmf", dem_xdmf_series(snapshots_, dem.particles().size()));
-  write_atomic(out / "particles_final.csv",
-               [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
-  write_dem_timeseries(out / "timeseries.csv", scene_, rows);
+  io("the final outputs in " + out.string(), [&] {
+    if (scene_.analysis) write_dem_packing_tables(out, records_.analyses);
+    write_dem_snapshot(out / snapshots_.back().second, dem);
+    write_text_atomic(out / "particles.xdmf", dem_xdmf_series(snapshots_, dem.particles().size()));
+    write_atomic(out / "particles_final.csv",
+                 [&](const fs::path& tmp) { granular::write_particles_csv(tmp.string(), dem.particles()); });
+    write_dem_timeseries(out / "timeseries.csv", scene_, rows);
+  });
   // The end state too (unless the last step wrote it), so a finished run can be branched from where it
   // stopped; a branch always, since its start checkpoint must not stand for its end.
   if ((cp_every || !records_.branched_from.is_null()) && !(cp_every && end_step % cp_every == 0)) checkpoint();
   const auto j = summary();
-  write_text_atomic(out / "summary.json", j.dump(2) + "\n");
+  io((out / "summary.json").string(), [&] { write_text_atomic(out / "summary.json", j.dump(2) + "\n"); });
   return j;
 }
 

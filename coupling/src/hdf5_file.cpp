@@ -2,20 +2,41 @@
 
 #include <stdexcept>
 
+#include "sinter/coupling/atomic_file.hpp"
+
 namespace sinter::coupling {
 
 namespace {
+// Before any other HDF5 call: no library clean-up at process exit. A file whose close failed (a full disk)
+// stays open inside the library, and the exit-time clean-up then flushes it again and crashes; every file of
+// ours is closed by its owner, and a failed one is a temporary that write_atomic removes.
+void prepare_library() {
+  static const bool prepared = [] {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // we report errors ourselves
+    return true;
+  }();
+  (void)prepared;
+}
+
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
 }
 }  // namespace
 
-H5Handle::H5Handle(hid_t id, herr_t (*close)(hid_t), const char* what) : id_(id), close_(close) {
+H5Handle::H5Handle(hid_t id, herr_t (*closer)(hid_t), const char* what) : id_(id), close_(closer) {
   if (id_ < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
 }
 H5Handle::~H5Handle() {
   if (id_ >= 0 && close_) close_(id_);
 }
+void H5Handle::close(const char* what) {
+  if (id_ < 0 || !close_) return;
+  const herr_t status = close_(id_);
+  id_ = -1;
+  if (status < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+}
+
 H5Handle::H5Handle(H5Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
 H5Handle& H5Handle::operator=(H5Handle&& o) noexcept {
   if (this != &o) {
@@ -28,17 +49,41 @@ H5Handle& H5Handle::operator=(H5Handle&& o) noexcept {
 }
 
 H5File H5File::create(const std::filesystem::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // we report errors ourselves
+  prepare_library();
   return H5File(H5Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
                          ("create " + path.string()).c_str()),
                 path.string());
 }
 
 H5File H5File::open_read(const std::filesystem::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  prepare_library();
   return H5File(H5Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                          ("open " + path.string()).c_str()),
                 path.string());
+}
+
+void H5File::close() {
+  if (file_.get() < 0) return;
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) {
+    try {
+      file_.close(("close " + path_).c_str());
+    } catch (const std::runtime_error&) {  // the flush's failure is the one to report
+    }
+    throw std::runtime_error("HDF5: flush " + path_ + " failed (disk full or an I/O error)");
+  }
+  try {
+    file_.close(("close " + path_).c_str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) + " (disk full or an I/O error)");
+  }
+}
+
+void write_h5_atomic(const std::filesystem::path& path, const std::function<void(H5File&)>& fill) {
+  write_atomic(path, [&](const std::filesystem::path& tmp) {
+    auto f = H5File::create(tmp);
+    fill(f);
+    f.close();
+  });
 }
 
 void H5File::create_group(const std::string& name) {
@@ -60,7 +105,8 @@ void H5File::write_impl(const std::string& name, const std::vector<T>& v, hid_t 
   H5Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, "create dataspace");
   H5Handle set(H5Dcreate2(file_.get(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose, ("create dataset " + name).c_str());
-  if (!v.empty()) check(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
+  if (!v.empty() && H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw std::runtime_error("HDF5: write " + name + " to " + path_ + " failed (disk full or an I/O error)");
   attribute(name, "units", units);
 }
 

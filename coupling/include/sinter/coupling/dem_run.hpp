@@ -113,7 +113,8 @@ private:
   std::set<std::string> analysed_;
   double next_interval_ = 0.0;
   double loop_seconds_ = 0.0;
-  double wall_before_ = 0.0;  // s of wall time of the run before this process (its checkpoint's, a parent's)
+  double wall_before_ = 0.0;
+  double last_checkpoint_ = -1.0;  // s: the time of the last checkpoint written (or read); < 0: none  // s of wall time of the run before this process (its checkpoint's, a parent's)
   long first_step_ = 0;
 };
 

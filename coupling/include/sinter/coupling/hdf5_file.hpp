@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,13 +14,16 @@ namespace sinter::coupling {
 class H5Handle {
 public:
   H5Handle() = default;
-  H5Handle(hid_t id, herr_t (*close)(hid_t), const char* what);
+  H5Handle(hid_t id, herr_t (*closer)(hid_t), const char* what);
   ~H5Handle();
   H5Handle(H5Handle&& o) noexcept;
   H5Handle& operator=(H5Handle&& o) noexcept;
   H5Handle(const H5Handle&) = delete;
   H5Handle& operator=(const H5Handle&) = delete;
   hid_t get() const { return id_; }
+  // Closes now and checks the result (a write that failed at its flush shows here); throws
+  // std::runtime_error naming `what`. The destructor of an unclosed handle cannot report a failure.
+  void close(const char* what);
 
 private:
   hid_t id_ = -1;
@@ -31,6 +35,9 @@ public:
   static H5File create(const std::filesystem::path& path);
   static H5File open_read(const std::filesystem::path& path);
 
+  // Flushes and closes the file, checking both: a full disk or an I/O error surfaces here as
+  // std::runtime_error naming the file, not silently in the destructor.
+  void close();
   void create_group(const std::string& name);
   void write(const std::string& name, const std::vector<double>& v, const std::string& units);
   void write(const std::string& name, const std::vector<std::int32_t>& v, const std::string& units);
@@ -61,5 +68,10 @@ private:
   H5Handle file_;
   std::string path_;
 };
+
+// Writes an HDF5 file atomically: fill(f) on a new file under a temporary name, then a checked flush and
+// close, an fsync, and the rename into place (atomic_file.hpp). On any failure the temporary is removed, the
+// file at `path` is left as it was, and the error propagates.
+void write_h5_atomic(const std::filesystem::path& path, const std::function<void(H5File&)>& fill);
 
 }  // namespace sinter::coupling
