@@ -170,6 +170,20 @@ Rebound reference(const Model& p, double u0, double h = 5e-5) {
   return {V - u0, Om, V - Om, -P};
 }
 
+// One classical RK4 step of a 5-component system y' = f(y), from y to yn.
+template <class F>
+void rk4_step(const F& f, const double* y, double h, double* yn) {
+  double k1[5], k2[5], k3[5], k4[5], t[5];
+  f(y, k1);
+  for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k1[i];
+  f(t, k2);
+  for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k2[i];
+  f(t, k3);
+  for (int i = 0; i < 5; ++i) t[i] = y[i] + h * k3[i];
+  f(t, k4);
+  for (int i = 0; i < 5; ++i) yn[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
 // The normal impact alone, RK4 (h = 1e-5): int |f_n| dT, int X |f_n| dT, the restitution, and the onset of
 // gross sliding max_T [X'/lam + int_0^T f_n + rho Om / mu] (Om the spin of a sphere sliding throughout).
 struct NormalImpact {
@@ -189,15 +203,8 @@ NormalImpact normal_impact(double cn, double lev) {
   };
   double y[5] = {0.0, 1.0, 0.0, 0.0, 0.0}, onset = -1e300;
   for (long n = 0; n < 10000000; ++n) {
-    double k1[5], k2[5], k3[5], k4[5], t[5], yn[5];
-    f(y, k1);
-    for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k1[i];
-    f(t, k2);
-    for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k2[i];
-    f(t, k3);
-    for (int i = 0; i < 5; ++i) t[i] = y[i] + h * k3[i];
-    f(t, k4);
-    for (int i = 0; i < 5; ++i) yn[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    double yn[5];
+    rk4_step(f, y, h, yn);
     if (yn[0] <= 0.0 && n > 0) {
       const double s = y[0] / (y[0] - yn[0]);
       for (int i = 0; i < 5; ++i) y[i] += s * (yn[i] - y[i]);
@@ -225,15 +232,8 @@ double no_slip_ratio(double lev) {
   };
   double y[5] = {0.0, 1.0, 1.0, 0.0, 0.0};
   for (long n = 0; n < 10000000; ++n) {
-    double k1[5], k2[5], k3[5], k4[5], t[5], yn[5];
-    f(y, k1);
-    for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k1[i];
-    f(t, k2);
-    for (int i = 0; i < 5; ++i) t[i] = y[i] + 0.5 * h * k2[i];
-    f(t, k3);
-    for (int i = 0; i < 5; ++i) t[i] = y[i] + h * k3[i];
-    f(t, k4);
-    for (int i = 0; i < 5; ++i) yn[i] = y[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    double yn[5];
+    rk4_step(f, y, h, yn);
     if (yn[0] <= 0.0 && n > 0) {
       const double s = y[0] / (y[0] - yn[0]);
       return (y[2] + s * (yn[2] - y[2])) - (y[3] + s * (yn[3] - y[3]));
@@ -256,6 +256,22 @@ double contact_time(double vn, bool pair) {
   return pair ? hertz_contact_time(0.5 * mass(), 0.5 * kR, y_star(), vn) : hertz_contact_time(mass(), kR, y_star(), vn);
 }
 
+// Runs `steps` steps, or (steps = 0) until the contact that touching() reports has begun and ended.
+template <class Touching>
+void run_impact(DemSystem& dem, long steps, const Touching& touching) {
+  if (steps > 0) {
+    dem.run(steps);
+    return;
+  }
+  bool touched = false;
+  for (long k = 0; k < 100000; ++k) {
+    dem.step();
+    const bool c = touching();
+    if (touched && !c) break;
+    touched = touched || c;
+  }
+}
+
 struct WallRun {
   double vx, vz, wy;
 };
@@ -272,17 +288,7 @@ WallRun wall_impact(double vn, double vt, double e, double mu, double dt = 0.0, 
   DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
   dem.set_pair(1, 1, material(e, mu));
   dem.add_plane(PlaneWall{});
-  if (steps > 0) {
-    dem.run(steps);
-  } else {
-    bool touched = false;
-    for (long k = 0; k < 100000; ++k) {
-      dem.step();
-      const bool c = dem.contacts_per_particle()[0] > 0;
-      if (touched && !c) break;
-      touched = touched || c;
-    }
-  }
+  run_impact(dem, steps, [&] { return dem.contacts_per_particle()[0] > 0; });
   const auto& q = dem.particles();
   return {q.vx[0], q.vz[0], q.wy[0]};
 }
@@ -308,17 +314,7 @@ PairRun pair_impact(double vn, double vt, double e, double mu, double dt = 0.0, 
   set.check_interval = 0;
   DemSystem dem(s, {MaterialType{kRho, kY, kNu}}, set);
   dem.set_pair(1, 1, material(e, mu));
-  if (steps > 0) {
-    dem.run(steps);
-  } else {
-    bool touched = false;
-    for (long k = 0; k < 100000; ++k) {
-      dem.step();
-      const bool c = dem.contact_count() > 0;
-      if (touched && !c) break;
-      touched = touched || c;
-    }
-  }
+  run_impact(dem, steps, [&] { return dem.contact_count() > 0; });
   const auto& q = dem.particles();
   PairRun r{};
   for (int i = 0; i < 2; ++i) {
