@@ -12,6 +12,7 @@
 #include "scene_loader.hpp"
 #include "sinter/coupling/dem_outputs.hpp"
 #include "sinter/coupling/dem_run.hpp"
+#include "sinter/coupling/output_lock.hpp"
 
 namespace sinter::app {
 namespace fs = std::filesystem;
@@ -67,6 +68,12 @@ int dem_command(const RunOptions& o) {
       fmt::print("{}: run already complete\n", o.out.string());  // its outputs stay as they are
       return 0;
     }
+    // Everything is validated: the directory is this run's from here on.
+    const coupling::OutputLock lock(o.out, o.resume ? "sinter dem --resume " + o.out.string()
+                                                    : "sinter dem " + o.scene.string() + " --out " + o.out.string());
+    if (!lock.stale_holder().empty())
+      fmt::print(stderr, "note: {} was locked by a run that did not end normally ({}); taken over\n", o.out.string(),
+                 lock.stale_holder());
     std::function<void(const coupling::DemRunProgress&)> progress;
     if (!o.quiet)
       progress = [](const coupling::DemRunProgress& p) {
@@ -80,6 +87,8 @@ int dem_command(const RunOptions& o) {
     return 0;
   } catch (const coupling::DemRunInputError& e) {
     throw input_error(e);
+  } catch (const coupling::DirectoryBusy& e) {
+    throw InputError(e.what());
   } catch (const std::invalid_argument& e) {  // --export-walls of a scene without mesh walls
     if (o.export_walls.empty()) throw;
     throw InputError(e.what());

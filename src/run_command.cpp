@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <optional>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -8,6 +10,7 @@
 #include "sinter/coupling/atomic_file.hpp"
 #include "dem_layer_store.hpp"
 #include "deposition_library.hpp"
+#include "sinter/coupling/output_lock.hpp"
 #include "commands.hpp"
 #include "sinter/thermal/petsc_session.hpp"
 #include "outputs.hpp"
@@ -140,7 +143,21 @@ int run_command(const RunOptions& o) {
   // Under mpirun (fv3d) every rank runs the build; only rank 0 writes. Asked after the Build is made: the
   // fv3d model is what starts MPI.
   const bool writer = thermal::PetscSession::rank() == 0;
+  // One run per directory: taken once everything is validated, before the run writes anything there.
+  std::optional<coupling::OutputLock> lock;
+  const auto take_lock = [&] {
+    try {
+      lock.emplace(o.out, o.resume ? "sinter run --resume " + o.out.string()
+                                   : "sinter run " + o.scene.string() + " --out " + o.out.string());
+    } catch (const coupling::DirectoryBusy& e) {
+      throw InputError(e.what());
+    }
+    if (!lock->stale_holder().empty() && !o.quiet)
+      fmt::print(stderr, "note: {} was locked by a run that did not end normally ({}); taken over\n", o.out.string(),
+                 lock->stale_holder());
+  };
   if (o.resume) {
+    if (writer) take_lock();
     if (writer) dem_layers.attach(o.out / kDemLayers);  // kept layers from here on are written at once
     if (!have_checkpoint) state = build->initial_state();  // killed before the first layer finished
     if (fs::exists(o.out / "summary.json") && state.layers_done >= build->total_layers()) {
@@ -150,6 +167,7 @@ int run_command(const RunOptions& o) {
   } else if (writer) {
     // Everything is validated before the output directory is touched.
     fs::create_directories(o.out);
+    take_lock();
     for (const char* f : kOutputs) fs::remove(o.out / f);
     write_text_atomic(o.out / "materials.resolved.toml", scene.resolved_materials_toml);
     write_text_atomic(o.out / "scene.resolved.toml", scene.resolved_scene_toml);

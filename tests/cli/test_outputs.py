@@ -18,7 +18,9 @@ for f in ("summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.x
     checks += 1
     expect(os.path.exists(os.path.join(out, f)), f"missing output {f}")
 checks += 1
-expect(not [f for f in os.listdir(out) if f.startswith(".")], f"temporary files left: {os.listdir(out)}")
+expect(not [f for f in os.listdir(out) if ".tmp." in f], f"temporary files left: {os.listdir(out)}")
+checks += 1  # the directory's lock file stays, naming no holder once the run has ended normally
+expect(open(os.path.join(out, ".sinter.lock")).read() == "", "the lock file still names a holder after the run")
 
 s = load_summary(out)
 for k in ("version", "scene_hash", "wall_seconds", "layers", "density_mean", "density_std", "max_temperature"):
