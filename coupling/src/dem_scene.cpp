@@ -1,5 +1,7 @@
 #include "sinter/coupling/dem_scene.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -600,6 +602,18 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   scene.output_interval = g.number("output_interval");
   scene.snapshot_interval = g.number("snapshot_interval");
   scene.checkpoint_interval = g.number("checkpoint_interval");
+  // The step count, checked where it is derived: time / dt beyond what a run can take (or a long's range)
+  // is refused, not rounded into 0 steps or an overflow.
+  {
+    const double steps = scene.end_time / set.dt;
+    if (!(steps <= kMaxDemSteps))
+      throw std::invalid_argument(fmt::format(
+          "granular.time: {:.6g} s at granular.dt = {:.6g} s is {:.3g} steps, more than the {:.0e} a run may take "
+          "(at 1e7 particle-steps/s that is 1e4 s per particle)", scene.end_time, set.dt, steps, kMaxDemSteps));
+    if (steps < 0.5)
+      throw std::invalid_argument(fmt::format("granular.time: {:.6g} s is shorter than half a step (granular.dt = {:.6g} s)",
+                                              scene.end_time, set.dt));
+  }
   if (g.has("analysis.enabled") && ParameterView(values, "granular.analysis").boolean("enabled")) {
     const ParameterView a(values, "granular.analysis");
     DemAnalysis an;
@@ -632,9 +646,12 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
 
 DemStepping dem_stepping(const DemScene& scene) {
   const double dt = scene.system->dt();
-  auto steps_until = [&](double t) { return static_cast<long>(std::llround(t / dt)); };
+  // An interval longer than the run is one that never comes before its end (an output, snapshot or checkpoint
+  // at the end only): clamped before rounding, so 1e308 s cannot overflow into "every step".
+  const double end = static_cast<double>(std::llround(scene.end_time / dt));
+  auto steps_until = [&](double t) { return static_cast<long>(std::llround(std::min(t / dt, end + 1.0))); };
   DemStepping st;
-  st.end_step = steps_until(scene.end_time);
+  st.end_step = static_cast<long>(end);
   st.out_every = std::max(1L, steps_until(scene.output_interval));
   st.snap_every = scene.snapshot_interval > 0 ? std::max(1L, steps_until(scene.snapshot_interval)) : 0;
   st.cp_every = scene.checkpoint_interval > 0 ? std::max(1L, steps_until(scene.checkpoint_interval)) : 0;

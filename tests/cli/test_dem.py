@@ -80,6 +80,23 @@ expect(r.returncode == 2 and "unstable" in r.stderr and "use dt <=" in r.stderr,
 checks += 1
 r = run("dem", scene, "--out", tmpdir("dem_pair"), "--set", "granular.pairs.PS_PS.a=XX")
 expect(r.returncode == 2 and "'XX' is not a [granular.types.*] entry" in r.stderr, r.stderr)
+# Absurd step counts are refused where they are derived, not rounded into 0 steps or an overflow; an interval
+# longer than the run means "at the end only".
+for kv, needles in (("granular.time=1e308", ["granular.time", "steps, more than the 1e+11"]),
+                    ("granular.dt=5e-324", ["granular.dt = 4.94066e-324", "steps, more than"]),
+                    ("granular.time=1e-9", ["granular.time", "shorter than half a step"])):
+    absurd = tmpdir("dem_absurd")
+    r = run("dem", scene, "--out", absurd, "-q", "--set", kv)
+    checks += 1
+    expect(r.returncode == 2 and all(n in r.stderr for n in needles) and not os.listdir(absurd),
+           f"--set {kv}: rc {r.returncode}: {r.stderr}")
+once = tmpdir("dem_snap_once")
+r = run("dem", scene, "--out", once, "-q", "--set", "granular.snapshot_interval=1e308",
+        "--set", "granular.checkpoint_interval=1e308", "--set", "granular.output_interval=1e308")
+checks += 1
+expect(r.returncode == 0 and len(os.listdir(os.path.join(once, "snapshots"))) == 1
+       and len(open(os.path.join(once, "timeseries.csv")).read().splitlines()) == 3,
+       f"intervals of 1e308 s: rc {r.returncode}, snapshots {os.listdir(os.path.join(once, 'snapshots')) if r.returncode == 0 else '-'}")
 checks += 1
 # The friction cap's switch was renamed when its default became LIGGGHTS 3.8.0's: the old key says so.
 ren = tmpdir("dem_renamed")

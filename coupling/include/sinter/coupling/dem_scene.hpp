@@ -53,6 +53,8 @@ struct DemStepping {
   long cp_every = 0;    // checkpoints
 };
 DemStepping dem_stepping(const DemScene& scene);
+// The most steps a DEM run may take (granular.time / dt): beyond it a scene is refused.
+inline constexpr double kMaxDemSteps = 1e11;
 
 // Steps the scene from its current step to its end the way every DEM run does
 // (`sinter dem` and the DEM deposition stage): in one DemSystem::run call to
