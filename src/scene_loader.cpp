@@ -364,7 +364,22 @@ private:
   std::vector<std::pair<std::string, std::string>> references_;
 };
 
+// A scene or materials file is a regular file of text; anything else (a directory, /dev/zero, a pipe) or a
+// file far larger than any scene is refused before it is read.
+constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
+
 toml::table parse_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw InputError(fmt::format("{}: cannot open file (no such file)", path.string()));
+  if (std::filesystem::is_directory(status))
+    throw InputError(fmt::format("{}: is a directory, not a scene file (a .toml file)", path.string()));
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(fmt::format("{}: is not a regular file (a device or a pipe?); give a scene file (.toml)", path.string()));
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxSceneBytes)
+    throw InputError(fmt::format("{}: {} bytes, more than a scene file's {} MiB: not a scene", path.string(), size,
+                                 kMaxSceneBytes >> 20));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open file", path.string()));
   std::stringstream ss;

@@ -94,6 +94,16 @@ checks += 1
 p = run("check", path, check=0)
 expect("valid" in p.stdout, "check of a good scene does not say valid")
 
+# What is not a scene file is refused before it is read: a directory, a device that never ends, a missing file.
+for path, needle in ((d, "is a directory, not a scene file"), ("/dev/zero", "is not a regular file"),
+                     (os.path.join(d, "nope.toml"), "no such file")):
+    for cmd in (["run", path, "--out", os.path.join(d, "not_a_scene_out"), "-q"], ["check", path], ["dem", path, "--out",
+                os.path.join(d, "not_a_scene_out")]):
+        checks += 1
+        p = subprocess.run([SINTER, *cmd], capture_output=True, text=True, timeout=20)
+        expect(p.returncode == 2 and needle in p.stderr and not os.path.exists(os.path.join(d, "not_a_scene_out")),
+               f"sinter {' '.join(cmd)}: rc {p.returncode}: {p.stderr}")
+
 # Usage errors are exit status 2 too.
 checks += 1
 expect(run("run").returncode == 2, "sinter run without arguments must exit 2")
