@@ -96,6 +96,19 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("schema", "print the scene and material file reference (Markdown)");
 
+  // An unknown command is named as such (CLI11 would say only that a subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      fmt::print(stderr, "sinter: unknown command '{}' (the commands: {}; sinter --help)\n", argv[1], names);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

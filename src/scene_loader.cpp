@@ -397,6 +397,9 @@ void apply_override(toml::table& doc, const std::string& assignment, std::map<st
   if (eq == std::string::npos || eq == 0)
     throw InputError(fmt::format("--set {}: expected key=value, e.g. thermal.lamp.power=300", assignment));
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (text.find_first_of("\n\r") != std::string::npos)
+    throw InputError(fmt::format("--set {}: the value holds a line break; a --set sets one key to one value (give "
+                                 "each key its own --set)", key));
   toml::table parsed;
   bool ok = true;
   try {

@@ -37,10 +37,10 @@ Axis parse_vary(const std::string& spec) {
     try {
       std::size_t pos = 0;
       const double v = std::stod(s, &pos);
-      if (pos != s.size()) throw std::invalid_argument(s);
+      if (pos != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
       return v;
     } catch (const std::exception&) {
-      throw InputError(fmt::format("--vary {}: '{}' is not a number", spec, s));
+      throw InputError(fmt::format("--vary {}: '{}' is not a finite number", spec, s));
     }
   };
   const std::size_t c1 = rhs.find(':');
@@ -79,7 +79,13 @@ struct PointResult {
 int sweep_command(const SweepOptions& o) {
   if (o.vary.empty()) throw InputError("sweep: give at least one --vary key=start:stop:count");
   std::vector<Axis> axes;
-  for (const auto& v : o.vary) axes.push_back(parse_vary(v));
+  for (const auto& v : o.vary) {
+    axes.push_back(parse_vary(v));
+    for (std::size_t k = 0; k + 1 < axes.size(); ++k)
+      if (axes[k].key == axes.back().key)
+        throw InputError(fmt::format("--vary {}: the key {} is varied twice (--vary {} before it): give its values once",
+                                     v, axes.back().key, o.vary[k]));
+  }
   std::size_t points = 1;
   for (const auto& a : axes) points *= a.values.size();
   if (points > 100000)  // each point holds a loaded scene before any runs

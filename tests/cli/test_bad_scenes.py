@@ -104,6 +104,21 @@ for path, needle in ((d, "is a directory, not a scene file"), ("/dev/zero", "is 
         expect(p.returncode == 2 and needle in p.stderr and not os.path.exists(os.path.join(d, "not_a_scene_out")),
                f"sinter {' '.join(cmd)}: rc {p.returncode}: {p.stderr}")
 
+# Command-line values that cannot mean what they say: an unknown command, a --set whose value spans lines (the
+# rest used to be dropped silently), a non-finite --vary bound, one key varied twice (one axis was never applied).
+regression = os.path.join(SOURCE, "tests", "regression", "layers_01.toml")
+sweep_out = os.path.join(d, "bad_sweep")
+for args, needle in ((["xct", "foo"], "unknown command 'xct'"),
+                     (["check", regression, "--set", "thermal.lamp.power=300\nbuild.layers=7"], "holds a line break"),
+                     (["sweep", regression, "--vary", "thermal.lamp.power=300:inf:3", "--out", sweep_out, "-q"],
+                      "'inf' is not a finite number"),
+                     (["sweep", regression, "--vary", "thermal.lamp.power=300:400:2", "--vary",
+                       "thermal.lamp.power=500,600", "--out", sweep_out, "-q"], "varied twice")):
+    checks += 1
+    p = run(*args)
+    expect(p.returncode == 2 and needle in p.stderr and not os.path.exists(sweep_out),
+           f"sinter {' '.join(args)}: rc {p.returncode}: {p.stderr}")
+
 # Usage errors are exit status 2 too.
 checks += 1
 expect(run("run").returncode == 2, "sinter run without arguments must exit 2")

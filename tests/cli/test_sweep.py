@@ -43,7 +43,8 @@ expect(run("sweep", scene, "--vary", "thermal.lamp.power=1:2:x", "--out", o3).re
 for bad in ("1:2:inf", "1:2:1e12", "1:2:0", "1:2:2.5"):  # a count that is no grid (inf used to give an empty sweep, exit 0)
     checks += 1
     p = run("sweep", scene, "--vary", f"thermal.lamp.power={bad}", "--out", tmpdir("sweep_bad"))
-    expect(p.returncode == 2 and "count must be a whole number" in p.stderr, f"--vary count {bad}: rc {p.returncode}: {p.stderr}")
+    expect(p.returncode == 2 and ("count must be a whole number" in p.stderr or "is not a finite number" in p.stderr),
+           f"--vary count {bad}: rc {p.returncode}: {p.stderr}")
 # fv3d points call PETSc, which is not thread-safe: the sweep runs them one at a time and says so, with
 # the results of --jobs 1.
 fv = os.path.join(CASES, "paper_ss_fv3d.toml")
