@@ -78,6 +78,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
   j["overheating"] = {{"degradation_temperature", info.degradation_temperature},
                       {"overheated_thickness", overheated},
                       {"overheated_layers", overheated_layers}};
+  if (const std::string w = overheating_warning(state, info.degradation_temperature); !w.empty())
+    j["overheating"]["warning"] = w;
   auto layers = nlohmann::ordered_json::array();
   for (const auto& l : state.layers) {
     absorbed += l.absorbed_powder + l.absorbed_window;
@@ -134,6 +136,16 @@ std::string timeseries_csv(const BuildState& state) {
                        r.lamp_power, r.window_outer_temperature, r.window_inner_temperature, r.fresh_layer_temperature,
                        r.max_temperature, r.density_mean);
   return out;
+}
+
+std::string overheating_warning(const BuildState& state, double degradation_temperature) {
+  int layers = 0;
+  for (const auto& l : state.layers) layers += l.overheated_thickness > 0.0 ? 1 : 0;
+  if (degradation_temperature <= 0.0 || layers == 0) return {};
+  return fmt::format("the powder reached {:.0f} K, {:.0f} K above its degradation temperature ({:.0f} K), in {} of {} "
+                     "layers: the polymer decomposes there, so the predicted density is not a print's; lower the lamp "
+                     "power or the exposure", state.max_temperature, state.max_temperature - degradation_temperature,
+                     degradation_temperature, layers, state.layers.size());
 }
 
 std::string layers_csv(const BuildState& state) {

@@ -24,6 +24,9 @@ struct RunInfo {
 
 std::string summary_json(const coupling::BuildState& state, const RunInfo& info);
 std::string timeseries_csv(const coupling::BuildState& state);
+// A warning when a layer's powder went above the degradation temperature (empty otherwise): printed at the
+// end of the run and kept in summary.json's "overheating".
+std::string overheating_warning(const coupling::BuildState& state, double degradation_temperature);
 // One row per finished layer, a column per coupling::layer_fields() entry (units in the header).
 std::string layers_csv(const coupling::BuildState& state);
 void write_fields(const std::filesystem::path& dir, const coupling::BuildState& state,

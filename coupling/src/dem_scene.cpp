@@ -289,7 +289,7 @@ const FileSchema& dem_schema() {
          {integer("id", std::nullopt, "type id used in particle files (1, 2, ...)").range(1, 64),
           number("density", std::nullopt, "kg/m^3", "solid density").above(0.0),
           number("youngs_modulus", 5e6, "Pa", "Young's modulus (hertz model)").above(0.0),
-          number("poisson", 0.3, "", "Poisson ratio").range(-1.0, 0.5)},
+          number("poisson", 0.3, "", "Poisson ratio (-1 < nu <= 0.5: at -1 the shear modulus is infinite)").range(-1.0, 0.5).above(-1.0)},
          "", "", true},
         {"granular.pairs.*", "Contact model and parameters of a pair of types.", {}, "contact", "hertz", true},
         {"granular.walls.*", "A wall.", {}, "wall", "", true},

@@ -84,7 +84,8 @@ expect(r.returncode == 2 and "'XX' is not a [granular.types.*] entry" in r.stder
 # longer than the run means "at the end only".
 for kv, needles in (("granular.time=1e308", ["granular.time", "steps, more than the 1e+11"]),
                     ("granular.dt=5e-324", ["granular.dt = 4.94066e-324", "steps, more than"]),
-                    ("granular.time=1e-9", ["granular.time", "shorter than half a step"])):
+                    ("granular.time=1e-9", ["granular.time", "shorter than half a step"]),
+                    ("granular.types.PS.poisson=-1", ["granular.types.PS.poisson", "expected > -1"])):
     absurd = tmpdir("dem_absurd")
     r = run("dem", scene, "--out", absurd, "-q", "--set", kv)
     checks += 1

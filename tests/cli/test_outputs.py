@@ -122,4 +122,16 @@ checks += 1
 expect("CV_TOO_MUCH_WORK" in p.stderr, f"failure does not say why: {p.stderr}")
 checks += 1
 expect(not os.path.exists(os.path.join(bad, "summary.json")), "failed run wrote summary.json")
+# A lamp far too strong still runs (the heat solver stays stable), but the part is flagged: a warning on the
+# console and in summary.json's "overheating"; an ordinary run carries none.
+hot = tmpdir("outputs_hot")
+p = run("run", os.path.join(SOURCE, "tests", "regression", "layers_05.toml"), "--out", hot, "-q",
+        "--set", "thermal.lamp.power=1e5")
+h = load_summary(hot) if p.returncode == 0 else {}
+checks += 1
+expect(p.returncode == 0 and "warning: the powder reached" in p.stderr and "degradation temperature" in p.stderr
+       and "warning" in h.get("overheating", {}) and h["overheating"]["overheated_layers"] == 5,
+       f"lamp power 1e5 W: rc {p.returncode}: {p.stderr} {h.get('overheating')}")
+checks += 1
+expect("warning" not in s["overheating"], f"an ordinary run carries an overheating warning: {s['overheating']}")
 finish("outputs", checks)
