@@ -152,7 +152,7 @@ int run_command(const RunOptions& o) {
     } catch (const coupling::DirectoryBusy& e) {
       throw InputError(e.what());
     }
-    if (!lock->stale_holder().empty() && !o.quiet)
+    if (!lock->stale_holder().empty())
       fmt::print(stderr, "note: {} was locked by a run that did not end normally ({}); taken over\n", o.out.string(),
                  lock->stale_holder());
   };

@@ -7,12 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "sinter/coupling/atomic_file.hpp"
 #include "commands.hpp"
 #include "deposition_library.hpp"
 #include "sinter/coupling/dem_layer.hpp"
+#include "sinter/coupling/output_lock.hpp"
 #include "scene_loader.hpp"
 #include "sinter/coupling/build.hpp"
 
@@ -114,6 +116,17 @@ int sweep_command(const SweepOptions& o) {
       throw InputError(fmt::format("{}: point {}: {}", o.scene.string(), p, e.what()));
     }
   }
+
+  // Every point is valid: the directory is this sweep's from here on (one run per directory).
+  std::optional<coupling::OutputLock> dir_lock;
+  try {
+    dir_lock.emplace(o.out, "sinter sweep " + o.scene.string() + " --out " + o.out.string());
+  } catch (const coupling::DirectoryBusy& e) {
+    throw InputError(e.what());
+  }
+  if (!dir_lock->stale_holder().empty())
+    fmt::print(stderr, "note: {} was locked by a run that did not end normally ({}); taken over\n", o.out.string(),
+               dir_lock->stale_holder());
 
   std::vector<PointResult> results(points);
   std::atomic<std::size_t> next{0}, done{0};

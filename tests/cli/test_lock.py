@@ -41,6 +41,21 @@ for cmd, scene in (("run", build_scene), ("dem", dem_scene)):
     checks += 1
     expect(not os.path.exists(os.path.join(d, ".checkpoint.h5.tmp.99999")), f"sinter {cmd}: a killed run's temporary stayed")
 
+# A sweep's directory the same way.
+d = tmpdir("lock_sweep")
+with open(os.path.join(d, ".sinter.lock"), "w+") as f:
+    fcntl.flock(f, fcntl.LOCK_EX)
+    f.write("pid 4343 on testhost, started 2026-12-23T00:00:00Z: sinter sweep elsewhere\n")
+    f.flush()
+    r = run("sweep", build_scene, "--vary", "thermal.lamp.power=300,400", "--out", d, "-q")
+    checks += 1
+    expect(r.returncode == 2 and "pid 4343 on testhost" in r.stderr and not os.path.exists(os.path.join(d, "sweep.csv")),
+           f"sinter sweep into a busy directory: rc {r.returncode}: {r.stderr}")
+r = run("sweep", build_scene, "--vary", "thermal.lamp.power=300,400", "--out", d, "-q")
+checks += 1
+expect(r.returncode == 0 and os.path.exists(os.path.join(d, "sweep.csv")) and "did not end normally" in r.stderr,
+       f"sinter sweep over a stale lock: rc {r.returncode}: {r.stderr}")
+
 # A real second run beside a running one, then the first killed and resumed.
 d = tmpdir("lock_live")
 first = subprocess.Popen([SINTER, "dem", dem_scene, "--out", d, "-q", "--set", "granular.time=5.0",
