@@ -4,7 +4,7 @@
 # REPEATS (default 5). The beds:
 #   lattice   a jittered simple-cubic lattice touching its neighbours
 #             (make_bed.py): it stays a lattice under gravity, ~1.1 contacts
-#             per sphere, 9 neighbour rebuilds; the scene of sessions 1-4;
+#             per sphere, 9 neighbour rebuilds; the scene of 2026-12-13 to 14;
 #   settling  a random bed just landed after pouring (settling_gen.toml, made
 #             once by sinter and kept in the output directory): dense, still
 #             settling, ~2.3 contacts per sphere, ~125 rebuilds.

@@ -160,7 +160,7 @@ if __name__ == "__main__":
     # overlap ~ E^(-2/5) gives 0.22 r at 2e8 Pa, and the time step follows the Hertz limit (1.097e-6 s).
     stiff = {"deposition_d4": (2e8, "stiffer than the d = 6 mm scenes: at 5e7 the screw overlapped a 4 mm sphere by 0.385 r"),
              # The CI scene must not sit at the overlap limit: at 5e7 Pa two of its four runs stopped at a 0.36-0.44 r
-             # pinch in the screw's ring once round-off moved their paths (session 6); 1e8 Pa peaked at 0.21 r.
+             # pinch in the screw's ring once round-off moved their paths (2026-12-16); 1e8 Pa peaked at 0.21 r.
              "deposition_d6short": (1e8, "stiffer than deposition_d6: at 5e7 pinches in the screw's ring reached 0.44 r"),
              # Sealing a bed that settles at ~0.49 to 0.6 needs soft spheres: at 1e8 Pa the disc jammed at 32.9 mm (0.45 r).
              "deposition_d6sealed": (1e7, "soft enough to be sealed at 0.6: at 1e8 the disc jammed 2.9 mm short (0.45 r)"),

@@ -1,7 +1,7 @@
 #!/bin/bash
 # The cost of a turning part's rebuilds: one deposition scene run alternately with granular.mesh_lists_alone
 # = true (a drifting mesh rebuilds its own list) and false (every drift forces a full neighbour build, the
-# rule before session 6), REPEATS times each; prints each run's wall time, full builds and mesh-list builds,
+# rule before 2026-12-16), REPEATS times each; prints each run's wall time, full builds and mesh-list builds,
 # the medians and their ratio.
 #   bench/deposition/mesh_lists_ab.sh [SCENE] [REPEATS] [BUILD] [extra sinter dem options...]
 set -euo pipefail

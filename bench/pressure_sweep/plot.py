@@ -13,7 +13,7 @@ fig, ax = plt.subplots(figsize=(6.0, 4.0), dpi=120)
 for arg in sys.argv[2:]:
     label, path = arg.split("=", 1)
     rows = list(csv.DictReader(open(path)))
-    # The axis column is key[unit] (sweep.csv before session 9: the key alone).
+    # The axis column is key[unit] (older sweep.csv files: the key alone).
     col = next(k for k in rows[0] if k == "sintering.pressure.value" or k.startswith("sintering.pressure.value["))
     p = [float(r[col]) for r in rows]
     rho = [float(r["density_mean[-]"]) for r in rows]

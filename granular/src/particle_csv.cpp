@@ -10,8 +10,8 @@
 
 namespace sinter::granular {
 namespace {
-// SI units in the header, as every output; a file without them (written by hand, or by sinter before
-// session 9) is read the same.
+// SI units in the header, as every output; a file without them (written by hand, or by an older sinter) is
+// read the same.
 constexpr std::string_view kHeader =
     "x[m],y[m],z[m],vx[m/s],vy[m/s],vz[m/s],wx[rad/s],wy[rad/s],wz[rad/s],radius[m],type[-]";
 constexpr std::string_view kHeaderWithoutUnits = "x,y,z,vx,vy,vz,wx,wy,wz,radius,type";

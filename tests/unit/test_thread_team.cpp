@@ -32,7 +32,7 @@ long miscounted_tasks(std::size_t threads, const std::vector<std::size_t>& sizes
 }
 }  // namespace
 
-// The race fixed in session 12: a worker woken late for a small job could read the next, larger job's
+// The race this guards against: a worker woken late for a small job could read the next, larger job's
 // task count with the small job's generation, take the exhausted end of an old home range for open tasks
 // and run them twice (the caller then waited forever for a count it had passed; now run() throws).
 // Alternating small and large jobs, with more threads than cores so that workers are descheduled mid-job:

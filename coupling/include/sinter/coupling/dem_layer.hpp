@@ -3,7 +3,7 @@
 // `sinter dem` runs) to its end and coarse-grain the packed bed in the
 // printing region (a disc about the axis) onto z-bins with the Voronoi volumes
 // (granular/packing_field.hpp). The bins map onto the fresh layer's cells by
-// relative height (docs/models.md, "DEM deposition").
+// relative height (docs/dem_handoff.md).
 //
 // coupling/ reads no files: the DEM scene's TOML and the deposition library's
 // HDF5 come through the DepositionInput the application hands each build (BuildInputs).
