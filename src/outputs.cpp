@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,7 @@
 #include "sinter/coupling/version.hpp"
 
 namespace sinter::app {
+namespace fs = std::filesystem;
 using coupling::kVersion;
 using coupling::H5File;
 using coupling::write_h5_atomic;
@@ -302,9 +304,94 @@ std::int32_t stage_code(const std::string& s) {
 }  // namespace
 
 const coupling::CheckpointSchema& build_checkpoint_schema() {
-  static const coupling::CheckpointSchema s{"sinter-checkpoint-1", coupling::kCheckpointSchemaVersion};
+  // 3: the timeseries in sealed segments beside the checkpoint; 2: all of it inside (still read).
+  static const coupling::CheckpointSchema s{"sinter-checkpoint-1", 3, 2};
   return s;
 }
+
+namespace {
+// A build checkpoint's timeseries: its first rows in sealed segment files of kSegmentRows rows each, written
+// once (DIR/checkpoint.segments/timeseries_K.h5) and referenced by every later checkpoint with their CRC-32,
+// the rest inside the checkpoint. So a checkpoint's size, and the work of writing and verifying it, does not
+// grow with the rows (44 a layer).
+constexpr std::size_t kSegmentRows = 4096;
+const coupling::CheckpointSchema& segment_schema() {
+  static const coupling::CheckpointSchema s{"sinter-timeseries-segment-1", 3};
+  return s;
+}
+std::filesystem::path segment_path(const std::filesystem::path& checkpoint, std::size_t k) {
+  return checkpoint.parent_path() / kSegmentDir / fmt::format("timeseries_{:06d}.h5", k);
+}
+
+using Rows = std::vector<coupling::TimeseriesRow>;
+void write_timeseries(H5File& f, const std::string& group, Rows::const_iterator begin, Rows::const_iterator end) {
+  f.create_group(group);
+  auto tcol = [&](auto member) {
+    std::vector<double> v;
+    v.reserve(static_cast<std::size_t>(end - begin));
+    for (auto r = begin; r != end; ++r) v.push_back(static_cast<double>((*r).*member));
+    return v;
+  };
+  using R = coupling::TimeseriesRow;
+  std::vector<std::int32_t> stages;
+  for (auto r = begin; r != end; ++r) stages.push_back(stage_code(r->stage));
+  f.write(group + "/time", tcol(&R::time), "s");
+  f.write(group + "/layer", tcol(&R::layer), "1");
+  f.write(group + "/stage", stages, "0 deposition,1 compression,2 heating,3 cooling,4 sintering,5 rise");
+  f.write(group + "/lamp_power", tcol(&R::lamp_power), "W");
+  f.write(group + "/window_outer_temperature", tcol(&R::window_outer_temperature), "K");
+  f.write(group + "/window_inner_temperature", tcol(&R::window_inner_temperature), "K");
+  f.write(group + "/fresh_layer_temperature", tcol(&R::fresh_layer_temperature), "K");
+  f.write(group + "/max_temperature", tcol(&R::max_temperature), "K");
+  f.write(group + "/density_mean", tcol(&R::density_mean), "1");
+}
+
+// Appends the rows of `group` to `out`, refusing columns of other lengths and unknown stage codes.
+void read_timeseries(const H5File& f, const std::string& group, const std::filesystem::path& path, Rows& out) {
+  const auto t = f.read_doubles(group + "/time");
+  const std::size_t first = out.size();
+  out.resize(first + t.size());
+  auto tcol = [&](const char* name, auto member) {
+    const auto v = f.read_doubles(group + "/" + name);
+    if (v.size() != t.size())
+      throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: {}/{} has {} rows, {}/time {}",
+                                                    path.string(), group, name, v.size(), group, t.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      auto& m = out[first + i].*member;
+      m = static_cast<std::remove_reference_t<decltype(m)>>(v[i]);
+    }
+  };
+  using R = coupling::TimeseriesRow;
+  tcol("time", &R::time);
+  tcol("layer", &R::layer);
+  tcol("lamp_power", &R::lamp_power);
+  tcol("window_outer_temperature", &R::window_outer_temperature);
+  tcol("window_inner_temperature", &R::window_inner_temperature);
+  tcol("fresh_layer_temperature", &R::fresh_layer_temperature);
+  tcol("max_temperature", &R::max_temperature);
+  tcol("density_mean", &R::density_mean);
+  const auto stages = f.read_int32(group + "/stage");
+  if (stages.size() != t.size())
+    throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: {}/stage has {} rows, {}/time {}",
+                                                  path.string(), group, stages.size(), group, t.size()));
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (stages[i] < 0 || stages[i] >= static_cast<std::int32_t>(std::size(kStages)))
+      throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: stage code {} in row {}",
+                                                    path.string(), stages[i], first + i));
+    out[first + i].stage = kStages[stages[i]];
+  }
+}
+
+// What a checkpoint records of its segments, and whether their rows were read.
+struct SegmentsRead {
+  bool read_rows = true;            // false (the read-back of a checkpoint just written): count them only
+  std::vector<std::uint32_t> crc;   // recorded, in order
+  std::size_t rows = 0;             // rows in the segments
+};
+BuildState read_checkpoint_contents(const std::filesystem::path& path, const std::string& expected_hash,
+                                    double* wall_seconds, const std::vector<InputFile>& files, SegmentsRead& segments);
+void check_build_state(const BuildState& s, const std::filesystem::path& path);
+}  // namespace
 
 std::string describe_build_checkpoint(const std::filesystem::path& path) {
   try {
@@ -317,10 +404,32 @@ std::string describe_build_checkpoint(const std::filesystem::path& path) {
 }
 
 void write_checkpoint(const std::filesystem::path& path, const BuildState& s, const std::string& hash,
-                      double wall_seconds, const std::vector<InputFile>& files) {
+                      double wall_seconds, const std::vector<InputFile>& files, CheckpointSegments* known) {
+  CheckpointSegments local;
+  CheckpointSegments* segments = known ? known : &local;
+  // The segments the rows fill that are not written yet (a segment, once written, never changes: a state's
+  // first rows are those of every later state of the run).
+  const std::size_t sealed = s.timeseries.size() / kSegmentRows;
+  if (segments->crc.size() > sealed) segments->crc.resize(sealed);
+  for (std::size_t k = segments->crc.size(); k < sealed; ++k) {
+    const fs::path seg = segment_path(path, k);
+    fs::create_directories(seg.parent_path());
+    const auto first = s.timeseries.begin() + static_cast<std::ptrdiff_t>(k * kSegmentRows);
+    segments->crc.push_back(coupling::write_sealed_file(seg, segment_schema(), [&](H5File& f) {
+      f.attribute("/", "format", segment_schema().format);
+      f.attribute("/", "scene_hash", hash);
+      f.attribute("/", "first_row", static_cast<std::int64_t>(k * kSegmentRows));
+      write_timeseries(f, "/timeseries", first, first + static_cast<std::ptrdiff_t>(kSegmentRows));
+    }));
+  }
   const auto read_back = [&](const std::filesystem::path& tmp) {
-    const BuildState r = read_checkpoint(tmp, hash, nullptr, files);
-    if (r.layers_done != s.layers_done || r.cells.size() != s.cells.size() || r.timeseries.size() != s.timeseries.size())
+    SegmentsRead got;
+    got.read_rows = false;
+    BuildState r = read_checkpoint_contents(tmp, hash, nullptr, files, got);
+    check_build_state(r, tmp);
+    if (r.layers_done != s.layers_done || r.cells.size() != s.cells.size() ||
+        got.rows + r.timeseries.size() != s.timeseries.size() || got.crc.size() != sealed ||
+        !std::equal(got.crc.begin(), got.crc.end(), segments->crc.begin()))
       throw std::runtime_error("it reads back with other contents than were written");
   };
   coupling::write_checkpoint_file(path, build_checkpoint_schema(), [&](H5File& f) {
@@ -385,30 +494,15 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/layers/deposited_local_mean", local_mean, "1");
     f.write("/layers/deposited_local_std", local_std, "1");
     f.write("/layers/deposited_coverage", coverage, "1");
-    f.create_group("/timeseries");
-    auto tcol = [&](auto member) {
-      std::vector<double> v;
-      for (const auto& r : s.timeseries) v.push_back(static_cast<double>(r.*member));
-      return v;
-    };
-    using R = coupling::TimeseriesRow;
-    std::vector<std::int32_t> stages;
-    for (const auto& r : s.timeseries) stages.push_back(stage_code(r.stage));
-    f.write("/timeseries/time", tcol(&R::time), "s");
-    f.write("/timeseries/layer", tcol(&R::layer), "1");
-    f.write("/timeseries/stage", stages, "0 deposition,1 compression,2 heating,3 cooling,4 sintering,5 rise");
-    f.write("/timeseries/lamp_power", tcol(&R::lamp_power), "W");
-    f.write("/timeseries/window_outer_temperature", tcol(&R::window_outer_temperature), "K");
-    f.write("/timeseries/window_inner_temperature", tcol(&R::window_inner_temperature), "K");
-    f.write("/timeseries/fresh_layer_temperature", tcol(&R::fresh_layer_temperature), "K");
-    f.write("/timeseries/max_temperature", tcol(&R::max_temperature), "K");
-    f.write("/timeseries/density_mean", tcol(&R::density_mean), "1");
+    std::vector<std::int64_t> crcs(segments->crc.begin(), segments->crc.begin() + static_cast<std::ptrdiff_t>(sealed));
+    f.write("/timeseries_segments", crcs, "1 (CRC-32 of checkpoint.segments/timeseries_K.h5, K = 0, 1, ...)");
+    f.attribute("/timeseries_segments", "rows", static_cast<std::int64_t>(kSegmentRows));
+    write_timeseries(f, "/timeseries", s.timeseries.begin() + static_cast<std::ptrdiff_t>(sealed * kSegmentRows),
+                     s.timeseries.end());
   }, read_back);
 }
 
 namespace {
-BuildState read_checkpoint_contents(const std::filesystem::path& path, const std::string& expected_hash,
-                                    double* wall_seconds, const std::vector<InputFile>& files);
 
 // A checkpoint's contents must be a state the build can continue: every column the same length, codes and
 // indices in range, finite values. A checksum catches damage on disk; this catches a file that was written
@@ -446,10 +540,12 @@ void check_build_state(const BuildState& s, const std::filesystem::path& path) {
 }  // namespace
 
 BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash, double* wall_seconds,
-                           const std::vector<InputFile>& files) {
+                           const std::vector<InputFile>& files, CheckpointSegments* segments) {
   try {
-    BuildState s = read_checkpoint_contents(path, expected_hash, wall_seconds, files);
+    SegmentsRead got;
+    BuildState s = read_checkpoint_contents(path, expected_hash, wall_seconds, files, got);
     check_build_state(s, path);
+    if (segments) segments->crc = got.crc;
     return s;
   } catch (const InputError&) {
     throw;
@@ -462,7 +558,7 @@ BuildState read_checkpoint(const std::filesystem::path& path, const std::string&
 
 namespace {
 BuildState read_checkpoint_contents(const std::filesystem::path& path, const std::string& expected_hash,
-                                    double* wall_seconds, const std::vector<InputFile>& files) {
+                                    double* wall_seconds, const std::vector<InputFile>& files, SegmentsRead& segments) {
   auto f = H5File::open_read(path);
   if (f.attribute_string("/", "format") != "sinter-checkpoint-1")
     throw coupling::CheckpointRefused(path.string() + ": not a sinter build checkpoint (its format attribute differs)");
@@ -558,37 +654,36 @@ BuildState read_checkpoint_contents(const std::filesystem::path& path, const std
       b += m;
     }
   }
-  const auto t = f.read_doubles("/timeseries/time");
-  s.timeseries.resize(t.size());
-  auto tcol = [&](const char* name, auto member) {
-    const auto v = f.read_doubles(std::string("/timeseries/") + name);
-    if (v.size() != t.size())
-      throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: /timeseries/{} has {} rows, "
-                                                    "/timeseries/time {}", path.string(), name, v.size(), t.size()));
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      auto& m = s.timeseries[i].*member;
-      m = static_cast<std::remove_reference_t<decltype(m)>>(v[i]);
+  // Schema 3: the first rows in sealed segments, each verified (header, size, CRC-32) and matched to the CRC
+  // this checkpoint recorded for it, so a segment of another run or another state is refused.
+  if (f.exists("/timeseries_segments")) {
+    const auto crcs = f.read_int64("/timeseries_segments");
+    const auto rows = f.attribute_int("/timeseries_segments", "rows");
+    if (rows != static_cast<std::int64_t>(kSegmentRows))
+      throw coupling::CheckpointRefused(fmt::format("{}: its timeseries segments have {} rows; this sinter writes {}",
+                                                    path.string(), rows, kSegmentRows));
+    for (std::size_t k = 0; k < crcs.size(); ++k) {
+      if (crcs[k] < 0 || crcs[k] > 0xffffffffLL)
+        throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: segment {} has CRC {}",
+                                                      path.string(), k, crcs[k]));
+      segments.crc.push_back(static_cast<std::uint32_t>(crcs[k]));
+      segments.rows += kSegmentRows;
+      if (!segments.read_rows) continue;
+      const fs::path seg = segment_path(path, k);
+      const auto check = coupling::verify_checkpoint_file(seg, segment_schema());
+      if (check.crc != segments.crc.back())
+        throw coupling::CheckpointRefused(fmt::format(
+            "{}: is not the segment {} references (CRC-32 {:08x}, recorded {:08x}): it belongs to another run or state",
+            seg.string(), path.string(), check.crc, segments.crc.back()));
+      const auto g = H5File::open_read(seg);
+      const std::size_t before = s.timeseries.size();
+      read_timeseries(g, "/timeseries", seg, s.timeseries);
+      if (s.timeseries.size() - before != kSegmentRows)
+        throw coupling::CheckpointRefused(fmt::format("{}: holds {} rows, not {}", seg.string(),
+                                                      s.timeseries.size() - before, kSegmentRows));
     }
-  };
-  using R = coupling::TimeseriesRow;
-  tcol("time", &R::time);
-  tcol("layer", &R::layer);
-  tcol("lamp_power", &R::lamp_power);
-  tcol("window_outer_temperature", &R::window_outer_temperature);
-  tcol("window_inner_temperature", &R::window_inner_temperature);
-  tcol("fresh_layer_temperature", &R::fresh_layer_temperature);
-  tcol("max_temperature", &R::max_temperature);
-  tcol("density_mean", &R::density_mean);
-  const auto stages = f.read_int32("/timeseries/stage");
-  if (stages.size() != t.size())
-    throw coupling::CheckpointRefused(path.string() + ": its contents are inconsistent: /timeseries/stage has " +
-                                      std::to_string(stages.size()) + " rows, /timeseries/time " + std::to_string(t.size()));
-  for (std::size_t i = 0; i < stages.size(); ++i) {
-    if (stages[i] < 0 || stages[i] >= static_cast<std::int32_t>(std::size(kStages)))
-      throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: stage code {} in row {}",
-                                                    path.string(), stages[i], i));
-    s.timeseries[i].stage = kStages[stages[i]];
   }
+  read_timeseries(f, "/timeseries", path, s.timeseries);
   return s;
 }
 }  // namespace

@@ -2,8 +2,10 @@
 // The files a run leaves in its output directory, each written atomically:
 // summary.json, timeseries.csv, fields.h5 (+ fields.xdmf for ParaView) and
 // checkpoint.h5 (the full build state at the last completed layer).
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "scene_loader.hpp"
 #include "sinter/coupling/build.hpp"
@@ -39,13 +41,22 @@ void write_fields(const std::filesystem::path& dir, const coupling::BuildState& 
 // ("layers 1 to 4").
 const coupling::CheckpointSchema& build_checkpoint_schema();
 std::string describe_build_checkpoint(const std::filesystem::path& path);
+// The directory beside checkpoint.h5 that holds its timeseries segments (outputs.cpp), and the CRC-32 of those
+// written so far: a run passes the same object to every write_checkpoint (and fills it from read_checkpoint on a
+// resume), so each segment is written once. Without it every segment is written again.
+inline constexpr const char* kSegmentDir = "checkpoint.segments";
+struct CheckpointSegments {
+  std::vector<std::uint32_t> crc;
+};
 void write_checkpoint(const std::filesystem::path& path, const coupling::BuildState& state, const std::string& hash,
-                      double wall_seconds, const std::vector<InputFile>& files = {});
+                      double wall_seconds, const std::vector<InputFile>& files = {},
+                      CheckpointSegments* segments = nullptr);
 // Throws InputError if the checkpoint belongs to another scene, naming the input file whose
 // content changed when that is the difference, and coupling::CheckpointRefused when it cannot be read or its
 // contents are not a state a build can continue (lengths, codes, indices, finite values). It does not check
 // the file's checksum: coupling::checkpoint_to_resume does, before.
 coupling::BuildState read_checkpoint(const std::filesystem::path& path, const std::string& expected_hash,
-                                     double* wall_seconds, const std::vector<InputFile>& files = {});
+                                     double* wall_seconds, const std::vector<InputFile>& files = {},
+                                     CheckpointSegments* segments = nullptr);
 
 }  // namespace sinter::app

@@ -35,7 +35,7 @@ public:
   void on_layer_done(const coupling::BuildState& s) override {
     if (writer_) {
       try {
-        write_checkpoint(checkpoint_, s, hash_, wall(), files_);
+        write_checkpoint(checkpoint_, s, hash_, wall(), files_, &segments_);
       } catch (const std::exception& e) {
         throw std::runtime_error(fmt::format("writing {} failed: {}; {}", checkpoint_.string(), e.what(), intact()));
       }
@@ -53,6 +53,8 @@ public:
                          : "; sinter run --resume " + dir + " continues from it with the same scene");
   }
   void set_checkpointed(int layers) { checkpointed_ = layers; }
+  // The timeseries segments the checkpoint resumed from references (written once, never again).
+  void set_segments(CheckpointSegments s) { segments_ = std::move(s); }
   double wall() const {
     return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
@@ -66,6 +68,7 @@ private:
   std::chrono::steady_clock::time_point start_;
   bool writer_;
   int checkpointed_ = 0;  // layers in the last checkpoint written (or resumed from)
+  CheckpointSegments segments_;
 };
 
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
@@ -126,12 +129,13 @@ int run_command(const RunOptions& o) {
   double wall_before = 0.0;
   bool have_checkpoint = false;
   coupling::ResumeCheckpoint resume_from;
+  CheckpointSegments segments;
   if (o.resume) {
     try {
       resume_from = coupling::checkpoint_to_resume(o.out / "checkpoint.h5", build_checkpoint_schema(),
                                                    o.previous_checkpoint, describe_build_checkpoint);
       if (!resume_from.path.empty()) {
-        state = read_checkpoint(resume_from.path, scene.hash, &wall_before, scene.input_files);
+        state = read_checkpoint(resume_from.path, scene.hash, &wall_before, scene.input_files, &segments);
         have_checkpoint = true;
       }
     } catch (const coupling::CheckpointRefused& e) {
@@ -201,6 +205,7 @@ int run_command(const RunOptions& o) {
     fs::create_directories(o.out);
     take_lock();
     for (const char* f : kOutputs) fs::remove(o.out / f);
+    fs::remove_all(o.out / kSegmentDir);
     write_text_atomic(o.out / "materials.resolved.toml", scene.resolved_materials_toml);
     write_text_atomic(o.out / "scene.resolved.toml", scene.resolved_scene_toml);
     dem_layers.attach(o.out / kDemLayers);  // the layer the build computed already, and those to come
@@ -212,6 +217,7 @@ int run_command(const RunOptions& o) {
   Progress progress(build->total_layers(), state.layers_done + 1, o.quiet || !writer);
   RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer);
   observer.set_checkpointed(have_checkpoint ? state.layers_done : 0);
+  observer.set_segments(std::move(segments));
   try {
     build->run(state, observer);
   } catch (const std::runtime_error& e) {

@@ -39,11 +39,33 @@ double apply_thermal_degradation(ColumnCells& c, const TemperatureHistory& histo
   if (!law.active() || history.times.size() < 2) return 0.0;
   // The law's integral of k dt per history column (a group of deep cells shares its column's temperatures),
   // sample by sample in the history's memory order.
-  exposure.assign(history.columns(), 0.0);
-  for (std::size_t k = 0; k + 1 < history.times.size(); ++k) {
+  // A column whose hottest sample cannot count over the whole history is skipped up front (most of a deep
+  // part): integral() would skip each of its steps anyway, so the result is the same, without an exp each.
+  const std::size_t columns = history.columns();
+  std::vector<double> hottest(history.row(0).begin(), history.row(0).end());
+  for (std::size_t k = 1; k < history.times.size(); ++k) {
+    const auto r = history.row(k);
+    for (std::size_t j = 0; j < columns; ++j) hottest[j] = std::max(hottest[j], r[j]);
+  }
+  const double duration = history.times.back() - history.times.front();
+  std::vector<std::size_t> hot;
+  for (std::size_t j = 0; j < columns; ++j)
+    if (!law.negligible(hottest[j], duration)) hot.push_back(j);
+  // Each sample's rate is computed once, from the one before where they are close, and shared by the two
+  // steps it bounds.
+  exposure.assign(columns, 0.0);
+  std::vector<double> k_prev(hot.size()), k_next(hot.size());
+  if (!hot.empty())
+    for (std::size_t h = 0; h < hot.size(); ++h) k_prev[h] = law.rate_constant(history.row(0)[hot[h]]);
+  for (std::size_t k = 0; k + 1 < history.times.size() && !hot.empty(); ++k) {
     const auto a = history.row(k), b = history.row(k + 1);
     const double dt = history.times[k + 1] - history.times[k];
-    for (std::size_t j = 0; j < exposure.size(); ++j) exposure[j] += law.integral(a[j], b[j], dt);
+    for (std::size_t h = 0; h < hot.size(); ++h) {
+      const std::size_t j = hot[h];
+      k_next[h] = law.rate_constant_after(k_prev[h], a[j], b[j]);
+      exposure[j] += law.integral(a[j], b[j], dt, k_prev[h], k_next[h]);
+    }
+    std::swap(k_prev, k_next);
   }
   double lost = 0.0;
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -122,9 +144,10 @@ RunEstimate Build::estimate_run() const {
   // timeseries row (8 numbers and its stage name).
   const double history = e.samples_per_layer * (e.cells + 3.0) * 8.0;
   e.memory_bytes = history + e.cells * 10.0 * 8.0 + e.timeseries_rows * 104.0;
-  // timeseries.csv (about 140 characters a row), two checkpoints (cells, timeseries, layers) and fields.h5.
-  const double checkpoint = e.cells * 10.0 * 8.0 + e.timeseries_rows * 9.0 * 8.0 + layers_ * 40.0 * 8.0 + 20e3;
-  e.disk_bytes = e.timeseries_rows * 140.0 + 2.0 * checkpoint + e.cells * 6.0 * 8.0 + 20e3;
+  // timeseries.csv (about 140 characters a row), two checkpoints (cells, layers and the last timeseries rows),
+  // the checkpoints' timeseries segments (every row once) and fields.h5.
+  const double checkpoint = e.cells * 10.0 * 8.0 + 4096.0 * 9.0 * 8.0 + layers_ * 40.0 * 8.0 + 20e3;
+  e.disk_bytes = e.timeseries_rows * (140.0 + 9.0 * 8.0) + 2.0 * checkpoint + e.cells * 6.0 * 8.0 + 20e3;
   // What cannot run is refused here, with the keys that set it.
   const double ram = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
   if (!std::isfinite(e.samples_per_layer) || e.samples_per_layer > 1e12 || !(e.memory_bytes < ram))

@@ -120,10 +120,13 @@ CheckpointCheck verify_checkpoint_file(const fs::path& path, const CheckpointSch
   if (format != expected.format)
     throw CheckpointRefused(fmt::format("{}: is a {} file, not a {} (another kind of checkpoint)", name, format,
                                         expected.format));
-  if (schema != expected.version)
-    throw CheckpointRefused(fmt::format("{}: has checkpoint schema {}; this sinter reads schemas 1 and {}: resume it with "
+  const int oldest = expected.oldest > 0 ? expected.oldest : expected.version;
+  if (schema < oldest || schema > expected.version)
+    throw CheckpointRefused(fmt::format("{}: has checkpoint schema {}; this sinter reads schemas 1{}: resume it with "
                                         "the sinter that wrote it",
-                                        name, schema, expected.version));
+                                        name, schema,
+                                        oldest == expected.version ? fmt::format(" and {}", oldest)
+                                                                   : fmt::format(" and {} to {}", oldest, expected.version)));
   const auto [hash, after] = checksum_after(f.fd, kUserBlock, path);
   const std::uint64_t size = after + kUserBlock;
   if (size < bytes)
@@ -133,7 +136,7 @@ CheckpointCheck verify_checkpoint_file(const fs::path& path, const CheckpointSch
   if (fmt::format("{:08x}", hash) != hash_hex)
     throw CheckpointRefused(fmt::format("{}: its contents changed after it was written (CRC-32 {:08x}, recorded {})",
                                         name, hash, hash_hex));
-  return {static_cast<int>(schema), true};
+  return {static_cast<int>(schema), true, static_cast<std::uint32_t>(hash)};
 }
 
 void write_checkpoint_file(const fs::path& path, const CheckpointSchema& schema,
@@ -156,6 +159,22 @@ void write_checkpoint_file(const fs::path& path, const CheckpointSchema& schema,
         }
       },
       previous_checkpoint(path));
+}
+
+std::uint32_t write_sealed_file(const fs::path& path, const CheckpointSchema& schema,
+                                const std::function<void(H5File&)>& fill) {
+  std::uint32_t crc = 0;
+  write_atomic(path, [&](const fs::path& tmp) {
+    {
+      auto f = H5File::create(tmp, kUserBlock);
+      f.attribute("/", "schema_version", static_cast<std::int64_t>(schema.version));
+      fill(f);
+      f.close();
+    }
+    seal(tmp, schema);
+    crc = verify_checkpoint_file(tmp, schema).crc;
+  });
+  return crc;
 }
 
 ResumeCheckpoint checkpoint_to_resume(const fs::path& path, const CheckpointSchema& schema, bool use_previous,

@@ -39,7 +39,7 @@ OutputLock::OutputLock(const std::filesystem::path& dir, const std::string& comm
   // named here that no longer holds the lock was killed.
   stale_ = read_all(fd_);
   // Temporaries of a killed run (write_atomic's ".NAME.tmp.PID"): no live run writes here now, so they go.
-  for (const auto& sub : {dir, dir / "snapshots"}) {
+  for (const auto& sub : {dir, dir / "snapshots", dir / "checkpoint.segments"}) {
     std::error_code ec;
     if (!std::filesystem::is_directory(sub, ec)) continue;
     for (const auto& e : std::filesystem::directory_iterator(sub, ec)) {

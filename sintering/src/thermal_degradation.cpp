@@ -14,7 +14,8 @@ constexpr std::array<double, 5> kNodes{-0.9061798459386640, -0.5384693101056831,
 constexpr std::array<double, 5> kWeights{0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
                                          0.4786286704993665, 0.2369268850561891};
 constexpr double kNegligible = 1e-15;   // k dt below this: the step does not count
-constexpr double kMaxLogChange = 0.1;   // per Gauss sub-interval: ln k changes by at most this
+constexpr double kMaxLogChange = 1.0;   // per Gauss sub-interval: ln k changes by at most this
+constexpr double kTruncation = 40.0;    // ln k this far below the hot end's: the rest of the step does not count
 }  // namespace
 
 ThermalDegradation::ThermalDegradation(const DegradationParameters& p) : p_(p) {
@@ -37,28 +38,66 @@ double ThermalDegradation::rate_constant(double T) const {
   return p_.pre_exponential * std::exp(-E_over_R_ / T);
 }
 
+double ThermalDegradation::rate_constant_after(double k0, double T0, double T1) const {
+  if (!(k0 > 0.0) || !(T0 > 0.0) || !(T1 > 0.0)) return rate_constant(T1);
+  const double d = E_over_R_ * (T1 - T0) / (T0 * T1);
+  if (std::abs(d) >= 1e-3) return rate_constant(T1);
+  return k0 * (1.0 + d * (1.0 + d * (0.5 + d * (1.0 / 6.0 + d * (1.0 / 24.0)))));
+}
+
 double ThermalDegradation::integral(double T0, double T1, double dt) const {
   if (!active() || !(dt > 0.0)) return 0.0;
   const double Tmax = std::max(T0, T1);
   if (Tmax < T_cold_) return 0.0;
-  if (rate_constant(Tmax) * dt < kNegligible) return 0.0;
-  if (T0 == T1) return rate_constant(T0) * dt;  // isothermal: exact
-  // ln k = ln A - (E/R)/T changes by (E/R)|1/T0 - 1/T1| over the step; sub-divide so each part changes it by at
-  // most kMaxLogChange (5-point Gauss-Legendre of exp over such a part: relative error ~1e-18).
-  const double Tmin = std::min(T0, T1);
-  const double change = Tmin > 0.0 ? E_over_R_ * (1.0 / Tmin - 1.0 / Tmax) : 1e6;
-  const int n = std::clamp(static_cast<int>(std::ceil(change / kMaxLogChange)), 1, 1000000);
-  const double h = dt / n;
-  double sum = 0.0;
+  const double k_hot = rate_constant(Tmax);
+  if (k_hot * dt < kNegligible) return 0.0;
+  if (T0 == T1) return k_hot * dt;  // isothermal: exact
+  // With T linear in t, the step's integral is dt/(Tmax - Tmin) times the integral of k over T. In u = 1/T
+  // and x = (E/R)(u - 1/Tmax), k = k(Tmax) exp(-x) and dT = -du/u^2, so
+  //     K = dt k(Tmax) / (Tmin Tmax) * (1/X) integral_0^X exp(-x) / u(x)^2 dx,   X = (E/R)(1/Tmin - 1/Tmax),
+  // the cold end's share falling as exp(-x): parts of width <= 1 in x (5-point Gauss-Legendre, relative error
+  // < 1e-13 each) from the hot end, and nothing past x = 40 (a share below 5e-18).
+  const double Tmin = std::max(std::min(T0, T1), 1e-3);
+  const double X = E_over_R_ * (Tmax - Tmin) / (Tmin * Tmax);
+  if (!(X > 0.0)) return k_hot * dt;  // E = 0: k does not depend on T
+  const double span = std::min(X, kTruncation);
+  const int n = std::max(1, static_cast<int>(std::ceil(span / kMaxLogChange)));
+  const double h = span / n;
+  std::array<double, kNodes.size()> decay{};  // exp(-x) at the nodes relative to the part's start
+  for (std::size_t q = 0; q < kNodes.size(); ++q) decay[q] = std::exp(-0.5 * h * (1.0 + kNodes[q]));
+  const double u_hot = 1.0 / Tmax, per_x = E_over_R_ > 0.0 ? 1.0 / E_over_R_ : 0.0, step_decay = std::exp(-h);
+  double start_decay = 1.0, sum = 0.0;
   for (int k = 0; k < n; ++k) {
-    const double Ta = T0 + (T1 - T0) * static_cast<double>(k) / n;
-    const double Tb = T0 + (T1 - T0) * static_cast<double>(k + 1) / n;
+    const double x0 = k * h;
     double part = 0.0;
-    for (std::size_t q = 0; q < kNodes.size(); ++q)
-      part += kWeights[q] * rate_constant(0.5 * (Ta + Tb) + 0.5 * (Tb - Ta) * kNodes[q]);
-    sum += 0.5 * h * part;
+    for (std::size_t q = 0; q < kNodes.size(); ++q) {
+      const double u = u_hot + (x0 + 0.5 * h * (1.0 + kNodes[q])) * per_x;
+      part += kWeights[q] * decay[q] / (u * u);
+    }
+    sum += start_decay * part;
+    start_decay *= step_decay;
   }
-  return sum;
+  // sum * h/2 is the integral over [0, span]; divided by X (h/X = 1/n when nothing was truncated).
+  return dt * k_hot / (Tmin * Tmax) * sum * (0.5 * h / X);
+}
+
+double ThermalDegradation::integral(double T0, double T1, double dt, double k0, double k1) const {
+  if (!active() || !(dt > 0.0)) return 0.0;
+  if (std::max(k0, k1) * dt < kNegligible) return 0.0;
+  if (T0 == T1) return k0 * dt;
+  // d = ln k1 - ln k0. ln k = ln A - (E/R)/T is not linear in t; its curvature makes the log-mean wrong by about
+  // |d| |T1 - T0| / (6 min T) relative, so the log-mean is used only where that is below 1e-10.
+  const double Tmin = std::min(T0, T1);
+  const double d = E_over_R_ * (T1 - T0) / (T0 * T1);
+  if (!(Tmin > 0.0) || std::abs(d) * std::abs(T1 - T0) > 6e-10 * Tmin) return integral(T0, T1, dt);
+  // (exp(d) - 1) / d, by its series where expm1(d)/d would lose digits (|d| < 1e-4: error below d^4/120).
+  const double phi = std::abs(d) < 1e-4 ? 1.0 + d * (0.5 + d * (1.0 / 6.0 + d / 24.0)) : std::expm1(d) / d;
+  return k0 * dt * phi;
+}
+
+bool ThermalDegradation::negligible(double Tmax, double duration) const {
+  if (!active() || !(duration > 0.0) || Tmax < T_cold_) return true;
+  return rate_constant(Tmax) * duration < kNegligible;
 }
 
 double ThermalDegradation::degraded(double w0, double K) const {

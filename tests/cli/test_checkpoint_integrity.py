@@ -49,9 +49,12 @@ def damaged_copy(src, name):
 
 def refused(d, cmd, needles, what):
     global checks
-    before = {f: open(os.path.join(d, f), "rb").read() for f in sorted(os.listdir(d)) if f.startswith("checkpoint")}
+    def files():
+        return {f: open(os.path.join(d, f), "rb").read() for f in sorted(os.listdir(d))
+                if f.startswith("checkpoint") and os.path.isfile(os.path.join(d, f))}
+    before = files()
     r = run(cmd, "--resume", d, "-q")
-    after = {f: open(os.path.join(d, f), "rb").read() for f in sorted(os.listdir(d)) if f.startswith("checkpoint")}
+    after = files()
     checks += 1
     expect(r.returncode == 2 and all(n in r.stderr for n in needles),
            f"{what}: exit {r.returncode}, expected 2 and {needles} in: {r.stderr}")
@@ -71,11 +74,11 @@ checks += 1
 expect(os.path.exists(prev), "a finished build keeps no previous checkpoint")
 with h5py.File(cp, "r") as f, h5py.File(prev, "r") as g:  # the user block does not hide the file from HDF5 readers
     checks += 1
-    expect(int(f.attrs["layers_done"]) == 3 and int(g.attrs["layers_done"]) == 2 and int(f.attrs["schema_version"]) == 2,
+    expect(int(f.attrs["layers_done"]) == 3 and int(g.attrs["layers_done"]) == 2 and int(f.attrs["schema_version"]) == 3,
            f"layers_done {f.attrs['layers_done']} / previous {g.attrs['layers_done']}")
 checks += 1
 h = header(cp)
-expect(h.startswith("sinter checkpoint\nformat sinter-checkpoint-1\nschema 2\n") and
+expect(h.startswith("sinter checkpoint\nformat sinter-checkpoint-1\nschema 3\n") and
        f"crc32 {crc32(open(cp, 'rb').read()[512:]):08x}" in h, f"integrity header: {h!r}")
 
 # Flipped bytes in the middle: the checksum catches it; the previous checkpoint is named.
@@ -110,7 +113,19 @@ refused(d, "run", ["is truncated", f"{size - 1000} of its {size} bytes", "previo
 # A schema this sinter does not read.
 d = damaged_copy(ref, "integrity_schema")
 reseal(os.path.join(d, "checkpoint.h5"), schema=99)
-refused(d, "run", ["checkpoint schema 99", "reads schemas 1 and 2"], "wrong schema")
+refused(d, "run", ["checkpoint schema 99", "reads schemas 1 and 2 to 3"], "wrong schema")
+
+# Schema 2 (every timeseries row inside the checkpoint, no /timeseries_segments) is still read.
+d = damaged_copy(ref, "integrity_schema2")
+with h5py.File(os.path.join(d, "checkpoint.previous.h5"), "r+") as f:
+    del f["timeseries_segments"]
+    f.attrs.modify("schema_version", np.int64(2))
+os.remove(os.path.join(d, "checkpoint.h5"))  # resumed from the previous one: a stop between its two renames
+reseal(os.path.join(d, "checkpoint.previous.h5"), schema=2)
+r = run("run", "--resume", d, "-q")
+checks += 1
+expect(r.returncode == 0 and load_summary(d)["layers"] == load_summary(ref)["layers"],
+       f"a schema-2 checkpoint: exit {r.returncode}: {r.stderr[-300:]}")
 
 # Both damaged: the run must start again, and the message says so.
 d = damaged_copy(ref, "integrity_both")

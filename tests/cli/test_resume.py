@@ -9,7 +9,9 @@ import numpy as np
 from common import *  # noqa: F401,F403
 
 scene = os.path.join(CASES, "paper_ss_ground.toml")
-args = ["--set", "build.layers=12", "--set", "thermal.history_interval=0.01", *FAST]
+# output.interval = 0.04 s: about 1,000 timeseries rows a layer, so the checkpoint keeps its first rows in sealed
+# segments of 4,096 (checkpoint.segments/) and the resume reads them back.
+args = ["--set", "build.layers=12", "--set", "thermal.history_interval=0.01", "--set", "output.interval=0.04", *FAST]
 ref = tmpdir("resume_ref")
 run("run", scene, "--out", ref, "-q", *args, check=0)
 
@@ -17,9 +19,9 @@ out = tmpdir("resume_killed")
 p = subprocess.Popen([SINTER, "run", scene, "--out", out, *args], stderr=subprocess.PIPE, text=True)
 killed_after = None
 for line in p.stderr:
-    if " done " in line and line.startswith("layer 4/"):
+    if " done " in line and line.startswith("layer 6/"):
         p.send_signal(signal.SIGKILL)
-        killed_after = 4
+        killed_after = 6
         break
 p.wait()
 checks = 1
@@ -29,7 +31,36 @@ expect(not os.path.exists(os.path.join(out, "summary.json")), "a killed run left
 checks += 1
 with h5py.File(os.path.join(out, "checkpoint.h5"), "r") as f:
     done = int(f.attrs["layers_done"])
-expect(4 <= done < 12, f"checkpoint has {done} layers, expected between 4 and 11")
+    segments = len(f["timeseries_segments"])
+expect(6 <= done < 12, f"checkpoint has {done} layers, expected between 6 and 11")
+checks += 1
+expect(segments >= 1, f"the checkpoint of {done} layers references {segments} timeseries segments, expected >= 1")
+
+# A segment that is damaged, or that is another segment of the run, is refused (exit 2) naming it.
+import shutil  # noqa: E402
+
+for case in ("flipped", "swapped"):
+    bad = tmpdir(f"resume_segment_{case}")
+    shutil.rmtree(bad)
+    shutil.copytree(out, bad)
+    seg0 = os.path.join(bad, "checkpoint.segments", "timeseries_000000.h5")
+    if case == "flipped":
+        with open(seg0, "r+b") as f:
+            f.seek(2000)
+            b = f.read(1)
+            f.seek(2000)
+            f.write(bytes([b[0] ^ 0xFF]))
+        want = "its contents changed after it was written"
+    else:
+        # the ref run's segment 1 (same run, other rows) in place of segment 0
+        shutil.copy(os.path.join(ref, "checkpoint.segments", "timeseries_000001.h5"), seg0)
+        want = "is not the segment"
+    r = run("run", "--resume", bad, "-q")
+    checks += 1
+    expect(r.returncode == 2 and "timeseries_000000.h5" in r.stderr and want in r.stderr,
+           f"a {case} segment: rc {r.returncode}, {r.stderr.strip()[-300:]}")
+    checks += 1
+    expect(not os.path.exists(os.path.join(bad, "summary.json")), f"a {case} segment: summary.json written")
 
 run("run", "--resume", out, "-q", check=0)
 a, b = load_summary(ref), load_summary(out)

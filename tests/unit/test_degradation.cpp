@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "build_runs.hpp"
@@ -97,6 +98,71 @@ TEST(ThermalDegradation, LinearRampMatchesAFineNumericalReference) {
   const ThermalDegradation d(ps());
   EXPECT_EQ(d.integral(300.0, 320.0, 40.0), 0.0);
   EXPECT_EQ(d.integral(360.0, 360.0, 1.0), 0.0);  // k dt ~ 7e-16 < 1e-15
+}
+
+// The ramp's integral in closed form: with a = E/R, the antiderivative of exp(-a/T) in T is
+// T exp(-a/T) - a E1(a/T), E1(x) = -Ei(-x) (std::expint is Ei), so K = A dt/(T1 - T0) [F(T1) - F(T0)].
+TEST(ThermalDegradation, LinearRampMatchesTheExponentialIntegral) {
+  const ThermalDegradation d(ps());
+  const long double a = 217568.0L / kR, A = 2.5e16L;
+  const auto F = [&](long double T) { return T * std::exp(-a / T) + a * std::expint(-a / T); };
+  for (const auto& [T0, T1, dt] : std::vector<std::tuple<double, double, double>>{
+           {300.0, 573.0, 0.1},  // a lamp step at the surface: k rises 17 decades
+           {573.0, 300.0, 0.1},  // the same step cooling
+           {560.0, 575.0, 0.1},  // a short step near the peak
+           {500.0, 700.0, 3.0},  // far past the print
+           {572.0, 572.001, 1.0}}) {  // nearly isothermal
+    const long double ref = A * dt / (T1 - T0) * (F(T1) - F(T0));
+    EXPECT_NEAR(d.integral(T0, T1, dt) / static_cast<double>(ref), 1.0, 1e-9) << T0 << " -> " << T1;
+  }
+}
+
+// With the rates at the ends given (a history's shared samples), small steps take the log-mean: within 1e-9
+// of the closed form, and the same as integral() on steps too large for it.
+TEST(ThermalDegradation, SharedRatesMatchTheExponentialIntegral) {
+  const ThermalDegradation d(ps());
+  const long double a = 217568.0L / kR, A = 2.5e16L;
+  const auto F = [&](long double T) { return T * std::exp(-a / T) + a * std::expint(-a / T); };
+  for (const auto& [T0, T1, dt] : std::vector<std::tuple<double, double, double>>{
+           {440.0, 440.01, 0.1}, {440.01, 440.0, 0.1}, {572.0, 572.3, 0.1}, {600.0, 600.000001, 1.0},
+           {300.0, 573.0, 0.1}, {560.0, 575.0, 0.1}}) {
+    const long double ref = A * dt / (T1 - T0) * (F(T1) - F(T0));
+    const double K = d.integral(T0, T1, dt, d.rate_constant(T0), d.rate_constant(T1));
+    EXPECT_NEAR(K / static_cast<double>(ref), 1.0, 1e-9) << T0 << " -> " << T1;
+  }
+  EXPECT_EQ(d.integral(300.0, 573.0, 0.1, d.rate_constant(300.0), d.rate_constant(573.0)),
+            d.integral(300.0, 573.0, 0.1));
+}
+
+TEST(ThermalDegradation, RateFromTheSampleBeforeIsTheRate) {
+  const ThermalDegradation d(ps());
+  // Close samples (series) and far ones (an exp): the rate of T1 either way, to rounding.
+  for (const auto& [T0, T1] : std::vector<std::pair<double, double>>{
+           {440.0, 440.001}, {440.0, 439.99}, {572.0, 572.002}, {300.0, 573.0}, {573.0, 560.0}}) {
+    double k = d.rate_constant(T0);
+    EXPECT_NEAR(d.rate_constant_after(k, T0, T1) / d.rate_constant(T1), 1.0, 1e-14) << T0 << " -> " << T1;
+  }
+  // 400 consecutive close samples (a layer's history of a deep cell): no drift beyond 1e-13.
+  double k = d.rate_constant(440.0), T = 440.0;
+  for (int i = 0; i < 400; ++i) {
+    const double next = 440.0 + 0.5 * std::sin(0.05 * i);
+    k = d.rate_constant_after(k, T, next);
+    T = next;
+  }
+  EXPECT_NEAR(k / d.rate_constant(T), 1.0, 1e-13);
+}
+
+TEST(ThermalDegradation, ACookedColumnIsNegligibleExactlyWhenEveryStepIs) {
+  const ThermalDegradation d(ps());
+  // 20 s of history peaking at T: negligible() says so exactly when each 0.1 s step at T would be skipped
+  // over the whole duration, and no step of a negligible column counts.
+  for (double T : {300.0, 340.0, 350.0, 360.0, 400.0}) {
+    const bool cold = d.negligible(T, 20.0);
+    EXPECT_EQ(cold, d.rate_constant(T) * 20.0 < 1e-15) << T;
+    if (cold) EXPECT_EQ(d.integral(T - 30.0, T, 0.1), 0.0) << T;
+  }
+  EXPECT_TRUE(d.negligible(300.0, 20.0));
+  EXPECT_FALSE(d.negligible(400.0, 20.0));
 }
 
 TEST(ThermalDegradation, ConservesSolidPerCell) {

@@ -23,7 +23,8 @@ namespace sinter::coupling {
 
 struct CheckpointSchema {
   std::string format;  // "sinter-checkpoint-1" (a build), "sinter-dem-checkpoint-1" (a DEM run)
-  int version = 0;     // the layout this program writes and reads
+  int version = 0;     // the layout this program writes
+  int oldest = 0;      // the oldest sealed layout it still reads (0: version only); schema 1 is always read
 };
 inline constexpr int kCheckpointSchemaVersion = 2;  // 1: no integrity header (read unverified)
 
@@ -37,6 +38,7 @@ public:
 struct CheckpointCheck {
   int schema = 0;         // the file's schema version
   bool verified = false;  // its checksum was checked (false for schema 1, which has none)
+  std::uint32_t crc = 0;  // the CRC-32 it was verified against
 };
 
 // Checks the header, the size and the checksum of the checkpoint at `path` against `expected`.
@@ -50,6 +52,12 @@ CheckpointCheck verify_checkpoint_file(const std::filesystem::path& path, const 
 void write_checkpoint_file(const std::filesystem::path& path, const CheckpointSchema& schema,
                            const std::function<void(H5File&)>& fill,
                            const std::function<void(const std::filesystem::path&)>& read_back);
+
+// Writes a sealed file of a checkpoint's kind that is never replaced (a segment of a checkpoint's append-only
+// record, which every later checkpoint references by its CRC-32): fill(f) under a temporary name, a checked
+// close, the integrity header, then the rename. Returns the CRC-32 in its header.
+std::uint32_t write_sealed_file(const std::filesystem::path& path, const CheckpointSchema& schema,
+                                const std::function<void(H5File&)>& fill);
 
 // DIR/checkpoint.h5 -> DIR/checkpoint.previous.h5: the checkpoint before the last one.
 std::filesystem::path previous_checkpoint(const std::filesystem::path& path);

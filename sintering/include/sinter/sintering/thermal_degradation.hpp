@@ -6,8 +6,9 @@
 // new w depends on that history only through K = integral A exp(-E/(R T(t))) dt:
 //     n = 1:  1 - w1 = (1 - w0) exp(-K)
 //     n != 1: (1 - w1)^(1-n) = (1 - w0)^(1-n) - (1 - n) K   (n < 1: w reaches 1 in finite time)
-// K is integrated exactly per history interval with T linear in time (Gauss-Legendre on sub-intervals over
-// which the rate changes by at most 10 %), and intervals too cold to matter (rate * dt < 1e-15) are skipped.
+// K is integrated per history interval with T linear in time, in the variable ln k (Gauss-Legendre on parts
+// over which k changes by at most a factor e, from the hot end down to where k is e^-40 of its peak), and
+// intervals too cold to matter (rate * dt < 1e-15) are skipped.
 namespace sinter::sintering {
 
 struct DegradationParameters {
@@ -24,9 +25,19 @@ public:
   bool active() const { return p_.pre_exponential > 0.0; }
   // k(T) = A exp(-E/(R T)), 1/s.
   double rate_constant(double T) const;
+  // k(T1) from k0 = k(T0): k0 exp((E/R)(T1 - T0)/(T0 T1)), by its series without an exp when the exponent is
+  // below 1e-3 (error below 1e-17 relative: a history's consecutive samples), else rate_constant(T1).
+  double rate_constant_after(double k0, double T0, double T1) const;
   // integral of k(T(t)) dt over a step of length dt with T going linearly from T0 to T1 (0 when the step is
   // too cold for it to matter: k(max(T0, T1)) dt < 1e-15).
   double integral(double T0, double T1, double dt) const;
+  // True when a history that never exceeds Tmax over a total time `duration` cannot count: every step of it
+  // would be skipped by integral(). Lets a caller skip a cold column without an exp per sample.
+  bool negligible(double Tmax, double duration) const;
+  // integral() when k(T0) and k(T1) are already known (consecutive steps of a history share a sample). A step
+  // over which ln k is linear in t to within 1e-9 (T changes by little) takes the log-mean of the two rates
+  // without an exp; any other step is integral().
+  double integral(double T0, double T1, double dt, double k0, double k1) const;
   // The degraded fraction after an exposure of integral K, from w0 (exact solution of the law).
   double degraded(double w0, double K) const;
 
