@@ -119,7 +119,7 @@ add_test(NAME docs.scenes_reference_is_current
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_scenes_doc.cmake)
 
 # DEM engine verification (granular/).
-add_executable(test_dem unit/test_dem.cpp unit/test_thread_team.cpp unit/test_contact_oblique.cpp)
+add_executable(test_dem unit/test_dem.cpp unit/test_dem_periodic.cpp unit/test_thread_team.cpp unit/test_contact_oblique.cpp)
 target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
 # Passive OpenMP waiting: ctest -j2 on 2 cores would otherwise spin against itself.
 set(long_dem_tests "DemCohesion.CohesionMakesASettledPackingLooser")

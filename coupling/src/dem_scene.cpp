@@ -254,6 +254,15 @@ const FileSchema& dem_schema() {
          {number("x", 0.0, "m/s^2", "x component"), number("y", 0.0, "m/s^2", "y component"),
           number("z", -9.81, "m/s^2", "z component at the start"),
           curve("z_changes", Table2{}, "s, m/s^2", "[[time, g_z], ...]: from each time on, g_z takes the value")}},
+        {"granular.periodic",
+         "Periodic boundaries along x and/or y (docs/dem.md): the box repeats, spheres leave through one face and "
+         "enter through the other, pairs interact across the faces. Along a periodic axis the box is at least 3 "
+         "(2 r_max + skin) long; cylinder and mesh walls, and planes not normal to z, cannot be used with it; "
+         "[granular.insert] then fills the box along that axis.",
+         {boolean("x", true, "periodic along x"), boolean("y", true, "periodic along y"),
+          number("x_min", 0.0, "m", "box along x"), number("x_max", 0.0, "m", "box along x"),
+          number("y_min", 0.0, "m", "box along y"), number("y_max", 0.0, "m", "box along y")},
+         "", "", true},
         {"granular.insert", "Sequential random insertion into a box (the paper's sequential generation).",
          {number("x_min", std::nullopt, "m", "box"), number("x_max", std::nullopt, "m", "box"),
           number("y_min", std::nullopt, "m", "box"), number("y_max", std::nullopt, "m", "box"),
@@ -438,6 +447,20 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     particles.vx.back() = row[3]; particles.vy.back() = row[4]; particles.vz.back() = row[5];
     particles.wx.back() = row[6]; particles.wy.back() = row[7]; particles.wz.back() = row[8];
   }
+  granular::PeriodicBox periodic;
+  if (g.has("periodic.x")) {
+    const ParameterView pb(values, "granular.periodic");
+    for (int a = 0; a < 2; ++a) {
+      const std::string ax = a == 0 ? "x" : "y";
+      if (!pb.boolean(ax)) continue;
+      periodic.axis[a] = true;
+      periodic.lo[a] = pb.number(ax + "_min");
+      periodic.hi[a] = pb.number(ax + "_max");
+      if (!(periodic.hi[a] > periodic.lo[a]))
+        throw std::invalid_argument(fmt::format("granular.periodic.{0}_max: must exceed {0}_min (got {1} and {2} m)", ax,
+                                                periodic.hi[a], periodic.lo[a]));
+    }
+  }
   const std::size_t listed = particles.size();
   if (g.has("insert.radius")) {
     const ParameterView in = g.sub("insert");
@@ -450,6 +473,15 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     r.packing_fraction = in.number("packing_fraction");
     r.seed = static_cast<std::uint64_t>(in.integer("seed"));
     r.type = type_id("granular.insert.type", in.text("type"));
+    for (int a = 0; a < 2; ++a) {
+      if (!periodic.axis[a]) continue;
+      const std::string ax = a == 0 ? "x" : "y";
+      if (r.region.lo[a] != periodic.lo[a] || r.region.hi[a] != periodic.hi[a])
+        throw std::invalid_argument(fmt::format(
+            "granular.insert.{0}_min, {0}_max: with periodic {0} the insertion box along {0} is the periodic box "
+            "[{1}, {2}] m (got [{3}, {4}] m)", ax, periodic.lo[a], periodic.hi[a], r.region.lo[a], r.region.hi[a]));
+      r.periodic[a] = true;
+    }
     if (r.count == 0 && r.packing_fraction == 0.0)
       throw std::invalid_argument("granular.insert: give count or packing_fraction");
     if (in.number("r_max") > 0.0)
@@ -466,7 +498,12 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       }
       return false;
     };
-    granular::ParticleStore inserted = granular::insert_random(r);
+    granular::ParticleStore inserted;
+    try {
+      inserted = granular::insert_random(r);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("granular.insert: ") + e.what());
+    }
     for (std::size_t i = 0; i < inserted.size(); ++i) {
       particles.push_back(inserted.x[i], inserted.y[i], inserted.z[i], inserted.radius[i], inserted.type[i]);
       particles.vz.back() = in.number("velocity_z");
@@ -476,6 +513,7 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
     throw std::invalid_argument("granular: no particles (give particles, particles_file or [granular.insert])");
 
   granular::DemSettings set;
+  set.periodic = periodic;
   set.dt = g.number("dt");
   set.skin = g.number("skin");
   set.threads = static_cast<int>(g.integer("threads"));
@@ -486,7 +524,12 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   set.max_overlap_fraction = g.number("max_overlap_fraction");
   set.runaway_speed_factor = g.number("runaway_speed_factor");
   set.check_interval = static_cast<int>(g.integer("check_interval"));
-  scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);
+  try {
+    scene.system = std::make_unique<granular::DemSystem>(std::move(particles), types, set);
+  } catch (const std::invalid_argument& e) {
+    if (std::string(e.what()).find("periodic box") == std::string::npos) throw;
+    throw std::invalid_argument(std::string("granular.periodic: ") + e.what());
+  }
   auto& dem = *scene.system;
 
   std::set<std::pair<int, int>> covered;
@@ -534,13 +577,21 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
       auto& [mesh, kin] = meshes.at(name);
       double rmax = 0.0;
       for (double r : dem.particles().radius) rmax = std::max(rmax, r);
-      dem.add_mesh(granular::MeshWall(name, std::move(mesh), std::move(kin), t, 4.0 * rmax));
+      try {
+        dem.add_mesh(granular::MeshWall(name, std::move(mesh), std::move(kin), t, 4.0 * rmax));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(w.prefix() + ": " + e.what());
+      }
     } else {
       granular::CylinderWall cw;
       cw.centre[0] = w.number("centre_x"); cw.centre[1] = w.number("centre_y");
       cw.radius = w.number("radius"); cw.inside = w.boolean("inside"); cw.omega_z = w.number("omega_z");
       cw.z_min = w.number("z_min"); cw.z_max = w.number("z_max"); cw.type = t;
-      dem.add_cylinder(cw);
+      try {
+        dem.add_cylinder(cw);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(w.prefix() + ": " + e.what());
+      }
       cylinders.push_back(cw);
       cylinder_names.push_back(name);
     }
@@ -550,7 +601,8 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
   {
     std::size_t total = 0;
     const auto problems = granular::check_start_positions(dem.particles(), planes, plane_names, cylinders,
-                                                          cylinder_names, set.max_overlap_fraction, 5, total);
+                                                          cylinder_names, set.max_overlap_fraction, 5, total,
+                                                          set.periodic);
     if (!problems.empty()) {
       const auto origin = [&](std::size_t i) {
         if (i < from_file) return fmt::format("particle {} ({} row {})", i, particles_path.string(), i + 1);

@@ -24,6 +24,8 @@ std::size_t DemSystem::build_part_count() const {
 void DemSystem::build_neighbours() {
   const std::size_t n = p_.size();
   ++builds_;
+  const PeriodicBox& box = settings_.periodic;
+  if (box.any()) wrap_positions();
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double c[3] = {p_.x[i], p_.y[i], p_.z[i]};
@@ -44,15 +46,28 @@ void DemSystem::build_neighbours() {
     for (int a = 0; a < 3; ++a) total *= std::floor((hi[a] - lo[a]) / size) + 1.0;
     return total;
   };
+  // A periodic axis spans the box: a whole number (>= 3) of cells of at least h tiles it, so the cells either
+  // side of the faces are neighbours.
+  for (int a = 0; a < 3; ++a)
+    if (box.axis[a]) { lo[a] = box.lo[a]; hi[a] = box.hi[a]; }
   while (n > 0 && cells_for(h) > static_cast<double>(4 * n + 64)) h *= 1.5;
   long dims[3];
-  for (int a = 0; a < 3; ++a) dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
-  if (settings_.reorder_interval > 0 && n > 1 && (builds_ - 1) % settings_.reorder_interval == 0) reorder(lo, h, dims);
+  double hc[3] = {h, h, h}, length[3] = {0.0, 0.0, 0.0};
+  for (int a = 0; a < 3; ++a) {
+    dims[a] = std::max(1L, static_cast<long>((hi[a] - lo[a]) / h) + 1);
+    if (!box.axis[a]) continue;
+    length[a] = box.length(a);
+    dims[a] = std::max(3L, static_cast<long>(length[a] / h));
+    hc[a] = length[a] / static_cast<double>(dims[a]);
+    if (hc[a] < 2.0 * rmax + skin_) check_periodic_box();  // throws: the box is narrower than 3 cells
+  }
+  if (settings_.reorder_interval > 0 && n > 1 && (builds_ - 1) % settings_.reorder_interval == 0) reorder(lo, hc, dims);
   const long ncell = n > 0 ? dims[0] * dims[1] * dims[2] : 1;
   auto cell_of = [&](std::size_t i, long c[3]) {
     const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
-    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / h));
+    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / hc[a]));
   };
+  const bool px = box.axis[0], py = box.axis[1], pz = box.axis[2];
   // A counting sort by cell; filled in increasing index, so each cell lists its
   // particles in increasing index.
   cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
@@ -101,14 +116,21 @@ void DemSystem::build_neighbours() {
       for (long dz = -1; dz <= 1; ++dz)
         for (long dy = -1; dy <= 1; ++dy)
           for (long dx = -1; dx <= 1; ++dx) {
-            const long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
-            if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2]) continue;
+            long cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
+            // Across a periodic face: the cell on the other side, its spheres at their image's position.
+            double sx = 0.0, sy = 0.0, sz = 0.0;
+            if (cx < 0) { if (!px) continue; cx += dims[0]; sx = length[0]; }
+            else if (cx >= dims[0]) { if (!px) continue; cx -= dims[0]; sx = -length[0]; }
+            if (cy < 0) { if (!py) continue; cy += dims[1]; sy = length[1]; }
+            else if (cy >= dims[1]) { if (!py) continue; cy -= dims[1]; sy = -length[1]; }
+            if (cz < 0) { if (!pz) continue; cz += dims[2]; sz = length[2]; }
+            else if (cz >= dims[2]) { if (!pz) continue; cz -= dims[2]; sz = -length[2]; }
             const auto cell = static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx);
             for (auto q = static_cast<std::size_t>(cstart[cell]), qe = static_cast<std::size_t>(cstart[cell + 1]); q < qe; ++q) {
               const std::int32_t j = cmem[q];
               if (static_cast<std::size_t>(j) <= i) continue;
               const double* pj = cpos + 4 * q;
-              const double ddx = xi - pj[0], ddy = yi - pj[1], ddz = zi - pj[2];
+              const double ddx = xi - pj[0] + sx, ddy = yi - pj[1] + sy, ddz = zi - pj[2] + sz;
               const double cut = ri + pj[3] + skin;
               if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) out.push_back(j);
             }
@@ -158,7 +180,46 @@ void DemSystem::build_neighbours() {
   build_wall_lists();
   build_mesh_near();
   derive_live();
+  derive_images();
   setup_threads();
+}
+
+void DemSystem::wrap_positions() {
+  const PeriodicBox& box = settings_.periodic;
+  std::vector<double>* pos[3] = {&p_.x, &p_.y, &p_.z};
+  for (int a = 0; a < 3; ++a) {
+    if (!box.axis[a]) continue;
+    const double lo = box.lo[a], len = box.length(a);
+    for (double& v : *pos[a]) {
+      if (v >= lo && v < lo + len) continue;
+      v -= len * std::floor((v - lo) / len);
+      if (v >= lo + len) v -= len;  // rounding of a value just below a face
+      if (v < lo) v = lo;
+    }
+  }
+}
+
+// The nearest image of each slot's partner from the build positions: within the list's cut-off (under a third
+// of the box) only one image is, so it is the one the build found.
+void DemSystem::derive_images() {
+  const PeriodicBox& box = settings_.periodic;
+  if (!box.any()) {
+    image_.clear();
+    return;
+  }
+  const std::size_t n = p_.size();
+  image_.assign(3 * nbr_.size(), 0.0);
+  const std::vector<double>* pos[3] = {&x0_, &y0_, &z0_};
+  for (int a = 0; a < 3; ++a) {
+    if (!box.axis[a]) continue;
+    const double len = box.length(a);
+    const std::vector<double>& v = *pos[a];
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto s = static_cast<std::size_t>(nbr_offset_[i]); s < static_cast<std::size_t>(nbr_offset_[i + 1]); ++s) {
+        const double d = v[i] - v[static_cast<std::size_t>(nbr_[s])];
+        image_[3 * s + static_cast<std::size_t>(a)] = -len * std::round(d / len);
+      }
+  }
 }
 
 namespace {
@@ -182,7 +243,7 @@ void permute(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vec
 }
 }  // namespace
 
-void DemSystem::reorder(const double lo[3], double h, const long dims[3]) {
+void DemSystem::reorder(const double lo[3], const double h[3], const long dims[3]) {
   const std::size_t n = p_.size();
   // Cell coordinates on at most 21 bits per axis (coarsened for huge grids).
   int shift = 0;
@@ -192,7 +253,7 @@ void DemSystem::reorder(const double lo[3], double h, const long dims[3]) {
     const double pos[3] = {p_.x[i], p_.y[i], p_.z[i]};
     std::uint64_t code = 0;
     for (int a = 0; a < 3; ++a) {
-      const long c = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / h)) >> shift;
+      const long c = std::min(dims[a] - 1, static_cast<long>((pos[a] - lo[a]) / h[a])) >> shift;
       code |= spread3(static_cast<std::uint64_t>(c)) << a;
     }
     key[i] = {code, static_cast<std::int32_t>(i)};

@@ -44,7 +44,13 @@ double DemSystem::elastic_energy() const {
   for (std::size_t i = 0; i < n; ++i)
     for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
       const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
-      const double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], dz = p_.z[i] - p_.z[j];
+      const auto k = static_cast<std::size_t>(s);
+      double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], dz = p_.z[i] - p_.z[j];
+      if (!image_.empty()) {
+        dx += image_[3 * k];
+        dy += image_[3 * k + 1];
+        dz += image_[3 * k + 2];
+      }
       const double d = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (d > 0.0) e += hertz(coeff(p_.type[i], p_.type[j]), p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]), d);
     }

@@ -164,6 +164,7 @@ void DemSystem::restore(const DemState& s) {
   max_overlap_ = s.max_overlap;
   contacts_ = s.contacts;
   derive_live();
+  derive_images();
   setup_threads();
   for (std::size_t i = 0; i < n; ++i) {
     fx_[i] = s.forces[6 * i]; fy_[i] = s.forces[6 * i + 1]; fz_[i] = s.forces[6 * i + 2];

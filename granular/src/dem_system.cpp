@@ -26,17 +26,25 @@ inline void clear_history(double* shear, double* roll) {
 // The touching slots of rows [row_begin, row_end), compacted without a branch
 // into ts (slot) and tr (row) from position m; slots that stopped touching
 // forget their history. Returns the new end of the compacted list.
+// kPeriodic: img holds each slot's partner image shift (3 per slot), added to x_i - x_j.
+template <bool kPeriodic>
 inline std::size_t scan_slots(std::size_t row_begin, std::size_t row_end, const std::int64_t* __restrict offset,
                               const std::int32_t* __restrict nbr, const double* __restrict x,
                               const double* __restrict y, const double* __restrict z, const double* __restrict r,
-                              std::uint8_t* __restrict live, double* __restrict shear, double* __restrict roll,
-                              std::int32_t* __restrict ts, std::int32_t* __restrict tr, std::size_t m) {
+                              const double* __restrict img, std::uint8_t* __restrict live, double* __restrict shear,
+                              double* __restrict roll, std::int32_t* __restrict ts, std::int32_t* __restrict tr,
+                              std::size_t m) {
   for (std::size_t i = row_begin; i < row_end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
     const auto se = static_cast<std::size_t>(offset[i + 1]);
     for (auto s = static_cast<std::size_t>(offset[i]); s < se; ++s) {
       const auto j = static_cast<std::size_t>(nbr[s]);
-      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      if constexpr (kPeriodic) {
+        dx += img[3 * s];
+        dy += img[3 * s + 1];
+        dz += img[3 * s + 2];
+      }
       const double rsum = ri + r[j];
       const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
       ts[m] = static_cast<std::int32_t>(s);
@@ -135,6 +143,28 @@ DemSystem::DemSystem(ParticleStore particles, std::vector<MaterialType> types, D
   if (!(settings_.frictionless_until >= 0.0) || !std::isfinite(settings_.frictionless_until))
     throw std::invalid_argument("DEM: frictionless_until must be a finite time >= 0");
   friction_off_ = !(settings_.frictionless_until <= time_ + 1e-15);
+  check_periodic_box();
+}
+
+void DemSystem::check_periodic_box() const {
+  const PeriodicBox& b = settings_.periodic;
+  if (!b.any()) return;
+  double rmax = 0.0;
+  for (double r : p_.radius) rmax = std::max(rmax, r);
+  static const char* const kAxis[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    if (!b.axis[a]) continue;
+    if (!std::isfinite(b.lo[a]) || !std::isfinite(b.hi[a]) || !(b.hi[a] > b.lo[a]))
+      throw std::invalid_argument(std::string("DEM: periodic box along ") + kAxis[a] + " needs finite lo < hi");
+    // Three neighbour cells: the cells either side of a cell are distinct, so a pair is found once.
+    const double cell = 2.0 * rmax + skin_;
+    if (b.length(a) < 3.0 * cell) {
+      std::ostringstream o;
+      o << "DEM: the periodic box is " << b.length(a) << " m long along " << kAxis[a] << ", less than its minimum "
+        << 3.0 * cell << " m (3 neighbour cells of 2 r_max + skin = " << cell << " m)";
+      throw std::invalid_argument(o.str());
+    }
+  }
 }
 
 void DemSystem::derive_per_particle() {
@@ -217,6 +247,10 @@ void DemSystem::add_plane(const PlaneWall& w) {
   if (!(n > 0.0)) throw std::invalid_argument("DEM: plane normal must be non-zero");
   PlaneWall u = w;
   for (double& c : u.normal) c /= n;
+  for (int a = 0; a < 3; ++a)
+    if (settings_.periodic.axis[a] && std::abs(u.normal[a]) > 1e-12)
+      throw std::invalid_argument("DEM: a plane wall whose normal has a component along a periodic axis (it would "
+                                  "cut the repeating box)");
   planes_.push_back(u);
   plane_load_.push_back({});
   wall_shear_.assign(3 * wall_i_.size(), 0.0);
@@ -225,6 +259,7 @@ void DemSystem::add_plane(const PlaneWall& w) {
 
 void DemSystem::add_cylinder(const CylinderWall& w) {
   if (!(w.radius > 0.0)) throw std::invalid_argument("DEM: cylinder radius must be positive");
+  if (settings_.periodic.any()) throw std::invalid_argument("DEM: cylinder walls cannot be used with periodic boundaries");
   cylinders_.push_back(w);
   cylinder_load_.push_back({});
   wall_shear_.assign(3 * wall_i_.size(), 0.0);
@@ -233,6 +268,8 @@ void DemSystem::add_cylinder(const CylinderWall& w) {
 
 std::size_t DemSystem::add_mesh(MeshWall w) {
   if (w.type() < 1 || w.type() > ntypes_) throw std::invalid_argument("DEM: mesh wall '" + w.name() + "' has an unknown type");
+  if (settings_.periodic.any())
+    throw std::invalid_argument("DEM: mesh wall '" + w.name() + "' cannot be used with periodic boundaries");
   w.resize(p_.size());
   meshes_.push_back(std::move(w));
   nbr_offset_.clear();  // force a build (and the mesh's near list) before the next forces
@@ -352,6 +389,12 @@ void DemSystem::setup_threads() {
 // one material pair, computes their geometry and calls the contact law on the
 // batch (contact_law.hpp), then scatters forces and history back.
 void DemSystem::thread_forces(std::size_t bl, bool zero_own) {
+  if (image_.empty()) thread_forces_impl<false>(bl, zero_own);
+  else thread_forces_impl<true>(bl, zero_own);
+}
+
+template <bool kPeriodic>
+void DemSystem::thread_forces_impl(std::size_t bl, bool zero_own) {
   constexpr int kB = 64;
   const std::size_t n = p_.size();
   const double dt = settings_.dt;
@@ -379,6 +422,7 @@ void DemSystem::thread_forces(std::size_t bl, bool zero_own) {
   std::uint8_t* __restrict live = live_.data();
   double* __restrict shear = shear_.data();
   double* __restrict roll = roll_.data();
+  const double* __restrict img = image_.data();
   // Zero this block's particles and ghosts.
   auto zero = [&](std::size_t a, std::size_t e) {
     for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
@@ -409,7 +453,12 @@ void DemSystem::thread_forces(std::size_t bl, bool zero_own) {
         const auto s = static_cast<std::size_t>(bs[l]);
         const auto i = static_cast<std::size_t>(bi[l]);
         const auto j = static_cast<std::size_t>(nbr[s]);
-        const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+        double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+        if constexpr (kPeriodic) {
+          dx += img[3 * s];
+          dy += img[3 * s + 1];
+          dz += img[3 * s + 2];
+        }
         const double d2 = dx * dx + dy * dy + dz * dz;
         const double ri = r[i], rj = r[j];
         const double rs = ri + rj;
@@ -470,7 +519,8 @@ void DemSystem::thread_forces(std::size_t bl, bool zero_own) {
       const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
       const std::size_t row0 = row;
       while (row < row_end && nbr_offset_[row] < chunk_end) ++row;
-      m_end = scan_slots(row0, row, nbr_offset_.data(), nbr, x, y, z, r, live, shear, roll, ts, tr, m_end);
+      m_end = scan_slots<kPeriodic>(row0, row, nbr_offset_.data(), nbr, x, y, z, r, img, live, shear, roll, ts, tr,
+                                    m_end);
       drain(false);
     }
     drain(true);

@@ -15,9 +15,12 @@ ParticleStore insert_random(const InsertionRequest& r) {
   if (r.count <= 0 && !(r.packing_fraction > 0.0 && r.packing_fraction < 1.0))
     throw std::invalid_argument("insertion: give a count or a packing fraction in (0, 1)");
   const double rmax = r.radius * (1.0 + r.radius_spread);
-  for (int a = 0; a < 3; ++a)
+  for (int a = 0; a < 3; ++a) {
     if (r.region.hi[a] - r.region.lo[a] <= 2.0 * rmax)
       throw std::invalid_argument("insertion: region is thinner than a particle");
+    if (r.periodic[a] && r.region.hi[a] - r.region.lo[a] < 6.0 * rmax)
+      throw std::invalid_argument("insertion: a periodic region must be at least 3 diameters long");
+  }
   double region_volume = r.region.volume();
   if (r.annulus) {
     const AnnulusRegion& a = *r.annulus;
@@ -57,29 +60,49 @@ ParticleStore insert_random(const InsertionRequest& r) {
                                "addition (~0.38): insert fewer and let them settle");
     const double rad = r.radius * (1.0 + r.radius_spread * (2.0 * u01(rng) - 1.0));
     double c[3];
-    for (int a = 0; a < 3; ++a) c[a] = r.region.lo[a] + rad + (r.region.hi[a] - r.region.lo[a] - 2.0 * rad) * u01(rng);
+    for (int a = 0; a < 3; ++a)
+      c[a] = r.periodic[a] ? r.region.lo[a] + (r.region.hi[a] - r.region.lo[a]) * u01(rng)
+                           : r.region.lo[a] + rad + (r.region.hi[a] - r.region.lo[a] - 2.0 * rad) * u01(rng);
     if (r.annulus) {
       const double rr = std::hypot(c[0] - r.annulus->cx, c[1] - r.annulus->cy);
       if (rr < r.annulus->r_min + rad || rr > r.annulus->r_max - rad) continue;
     }
     if (r.blocked && r.blocked(c[0], c[1], c[2], rad)) continue;
+    // The candidate's images across periodic faces it is within h of: each is checked as a sphere of its own.
+    bool free = true;
+    for (int ix = -1; ix <= 1 && free; ++ix)
+      for (int iy = -1; iy <= 1 && free; ++iy)
+        for (int iz = -1; iz <= 1 && free; ++iz) {
+          const int image[3] = {ix, iy, iz};
+          double q[3];
+          bool needed = true;
+          for (int a = 0; a < 3; ++a) {
+            const double len = r.region.hi[a] - r.region.lo[a];
+            if (image[a] != 0 && (!r.periodic[a] || (image[a] < 0 ? c[a] - r.region.lo[a] : r.region.hi[a] - c[a]) > h))
+              needed = false;
+            q[a] = c[a] - image[a] * len;
+          }
+          if (!needed) continue;
+          const long ci = static_cast<long>(std::floor((q[0] - r.region.lo[0]) / h)),
+                     cj = static_cast<long>(std::floor((q[1] - r.region.lo[1]) / h)),
+                     ck = static_cast<long>(std::floor((q[2] - r.region.lo[2]) / h));
+          for (long di = -1; di <= 1 && free; ++di)
+            for (long dj = -1; dj <= 1 && free; ++dj)
+              for (long dk = -1; dk <= 1 && free; ++dk) {
+                auto it = grid.find(key(ci + di, cj + dj, ck + dk));
+                if (it == grid.end()) continue;
+                for (std::int32_t k : it->second) {
+                  const auto qu = static_cast<std::size_t>(k);
+                  const double dx = q[0] - p.x[qu], dy = q[1] - p.y[qu], dz = q[2] - p.z[qu];
+                  const double m = rad + p.radius[qu];
+                  if (dx * dx + dy * dy + dz * dz < m * m) { free = false; break; }
+                }
+              }
+        }
+    if (!free) continue;
     const long ci = static_cast<long>(std::floor((c[0] - r.region.lo[0]) / h)),
                cj = static_cast<long>(std::floor((c[1] - r.region.lo[1]) / h)),
                ck = static_cast<long>(std::floor((c[2] - r.region.lo[2]) / h));
-    bool free = true;
-    for (long di = -1; di <= 1 && free; ++di)
-      for (long dj = -1; dj <= 1 && free; ++dj)
-        for (long dk = -1; dk <= 1 && free; ++dk) {
-          auto it = grid.find(key(ci + di, cj + dj, ck + dk));
-          if (it == grid.end()) continue;
-          for (std::int32_t q : it->second) {
-            const auto qu = static_cast<std::size_t>(q);
-            const double dx = c[0] - p.x[qu], dy = c[1] - p.y[qu], dz = c[2] - p.z[qu];
-            const double m = rad + p.radius[qu];
-            if (dx * dx + dy * dy + dz * dz < m * m) { free = false; break; }
-          }
-        }
-    if (!free) continue;
     grid[key(ci, cj, ck)].push_back(static_cast<std::int32_t>(p.size()));
     p.push_back(c[0], c[1], c[2], rad, r.type);
     volume += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;

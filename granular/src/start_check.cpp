@@ -29,7 +29,8 @@ std::vector<StartProblem> check_start_positions(const ParticleStore& p, const st
                                                 const std::vector<std::string>& plane_names,
                                                 const std::vector<CylinderWall>& cylinders,
                                                 const std::vector<std::string>& cylinder_names,
-                                                double f, std::size_t max_reported, std::size_t& total) {
+                                                double f, std::size_t max_reported, std::size_t& total,
+                                                const PeriodicBox& periodic) {
   std::vector<StartProblem> out;
   total = 0;
   const auto report = [&](std::size_t i, std::string what) {
@@ -47,24 +48,50 @@ std::vector<StartProblem> check_start_positions(const ParticleStore& p, const st
   }
   // Pairs: a hash grid of cells of the largest diameter. Cell coordinates stay doubles, so a far-flung sphere
   // cannot overflow them (beyond 2^53 cells neighbours share a cell: more candidates, none missed that matter).
+  // Along a periodic axis: centres folded into the box, cells tiling it (at least 3, each at least h), the
+  // cells either side of the faces neighbours, and distances to the nearest image.
   const double h = 2.0 * rmax;
+  double hc[3] = {h, h, h}, ncell[3] = {0.0, 0.0, 0.0}, len[3] = {0.0, 0.0, 0.0};
+  for (int a = 0; a < 3; ++a) {
+    if (!periodic.axis[a]) continue;
+    len[a] = periodic.length(a);
+    lo[a] = periodic.lo[a];
+    ncell[a] = std::max(3.0, std::floor(len[a] / h));
+    hc[a] = len[a] / ncell[a];
+  }
+  const auto folded = [&](std::size_t i, int a) {
+    const double v = a == 0 ? p.x[i] : a == 1 ? p.y[i] : p.z[i];
+    if (!periodic.axis[a]) return v;
+    return v - len[a] * std::floor((v - lo[a]) / len[a]);
+  };
   std::unordered_map<std::array<double, 3>, std::vector<std::uint32_t>, CellHash> grid;
   grid.reserve(n);
   const auto cell = [&](std::size_t i) {
-    return std::array<double, 3>{std::floor((p.x[i] - lo[0]) / h), std::floor((p.y[i] - lo[1]) / h),
-                                 std::floor((p.z[i] - lo[2]) / h)};
+    std::array<double, 3> c{};
+    for (int a = 0; a < 3; ++a) {
+      c[a] = std::floor((folded(i, a) - lo[a]) / hc[a]);
+      if (periodic.axis[a]) c[a] = std::min(c[a], ncell[a] - 1.0);
+    }
+    return c;
   };
+  const auto wrap_cell = [&](std::array<double, 3> c) {
+    for (int a = 0; a < 3; ++a)
+      if (periodic.axis[a]) c[a] = c[a] < 0.0 ? c[a] + ncell[a] : c[a] >= ncell[a] ? c[a] - ncell[a] : c[a];
+    return c;
+  };
+  const auto nearest = [&](double d, int a) { return periodic.axis[a] ? d - len[a] * std::round(d / len[a]) : d; };
   for (std::size_t i = 0; i < n; ++i) grid[cell(i)].push_back(static_cast<std::uint32_t>(i));
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = cell(i);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          const auto it = grid.find(wrap_cell({c[0] + dx, c[1] + dy, c[2] + dz}));
           if (it == grid.end()) continue;
           for (const std::uint32_t j : it->second) {
             if (j >= i) continue;  // each pair once, reported at the later particle
-            const double ex = p.x[i] - p.x[j], ey = p.y[i] - p.y[j], ez = p.z[i] - p.z[j];
+            const double ex = nearest(p.x[i] - p.x[j], 0), ey = nearest(p.y[i] - p.y[j], 1),
+                         ez = nearest(p.z[i] - p.z[j], 2);
             const double d = std::sqrt(ex * ex + ey * ey + ez * ez);
             const double overlap = p.radius[i] + p.radius[j] - d;
             if (overlap > f * std::min(p.radius[i], p.radius[j]))

@@ -344,4 +344,35 @@ checks += 1
 expect(r.returncode == 0 and m is not None and 0.5 < float(m.group(2)) * 1e6 / written < 2.0 and
        "warning: the run writes about" in r.stderr,
        f"DEM estimate: rc {r.returncode}, {m.group(0) if m else None}, written {written} B: {r.stderr[:500]}")
+# Periodic boundaries: the shipped periodic settle runs (shortened) and keeps its spheres in the box; a box too
+# narrow for its spheres, a side plane, a cylinder, an insertion box other than the periodic one and a
+# starting overlap through a face are refused (exit 2) naming the key, and nothing is written.
+per_scene = os.path.join(SOURCE, "bench", "periodic_settle", "sinter_settle.toml")
+per_out = tmpdir("dem_periodic")
+r = run("dem", per_scene, "--out", per_out, "-q", "--set", "granular.time=0.02", "--set", "granular.insert.count=300")
+ps = read_particles(os.path.join(per_out, "particles_final.csv"))
+checks += 1
+expect(r.returncode == 0 and len(ps) == 300 and all(-1e-4 < float(p["x"]) < 0.016 + 1e-4 and -1e-4 < float(p["y"]) < 0.016 + 1e-4
+                                                   for p in ps),
+       f"periodic settle: rc {r.returncode}, {len(ps)} spheres: {r.stderr[-300:]}")
+with open(os.path.join(d, "periodic_start.csv"), "w") as f:
+    f.write("x,y,z,vx,vy,vz,wx,wy,wz,radius,type\n" + row(0.0005, 0.006, 0.01) + row(0.0155, 0.006, 0.01))
+base = open(per_scene).read()
+no_insert = base[:base.index("[granular.insert]")] + base[base.index("[granular.types.PS]"):]
+with open(os.path.join(d, "periodic_start.toml"), "w") as f:
+    f.write(no_insert.replace("threads = 2", "threads = 2\nparticles_file = \"periodic_start.csv\""))
+bad = {
+    # 6.3 mm: room for insertion (3 diameters), not for the lists (3 (2 r + skin) = 6.6 mm)
+    "periodic_narrow": ([per_scene, "--set", "granular.periodic.y_max=0.0063", "--set", "granular.insert.y_max=0.0063",
+                         "--set", "granular.insert.count=10"],
+                        "granular.periodic: DEM: the periodic box is 0.0063 m long along y, less than its minimum 0.0066"),
+    "periodic_reversed": ([per_scene, "--set", "granular.periodic.x_max=-0.01"], "granular.periodic.x_max: must exceed"),
+    "periodic_insert_box": ([per_scene, "--set", "granular.insert.x_max=0.012"],
+                            "with periodic x the insertion box along x is the periodic box"),
+    "periodic_side_plane": ([per_scene, "--set", "granular.walls.floor.normal_x=1", "--set",
+                             "granular.walls.floor.normal_z=0"], "granular.walls.floor: DEM: a plane wall whose normal"),
+    # two spheres 1 mm apart through the x face (centres 0.5 mm and 15.5 mm in a 16 mm box), radius 1 mm
+    "periodic_start_overlap": ([os.path.join(d, "periodic_start.toml")], "overlaps particle 0 by 0.001 m"),
+}
+checks += expect_refused("dem", bad, d)
 finish("dem", checks)

@@ -13,6 +13,7 @@
 #include "sinter/granular/contact_law.hpp"
 #include "sinter/granular/mesh_wall.hpp"
 #include "sinter/granular/particle_store.hpp"
+#include "sinter/granular/periodic_box.hpp"
 #include "sinter/granular/walls.hpp"
 
 namespace sinter::granular {
@@ -101,6 +102,7 @@ struct DemSettings {
   // fill, since frictionless spheres settle to random close packing and frictional ones stay looser (the
   // paper's "sequential generation of RCP"). 0 = the pairs' own friction throughout.
   double frictionless_until = 0.0;
+  PeriodicBox periodic;  // none by default
 };
 
 class DemSystem {
@@ -157,6 +159,7 @@ public:
   double time() const { return time_; }
   long steps_done() const { return steps_; }
   double dt() const { return settings_.dt; }
+  const PeriodicBox& periodic() const { return settings_.periodic; }
   double translational_energy() const;
   double rotational_energy() const;
   double potential_energy() const;  // gravitational, relative to z = 0
@@ -193,10 +196,13 @@ private:
   // Sorts the storage along the Morton curve of the cell grid of a build
   // (origin lo, cell size h, dims cells), carrying every per-particle array and
   // the contact history; ties keep the current order, so it is deterministic.
-  void reorder(const double lo[3], double h, const long dims[3]);
+  void reorder(const double lo[3], const double h[3], const long dims[3]);
   void derive_per_particle();  // masses, inertias, their inverses, index_of_id_
   void setup_threads();        // row split, ghost slots, wall split; after a build or a restore
   void derive_live();          // live_ from the history (after a build or a restore)
+  void derive_images();        // image_ from the build positions (after a build or a restore)
+  void wrap_positions();       // every centre into the periodic box (at a build)
+  void check_periodic_box() const;  // the box against the particles and the skin; throws std::invalid_argument
   const PairCoefficients& coeff(std::int32_t ti, std::int32_t tj) const {
     return coeffs_[static_cast<std::size_t>((ti - 1) * ntypes_ + (tj - 1))];
   }
@@ -236,6 +242,9 @@ private:
   std::vector<double> shear_, roll_;     // 3 per neighbour slot
   std::vector<std::uint8_t> live_;       // per slot: its history may be non-zero (derived, not state)
   std::vector<double> x0_, y0_, z0_;     // positions at the last build
+  // With periodic axes, 3 per slot: the shift of the partner's image, added to x_i - x_j (0 or -+ the box's
+  // length). Fixed from one build to the next: no sphere moves half a skin in between. Empty without.
+  std::vector<double> image_;
   // The cell list of a build (work arrays, reused): particles sorted by cell (in
   // increasing index within a cell), with their x, y, z, r packed in that order.
   std::vector<std::int64_t> cell_start_;
@@ -274,6 +283,8 @@ private:
   // Pairs and walls of block bl's own particles; zero_own: zero their forces first
   // (false in step(), where the drift has zeroed them).
   void thread_forces(std::size_t bl, bool zero_own);
+  template <bool kPeriodic>
+  void thread_forces_impl(std::size_t bl, bool zero_own);
   void add_ghosts(std::size_t bl);    // the ghosts of block bl's particles, after all thread_forces
   void finish_forces();               // contact count, overlap and wall loads, in block order
   void kick(std::size_t begin, std::size_t end, const double g[3]);

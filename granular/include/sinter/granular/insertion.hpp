@@ -37,6 +37,9 @@ struct InsertionRequest {
   // Rejects a candidate (centre x, y, z, radius) that would overlap a wall,
   // e.g. the printer's screw blades inside the annulus. Empty: none.
   std::function<bool(double, double, double, double)> blocked;
+  // Periodic axes (the region is then the periodic box along them): centres anywhere in [lo, hi), and no
+  // overlap with any sphere's image across the faces. The region must be at least 3 diameters long there.
+  bool periodic[3] = {false, false, false};
 };
 
 // Throws std::runtime_error if the target cannot be reached (random sequential

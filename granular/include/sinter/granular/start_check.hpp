@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sinter/granular/particle_store.hpp"
+#include "sinter/granular/periodic_box.hpp"
 #include "sinter/granular/walls.hpp"
 
 namespace sinter::granular {
@@ -19,12 +20,13 @@ struct StartProblem {
   std::string what;          // "overlaps particle 3 by 2e-3 m (coincident centres)", "is 5e-3 m behind wall ..."
 };
 
-// Every problem (at most `max_reported`, and their total count in `total`), in particle order.
+// Every problem (at most `max_reported`, and their total count in `total`), in particle order. With a periodic
+// box, pairs are checked through its faces as well (nearest image).
 std::vector<StartProblem> check_start_positions(const ParticleStore& p, const std::vector<PlaneWall>& planes,
                                                 const std::vector<std::string>& plane_names,
                                                 const std::vector<CylinderWall>& cylinders,
                                                 const std::vector<std::string>& cylinder_names,
                                                 double max_overlap_fraction, std::size_t max_reported,
-                                                std::size_t& total);
+                                                std::size_t& total, const PeriodicBox& periodic = {});
 
 }  // namespace sinter::granular
