@@ -122,7 +122,7 @@ add_test(NAME docs.scenes_reference_is_current
 add_executable(test_dem unit/test_dem.cpp unit/test_dem_periodic.cpp unit/test_thread_team.cpp unit/test_contact_oblique.cpp)
 target_link_libraries(test_dem PRIVATE sinter::granular GTest::gtest_main)
 # Passive OpenMP waiting: ctest -j2 on 2 cores would otherwise spin against itself.
-set(long_dem_tests "DemCohesion.CohesionMakesASettledPackingLooser")
+set(long_dem_tests "DemCohesion.CohesionMakesASettledPackingLooser:DemPeriodic.SettledBulkPackingEqualsAWalledBoxCentre")
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long_dem_tests}"
                      PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_dem_tests}"

@@ -227,3 +227,76 @@ TEST(DemPeriodic, BoxesAndWallsItCannotHonourAreRefused) {
   PlaneWall floor;
   EXPECT_NO_THROW(dem.add_plane(floor));
 }
+
+namespace {
+// The bulk solid fraction of a settled bed as bench/periodic_settle/packing.py measures it: the slab from 5 d
+// above the floor to 5 d below the surface (the mean centre height of the highest 10 % plus a radius), each
+// sphere's exact part in it, over the column [x0, x1) x [y0, y1) (spheres counted by their centres).
+double bulk_packing(const ParticleStore& p, double x0, double x1, double y0, double y1) {
+  std::vector<double> z(p.z);
+  std::sort(z.begin(), z.end());
+  const std::size_t top = (z.size() + 9) / 10;
+  double mean_top = 0.0, r = p.radius[0];
+  for (std::size_t k = z.size() - top; k < z.size(); ++k) mean_top += z[k] / static_cast<double>(top);
+  const double lo = 10.0 * r, hi = mean_top + r - 10.0 * r;
+  double solid = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i] < x0 || p.x[i] >= x1 || p.y[i] < y0 || p.y[i] >= y1) continue;
+    const double R = p.radius[i];
+    const double u0 = std::clamp(lo - p.z[i], -R, R), u1 = std::clamp(hi - p.z[i], -R, R);
+    const auto F = [&](double u) { return std::numbers::pi * (R * R * u - u * u * u / 3.0); };
+    solid += F(u1) - F(u0);
+  }
+  return solid / ((x1 - x0) * (y1 - y0) * (hi - lo));
+}
+
+// 0.5 s of settling (bench/periodic_settle/sinter_settle.toml and sinter_walled.toml): r = 1 mm, Hertz-Mindlin,
+// e = 0.5, mu = 0.4, dropped from up to 9 cm onto a floor; a box of side `side`, periodic or walled.
+ParticleStore settled(double side, std::int64_t count, bool periodic, std::uint64_t seed) {
+  InsertionRequest r;
+  r.region = BoxRegion{{0, 0, 1e-3}, {side, side, 91e-3}};
+  r.radius = 1e-3;
+  r.count = count;
+  r.seed = seed;
+  r.periodic[0] = r.periodic[1] = periodic;
+  DemSettings set;
+  set.dt = 2e-6;
+  set.threads = 2;
+  set.max_impact_speed = 1.4;
+  if (periodic) {
+    set.periodic.axis[0] = set.periodic.axis[1] = true;
+    set.periodic.hi[0] = set.periodic.hi[1] = side;
+  }
+  DemSystem dem(insert_random(r), {MaterialType{kRho, 5e6, kNu}}, set);
+  PairParameters p;
+  p.normal = NormalModel::HertzMaterial;
+  p.restitution = 0.5;
+  p.friction = 0.4;
+  dem.set_pair(1, 1, p);
+  dem.add_plane(PlaneWall{});
+  if (!periodic) {
+    for (int a = 0; a < 2; ++a)
+      for (double at : {0.0, side}) {
+        PlaneWall w;
+        w.point[a] = at;
+        w.normal[2] = 0.0;
+        w.normal[a] = at == 0.0 ? 1.0 : -1.0;
+        dem.add_plane(w);
+      }
+  }
+  dem.set_gravity(0, 0, -9.81);
+  dem.check_time_step();
+  dem.run(250000);
+  return dem.particles();
+}
+}  // namespace
+
+// A periodic bed has no walls to order it: its bulk is the centre of a wide walled box, 4 diameters from every
+// side wall (labelled long: about 80 s of settling).
+TEST(DemPeriodic, SettledBulkPackingEqualsAWalledBoxCentre) {
+  const double periodic = bulk_packing(settled(16e-3, 1500, true, 1), 0.0, 16e-3, 0.0, 16e-3);
+  const double walled = bulk_packing(settled(32e-3, 6000, false, 7), 8e-3, 24e-3, 8e-3, 24e-3);
+  std::printf("bulk packing: periodic 16 x 16 mm %.4f, walled 32 x 32 mm centre %.4f\n", periodic, walled);
+  EXPECT_NEAR(periodic, walled, 0.005);
+  EXPECT_NEAR(periodic, 0.598, 0.01);  // bench/periodic_settle: seeds 1-3 give 0.5959-0.5984, LIGGGHTS 0.5944
+}
