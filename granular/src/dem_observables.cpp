@@ -40,16 +40,16 @@ double DemSystem::elastic_energy() const {
     return 0.4 * K * std::pow(d, 2.5);
   };
   const std::size_t n = p_.size();
-  if (nbr_offset_.empty()) return 0.0;
+  if (nl_.offset.empty()) return 0.0;
   for (std::size_t i = 0; i < n; ++i)
-    for (std::int64_t s = nbr_offset_[i]; s < nbr_offset_[i + 1]; ++s) {
-      const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(s)]);
+    for (std::int64_t s = nl_.offset[i]; s < nl_.offset[i + 1]; ++s) {
+      const auto j = static_cast<std::size_t>(nl_.partner[static_cast<std::size_t>(s)]);
       const auto k = static_cast<std::size_t>(s);
       double dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], dz = p_.z[i] - p_.z[j];
-      if (!image_.empty()) {
-        dx += image_[3 * k];
-        dy += image_[3 * k + 1];
-        dz += image_[3 * k + 2];
+      if (!nl_.image.empty()) {
+        dx += nl_.image[3 * k];
+        dy += nl_.image[3 * k + 1];
+        dz += nl_.image[3 * k + 2];
       }
       const double d = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (d > 0.0) e += hertz(coeff(p_.type[i], p_.type[j]), p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]), d);
@@ -73,7 +73,7 @@ double DemSystem::elastic_energy() const {
 
 std::vector<double> DemSystem::contact_normal_forces() const {
   std::vector<double> out;
-  if (slot_fn_.size() != nbr_.size()) return out;
+  if (slot_fn_.size() != nl_.partner.size()) return out;
   for (std::size_t s = 0; s < slot_fn_.size(); ++s)
     if (slot_fn_[s] != 0.0) out.push_back(slot_fn_[s]);
   return out;

@@ -28,10 +28,10 @@ DemState DemSystem::state() const {
     std::copy(f, f + 6, s.forces.begin() + static_cast<std::ptrdiff_t>(6 * i));
   }
   s.contacts_per_particle.assign(ncontact_.begin(), ncontact_.begin() + static_cast<std::ptrdiff_t>(n));
-  s.nbr_offset = nbr_offset_;
-  s.nbr = nbr_;
-  s.shear = shear_;
-  s.roll = roll_;
+  s.nbr_offset = nl_.offset;
+  s.nbr = nl_.partner;
+  s.shear = nl_.shear;
+  s.roll = nl_.roll;
   // Wall history in the dense layout of the checkpoints: 3 per (particle, wall).
   const std::size_t nw = planes_.size() + cylinders_.size();
   s.wall_shear.assign(3 * n * nw, 0.0);
@@ -43,11 +43,11 @@ DemState DemSystem::state() const {
       s.wall_roll[h + k] = wall_roll_[3 * e + k];
     }
   }
-  s.build_positions.resize(x0_.size() * 3);
-  for (std::size_t i = 0; i < x0_.size(); ++i) {
-    s.build_positions[3 * i] = x0_[i];
-    s.build_positions[3 * i + 1] = y0_[i];
-    s.build_positions[3 * i + 2] = z0_[i];
+  s.build_positions.resize(nl_.x0.size() * 3);
+  for (std::size_t i = 0; i < nl_.x0.size(); ++i) {
+    s.build_positions[3 * i] = nl_.x0[i];
+    s.build_positions[3 * i + 1] = nl_.y0[i];
+    s.build_positions[3 * i + 2] = nl_.z0[i];
   }
   for (const auto& w : planes_) s.plane_points.insert(s.plane_points.end(), {w.point[0], w.point[1], w.point[2]});
   s.plane_points_build = plane_points0_;
@@ -114,16 +114,16 @@ void DemSystem::restore(const DemState& s) {
   for (std::size_t k = 0; k + 3 < s.gravity_schedule.size(); k += 4)
     gravity_schedule_.push_back({s.gravity_schedule[k], {s.gravity_schedule[k + 1], s.gravity_schedule[k + 2], s.gravity_schedule[k + 3]}});
   apply_friction_schedule();
-  nbr_offset_ = s.nbr_offset;
-  nbr_ = s.nbr;
-  shear_ = s.shear;
-  roll_ = s.roll;
+  nl_.offset = s.nbr_offset;
+  nl_.partner = s.nbr;
+  nl_.shear = s.shear;
+  nl_.roll = s.roll;
   const std::size_t nb = s.build_positions.size() / 3;
-  x0_.resize(nb); y0_.resize(nb); z0_.resize(nb);
+  nl_.x0.resize(nb); nl_.y0.resize(nb); nl_.z0.resize(nb);
   for (std::size_t i = 0; i < nb; ++i) {
-    x0_[i] = s.build_positions[3 * i];
-    y0_[i] = s.build_positions[3 * i + 1];
-    z0_[i] = s.build_positions[3 * i + 2];
+    nl_.x0[i] = s.build_positions[3 * i];
+    nl_.y0[i] = s.build_positions[3 * i + 1];
+    nl_.z0[i] = s.build_positions[3 * i + 2];
   }
   for (std::size_t w = 0; w < planes_.size(); ++w)
     for (int a = 0; a < 3; ++a) planes_[w].point[a] = s.plane_points[3 * w + static_cast<std::size_t>(a)];
@@ -132,7 +132,7 @@ void DemSystem::restore(const DemState& s) {
   wall_w_.clear();
   wall_shear_.clear();
   wall_roll_.clear();
-  if (!nbr_offset_.empty()) {
+  if (!nl_.offset.empty()) {
     build_wall_lists();  // the list of the last build, then its history from the dense layout
     const std::size_t nw = planes_.size() + cylinders_.size();
     for (std::size_t e = 0; e < wall_i_.size(); ++e) {
@@ -148,8 +148,8 @@ void DemSystem::restore(const DemState& s) {
     const auto off = static_cast<std::ptrdiff_t>(w * slots);
     // The near list is a function of the build positions and the mesh pose at its own build: rebuild it
     // exactly as it was, then put the history back.
-    if (!nbr_offset_.empty())
-      m.build_near(x0_.data(), y0_.data(), z0_.data(), p_.radius.data(), n, skin_, s.mesh_build_times[w]);
+    if (!nl_.offset.empty())
+      m.build_near(nl_.x0.data(), nl_.y0.data(), nl_.z0.data(), p_.radius.data(), n, skin_, s.mesh_build_times[w]);
     std::copy(s.mesh_features.begin() + off, s.mesh_features.begin() + off + static_cast<std::ptrdiff_t>(slots),
               m.slot_features().begin());
     std::copy(s.mesh_shear.begin() + 3 * off, s.mesh_shear.begin() + 3 * off + static_cast<std::ptrdiff_t>(3 * slots),

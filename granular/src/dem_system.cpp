@@ -272,7 +272,7 @@ std::size_t DemSystem::add_mesh(MeshWall w) {
     throw std::invalid_argument("DEM: mesh wall '" + w.name() + "' cannot be used with periodic boundaries");
   w.resize(p_.size());
   meshes_.push_back(std::move(w));
-  nbr_offset_.clear();  // force a build (and the mesh's near list) before the next forces
+  nl_.offset.clear();  // force a build (and the mesh's near list) before the next forces
   return meshes_.size() - 1;
 }
 
@@ -311,11 +311,11 @@ void DemSystem::setup_threads() {
   split_threads_ = nt;
   row_split_.assign(nb + 1, n);
   row_split_[0] = 0;
-  if (!nbr_offset_.empty()) {
-    const auto total = static_cast<double>(nbr_.size());
+  if (!nl_.offset.empty()) {
+    const auto total = static_cast<double>(nl_.partner.size());
     std::size_t t = 1;
     for (std::size_t i = 0; i < n && t < nb; ++i)
-      while (t < nb && static_cast<double>(nbr_offset_[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nb))
+      while (t < nb && static_cast<double>(nl_.offset[i + 1]) >= total * static_cast<double>(t) / static_cast<double>(nb))
         row_split_[t++] = i + 1;
   }
   owner_.assign(n, 0);
@@ -326,32 +326,32 @@ void DemSystem::setup_threads() {
   nbr_write_.clear();
   ghost_in_offset_.assign(nb + 1, 0);
   ghost_in_.clear();
-  if (nb > 1 && !nbr_offset_.empty()) {
-    nbr_write_.resize(nbr_.size());
+  if (nb > 1 && !nl_.offset.empty()) {
+    nbr_write_.resize(nl_.partner.size());
     // Per block (on the team): its foreign partners, sorted; then, once every
     // block's ghost base is known, where each of its slots writes.
-    build_rows_.resize(std::max(build_rows_.size(), nb));
+    ghost_scratch_.resize(std::max(ghost_scratch_.size(), nb));
     auto slots_of = [&](std::size_t bl) {
-      return std::pair{static_cast<std::size_t>(nbr_offset_[row_split_[bl]]),
-                       static_cast<std::size_t>(nbr_offset_[row_split_[bl + 1]])};
+      return std::pair{static_cast<std::size_t>(nl_.offset[row_split_[bl]]),
+                       static_cast<std::size_t>(nl_.offset[row_split_[bl + 1]])};
     };
     auto find_foreign = [&](std::size_t bl) {
-      std::vector<std::int32_t>& foreign = build_rows_[bl];
+      std::vector<std::int32_t>& foreign = ghost_scratch_[bl];
       foreign.clear();
       const auto [s0, s1] = slots_of(bl);
       for (std::size_t s = s0; s < s1; ++s)
-        if (owner_[static_cast<std::size_t>(nbr_[s])] != static_cast<std::int32_t>(bl)) foreign.push_back(nbr_[s]);
+        if (owner_[static_cast<std::size_t>(nl_.partner[s])] != static_cast<std::int32_t>(bl)) foreign.push_back(nl_.partner[s]);
       std::sort(foreign.begin(), foreign.end());
       foreign.erase(std::unique(foreign.begin(), foreign.end()), foreign.end());
     };
     run_parts(find_foreign, nb);
-    for (std::size_t bl = 0; bl < nb; ++bl) ghost_split_[bl + 1] = ghost_split_[bl] + build_rows_[bl].size();
+    for (std::size_t bl = 0; bl < nb; ++bl) ghost_split_[bl + 1] = ghost_split_[bl] + ghost_scratch_[bl].size();
     auto write_slots = [&](std::size_t bl) {
-      const std::vector<std::int32_t>& foreign = build_rows_[bl];
+      const std::vector<std::int32_t>& foreign = ghost_scratch_[bl];
       const auto [s0, s1] = slots_of(bl);
       const std::size_t base = n + ghost_split_[bl];
       for (std::size_t s = s0; s < s1; ++s) {
-        const std::int32_t j = nbr_[s];
+        const std::int32_t j = nl_.partner[s];
         nbr_write_[s] = owner_[static_cast<std::size_t>(j)] == static_cast<std::int32_t>(bl)
                             ? j
                             : static_cast<std::int32_t>(base + static_cast<std::size_t>(std::lower_bound(foreign.begin(), foreign.end(), j) - foreign.begin()));
@@ -359,7 +359,7 @@ void DemSystem::setup_threads() {
     };
     run_parts(write_slots, nb);
     ghost_target_.reserve(ghost_split_[nb]);
-    for (std::size_t bl = 0; bl < nb; ++bl) ghost_target_.insert(ghost_target_.end(), build_rows_[bl].begin(), build_rows_[bl].end());
+    for (std::size_t bl = 0; bl < nb; ++bl) ghost_target_.insert(ghost_target_.end(), ghost_scratch_[bl].begin(), ghost_scratch_[bl].end());
     // Per block, the ghosts that add to its particles, in ghost order (so in
     // the order of the blocks that wrote them): a fixed summation order.
     for (const std::int32_t j : ghost_target_) ++ghost_in_offset_[static_cast<std::size_t>(owner_[static_cast<std::size_t>(j)]) + 1];
@@ -372,8 +372,8 @@ void DemSystem::setup_threads() {
   const std::size_t len = n + ghost_target_.size();
   for (auto* v : {&fx_, &fy_, &fz_, &tx_, &ty_, &tz_}) v->resize(len, 0.0);
   ncontact_.resize(len, 0);
-  touch_slot_.resize(nbr_.size());
-  touch_row_.resize(nbr_.size());
+  touch_slot_.resize(nl_.partner.size());
+  touch_row_.resize(nl_.partner.size());
   wall_split_.assign(nb + 1, wall_i_.size());
   for (std::size_t bl = 0; bl <= nb; ++bl)
     wall_split_[bl] = static_cast<std::size_t>(
@@ -389,7 +389,7 @@ void DemSystem::setup_threads() {
 // one material pair, computes their geometry and calls the contact law on the
 // batch (contact_law.hpp), then scatters forces and history back.
 void DemSystem::thread_forces(std::size_t bl, bool zero_own) {
-  if (image_.empty()) thread_forces_impl<false>(bl, zero_own);
+  if (nl_.image.empty()) thread_forces_impl<false>(bl, zero_own);
   else thread_forces_impl<true>(bl, zero_own);
 }
 
@@ -417,12 +417,12 @@ void DemSystem::thread_forces_impl(std::size_t bl, bool zero_own) {
   double* __restrict ty = ty_.data();
   double* __restrict tz = tz_.data();
   std::int32_t* __restrict nc = ncontact_.data();
-  const std::int32_t* __restrict nbr = nbr_.data();
+  const std::int32_t* __restrict nbr = nl_.partner.data();
   const std::int32_t* __restrict wr = nbr_write_.empty() ? nbr : nbr_write_.data();
-  std::uint8_t* __restrict live = live_.data();
-  double* __restrict shear = shear_.data();
-  double* __restrict roll = roll_.data();
-  const double* __restrict img = image_.data();
+  std::uint8_t* __restrict live = nl_.live.data();
+  double* __restrict shear = nl_.shear.data();
+  double* __restrict roll = nl_.roll.data();
+  const double* __restrict img = nl_.image.data();
   // Zero this block's particles and ghosts.
   auto zero = [&](std::size_t a, std::size_t e) {
     for (std::size_t i = a; i < e; ++i) { fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0; nc[i] = 0; }
@@ -433,7 +433,7 @@ void DemSystem::thread_forces_impl(std::size_t bl, bool zero_own) {
   long n_contacts = 0;
   double overlap_max = 0.0;
   ContactBatch<kB> b;
-  if (!nbr_offset_.empty()) {
+  if (!nl_.offset.empty()) {
     std::int32_t* __restrict ts = touch_slot_.data();
     std::int32_t* __restrict tr = touch_row_.data();
     const PairCoefficients* cur = nullptr;
@@ -513,13 +513,13 @@ void DemSystem::thread_forces_impl(std::size_t bl, bool zero_own) {
     // the order of the contacts (and so of every sum) is that of the slots.
     constexpr std::int64_t kChunk = 256;
     const std::size_t row_begin = row_split_[bl], row_end = row_split_[bl + 1];
-    const auto slot_begin = static_cast<std::size_t>(nbr_offset_[row_begin]);  // the block's compacted list starts here
+    const auto slot_begin = static_cast<std::size_t>(nl_.offset[row_begin]);  // the block's compacted list starts here
     m_end = k = slot_begin;
     for (std::size_t row = row_begin; row < row_end;) {
-      const auto chunk_end = static_cast<std::int64_t>(nbr_offset_[row]) + kChunk;
+      const auto chunk_end = static_cast<std::int64_t>(nl_.offset[row]) + kChunk;
       const std::size_t row0 = row;
-      while (row < row_end && nbr_offset_[row] < chunk_end) ++row;
-      m_end = scan_slots<kPeriodic>(row0, row, nbr_offset_.data(), nbr, x, y, z, r, img, live, shear, roll, ts, tr,
+      while (row < row_end && nl_.offset[row] < chunk_end) ++row;
+      m_end = scan_slots<kPeriodic>(row0, row, nl_.offset.data(), nbr, x, y, z, r, img, live, shear, roll, ts, tr,
                                     m_end);
       drain(false);
     }
@@ -667,7 +667,7 @@ void DemSystem::build_mesh_near(const std::vector<char>* due) {
   auto wanted = [&](std::size_t m) { return due == nullptr || (*due)[m] != 0; };
   if (nt == 1 || meshes_.empty()) {
     for (std::size_t m = 0; m < meshes_.size(); ++m)
-      if (wanted(m)) meshes_[m].build_near(x0_.data(), y0_.data(), z0_.data(), p_.radius.data(), n, skin_, time_);
+      if (wanted(m)) meshes_[m].build_near(nl_.x0.data(), nl_.y0.data(), nl_.z0.data(), p_.radius.data(), n, skin_, time_);
     return;
   }
   const std::size_t parts = 4 * nt;
@@ -680,7 +680,7 @@ void DemSystem::build_mesh_near(const std::vector<char>* due) {
   auto part = [&](std::size_t k) {
     for (std::size_t m = 0; m < meshes_.size(); ++m)
       if (wanted(m))
-        meshes_[m].build_near_part(x0_.data(), y0_.data(), z0_.data(), p_.radius.data(), skin_, k * n / parts,
+        meshes_[m].build_near_part(nl_.x0.data(), nl_.y0.data(), nl_.z0.data(), p_.radius.data(), skin_, k * n / parts,
                                    (k + 1) * n / parts, near_parts_[m][k]);
   };
   team().run(part, parts);
@@ -700,7 +700,7 @@ void DemSystem::mesh_forces() {
 
 // Forces of the current state (the first step; step() does the same inline).
 void DemSystem::compute_forces() {
-  if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+  if (record_fn_) slot_fn_.assign(nl_.partner.size(), 0.0);
   peak_overlap_ = std::max(peak_overlap_, max_overlap_);
   const auto nt = static_cast<std::size_t>(std::max(1, settings_.threads));
   if (split_threads_ != nt) setup_threads();
@@ -775,11 +775,11 @@ bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]
                                  fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(),
                                  inv_mass_.data(), inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(),
                                  p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(),
-                                 x0_.data(), y0_.data(), z0_.data());
+                                 nl_.x0.data(), nl_.y0.data(), nl_.z0.data());
   return integrate<true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
                          fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(), inv_mass_.data(),
                          inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(),
-                         p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), x0_.data(), y0_.data(), z0_.data());
+                         p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), nl_.x0.data(), nl_.y0.data(), nl_.z0.data());
 }
 
 // Walls move, time and gravity advance (none of it depends on the particles);
@@ -818,7 +818,7 @@ void DemSystem::step() { step(false); }
 void DemSystem::step(bool defer_kick) {
   ++version_;
   const std::size_t n = p_.size();
-  if (nbr_offset_.empty()) {
+  if (nl_.offset.empty()) {
     if (kick_deferred_) {  // not reached (run() changes nothing between its steps); kept safe
       if (ghosts_deferred_)
         for (std::size_t bl = 0; bl + 1 < row_split_.size(); ++bl) add_ghosts(bl);
@@ -848,7 +848,7 @@ void DemSystem::step(bool defer_kick) {
     kick_deferred_ = false;
     if (moved || wall_moved) build_neighbours();
     else if (mesh_due) rebuild_meshes_alone();
-    if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+    if (record_fn_) slot_fn_.assign(nl_.partner.size(), 0.0);
     thread_forces(0, false);
     mesh_forces();
     finish_forces();
@@ -871,7 +871,7 @@ void DemSystem::step(bool defer_kick) {
     if (wall_moved || std::find(moved_.begin(), moved_.end(), 1) != moved_.end()) build_neighbours();  // may move the split
     else if (mesh_due) rebuild_meshes_alone();
     nb = row_split_.size() - 1;
-    if (record_fn_) slot_fn_.assign(nbr_.size(), 0.0);
+    if (record_fn_) slot_fn_.assign(nl_.partner.size(), 0.0);
     auto forces = [&](std::size_t bl) { thread_forces(bl, false); };
     tm.run(forces, nb);
     const bool meshes = !meshes_.empty();

@@ -12,6 +12,7 @@
 
 #include "sinter/granular/contact_law.hpp"
 #include "sinter/granular/mesh_wall.hpp"
+#include "sinter/granular/neighbour_list.hpp"
 #include "sinter/granular/particle_store.hpp"
 #include "sinter/granular/periodic_box.hpp"
 #include "sinter/granular/walls.hpp"
@@ -196,7 +197,7 @@ private:
   // Sorts the storage along the Morton curve of the cell grid of a build
   // (origin lo, cell size h, dims cells), carrying every per-particle array and
   // the contact history; ties keep the current order, so it is deterministic.
-  void reorder(const double lo[3], const double h[3], const long dims[3]);
+  void reorder(const CellGrid& g);
   void derive_per_particle();  // masses, inertias, their inverses, index_of_id_
   void setup_threads();        // row split, ghost slots, wall split; after a build or a restore
   void derive_live();          // live_ from the history (after a build or a restore)
@@ -236,27 +237,15 @@ private:
   double initial_speed_ = 0.0;  // fastest given speed at construction (a resume rebuilds the same system)
   double g_peak_ = 0.0;         // largest |g| set or scheduled (set up the same way on a resume)
 
-  // Neighbour list (half list, CSR) and its contact history, contiguous.
-  std::vector<std::int64_t> nbr_offset_;
-  std::vector<std::int32_t> nbr_;
-  std::vector<double> shear_, roll_;     // 3 per neighbour slot
-  std::vector<std::uint8_t> live_;       // per slot: its history may be non-zero (derived, not state)
-  std::vector<double> x0_, y0_, z0_;     // positions at the last build
-  // With periodic axes, 3 per slot: the shift of the partner's image, added to x_i - x_j (0 or -+ the box's
-  // length). Fixed from one build to the next: no sphere moves half a skin in between. Empty without.
-  std::vector<double> image_;
-  // The cell list of a build (work arrays, reused): particles sorted by cell (in
-  // increasing index within a cell), with their x, y, z, r packed in that order.
-  std::vector<std::int64_t> cell_start_;
-  std::vector<std::int32_t> cell_members_, cell_id_;
-  std::vector<double> cell_xyzr_;
-  std::vector<std::vector<std::int32_t>> build_rows_;  // per particle range of a build: its rows' partners (reused)
+  NeighbourList nl_;  // the half Verlet list, its contact history and the build positions
+  std::vector<std::vector<std::int32_t>> ghost_scratch_;  // per block: its foreign partners (setup_threads)
   // Runs f(0) .. f(parts - 1): on the team with threads, else in order. For the
   // loops of a rebuild over particle ranges, whose results are put together in
   // range order, so that they are those of the serial loop.
   template <class F>
   void run_parts(F& f, std::size_t parts);
   std::size_t build_part_count() const;
+  PartRunner part_runner();  // run_parts for the neighbour list's loops
 
   // Threads: the rows are cut into blocks [row_split_[b], row_split_[b+1]), the
   // tasks of every parallel phase. Block b owns its particles and writes their
