@@ -196,20 +196,7 @@ void DemSystem::build_wall_lists() {
 }
 
 double DemSystem::wall_distance(std::size_t w, double x, double y, double z, const std::vector<double>& pp) const {
-  if (w < planes_.size()) {
-    const PlaneWall& pw = planes_[w];
-    const double* q = &pp[3 * w];
-    const double d = (x - q[0]) * pw.normal[0] + (y - q[1]) * pw.normal[1] + (z - q[2]) * pw.normal[2];
-    if (pw.extent > 0.0) {
-      const double px = x - d * pw.normal[0] - q[0], py = y - d * pw.normal[1] - q[1], pz = z - d * pw.normal[2] - q[2];
-      if (px * px + py * py + pz * pz > pw.extent * pw.extent) return 1e300;
-    }
-    return d;
-  }
-  const CylinderWall& cw = cylinders_[w - planes_.size()];
-  const double ux = x - cw.centre[0], uy = y - cw.centre[1];
-  const double rho = std::sqrt(ux * ux + uy * uy);
-  if (z < cw.z_min || z > cw.z_max || rho == 0.0) return 1e300;
-  return cw.inside ? cw.radius - rho : rho - cw.radius;
+  if (w < planes_.size()) return planes_[w].contact(x, y, z, &pp[3 * w]).distance;
+  return cylinders_[w - planes_.size()].contact(x, y, z).distance;
 }
 }  // namespace sinter::granular

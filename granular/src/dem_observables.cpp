@@ -56,16 +56,12 @@ double DemSystem::elastic_energy() const {
     }
   for (std::size_t i = 0; i < n; ++i) {
     for (const auto& w : planes_) {
-      const double dist = (p_.x[i] - w.point[0]) * w.normal[0] + (p_.y[i] - w.point[1]) * w.normal[1] +
-                          (p_.z[i] - w.point[2]) * w.normal[2];
+      const double dist = w.contact(p_.x[i], p_.y[i], p_.z[i]).distance;
       if (dist < p_.radius[i]) e += hertz(coeff(p_.type[i], w.type), p_.radius[i], p_.radius[i] - dist);
     }
     for (const auto& w : cylinders_) {
-      const double ux = p_.x[i] - w.centre[0], uy = p_.y[i] - w.centre[1];
-      const double rho = std::sqrt(ux * ux + uy * uy);
-      const double dist = w.inside ? w.radius - rho : rho - w.radius;
-      if (dist < p_.radius[i] && p_.z[i] >= w.z_min && p_.z[i] <= w.z_max)
-        e += hertz(coeff(p_.type[i], w.type), p_.radius[i], p_.radius[i] - dist);
+      const double dist = w.contact(p_.x[i], p_.y[i], p_.z[i]).distance;
+      if (dist < p_.radius[i]) e += hertz(coeff(p_.type[i], w.type), p_.radius[i], p_.radius[i] - dist);
     }
   }
   return e;

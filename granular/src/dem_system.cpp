@@ -561,37 +561,13 @@ void DemSystem::thread_forces_impl(std::size_t bl, bool zero_own) {
     const auto i = static_cast<std::size_t>(wall_i_[e]);
     const auto w = static_cast<std::size_t>(wall_w_[e]);
     const std::size_t h = 3 * e;
-    double en[3] = {0, 0, 0}, wall_v[3] = {0, 0, 0}, ww[3] = {0, 0, 0};
-    std::int32_t wtype;
-    double dist;
-    if (w < planes_.size()) {
-      const PlaneWall& pw = planes_[w];
-      dist = (x[i] - pw.point[0]) * pw.normal[0] + (y[i] - pw.point[1]) * pw.normal[1] +
-             (z[i] - pw.point[2]) * pw.normal[2];
-      for (int a = 0; a < 3; ++a) { en[a] = pw.normal[a]; wall_v[a] = pw.velocity[a]; }
-      if (pw.extent > 0.0) {  // finite disc: the contact point must lie on it
-        const double px = x[i] - dist * pw.normal[0] - pw.point[0], py = y[i] - dist * pw.normal[1] - pw.point[1],
-                     pz = z[i] - dist * pw.normal[2] - pw.point[2];
-        if (px * px + py * py + pz * pz > pw.extent * pw.extent) dist = 1e300;
-      }
-      wtype = pw.type;
-    } else {
-      const CylinderWall& cw = cylinders_[w - planes_.size()];
-      const double ux = x[i] - cw.centre[0], uy = y[i] - cw.centre[1];
-      const double rho = std::sqrt(ux * ux + uy * uy);
-      if (z[i] < cw.z_min || z[i] > cw.z_max || rho == 0.0) { dist = 1e300; }
-      else {
-        dist = cw.inside ? cw.radius - rho : rho - cw.radius;
-        const double sgn = cw.inside ? -1.0 : 1.0;
-        en[0] = sgn * ux / rho;
-        en[1] = sgn * uy / rho;
-        // Surface velocity of the rotating cylinder at the contact point.
-        wall_v[0] = -cw.omega_z * cw.radius * uy / rho;
-        wall_v[1] = cw.omega_z * cw.radius * ux / rho;
-      }
-      wtype = cw.type;
-      ww[2] = cw.omega_z;
-    }
+    const bool plane = w < planes_.size();
+    const WallContact wc = plane ? planes_[w].contact(x[i], y[i], z[i]) : cylinders_[w - planes_.size()].contact(x[i], y[i], z[i]);
+    const std::int32_t wtype = plane ? planes_[w].type : cylinders_[w - planes_.size()].type;
+    const double dist = wc.distance;
+    const double* en = wc.normal;
+    const double* wall_v = wc.velocity;
+    const double* ww = wc.spin;
     if (dist >= r[i]) {
       clear_history(&wall_shear_[h], &wall_roll_[h]);
       continue;

@@ -104,14 +104,8 @@ std::vector<StartProblem> check_start_positions(const ParticleStore& p, const st
   for (std::size_t i = 0; i < n; ++i) {
     const double r = p.radius[i];
     for (std::size_t w = 0; w < planes.size(); ++w) {
-      const PlaneWall& pw = planes[w];
-      const double s = (p.x[i] - pw.point[0]) * pw.normal[0] + (p.y[i] - pw.point[1]) * pw.normal[1] +
-                       (p.z[i] - pw.point[2]) * pw.normal[2];
-      if (pw.extent > 0.0) {
-        const double qx = p.x[i] - s * pw.normal[0] - pw.point[0], qy = p.y[i] - s * pw.normal[1] - pw.point[1],
-                     qz = p.z[i] - s * pw.normal[2] - pw.point[2];
-        if (qx * qx + qy * qy + qz * qz > pw.extent * pw.extent) continue;
-      }
+      const double s = planes[w].contact(p.x[i], p.y[i], p.z[i]).distance;
+      if (s >= 1e300) continue;  // off a finite disc
       if (r - s > f * r)
         report(i, (s < 0.0 ? "is " + num(-s) + " m behind wall '" : "overlaps wall '") + plane_names.at(w) +
                       "' (" + (s < 0.0 ? "outside the domain" : "by " + num(r - s) + " m") + ")");
@@ -119,6 +113,7 @@ std::vector<StartProblem> check_start_positions(const ParticleStore& p, const st
     for (std::size_t w = 0; w < cylinders.size(); ++w) {
       const CylinderWall& cw = cylinders[w];
       if (p.z[i] < cw.z_min || p.z[i] > cw.z_max) continue;
+      // cw.contact()'s distance by hypot: a far-flung centre (1e300 m, a bad input) gets a finite one to report.
       const double rho = std::hypot(p.x[i] - cw.centre[0], p.y[i] - cw.centre[1]);
       const double s = cw.inside ? cw.radius - rho : rho - cw.radius;
       if (r - s > f * r)
