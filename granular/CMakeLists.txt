@@ -5,6 +5,7 @@ add_library(sinter_granular STATIC
   src/dem_system.cpp
   src/dem_neighbours.cpp
   src/neighbour_list.cpp
+  src/dem_forces.cpp
   src/dem_stability.cpp
   src/dem_health.cpp
   src/dem_state.cpp
