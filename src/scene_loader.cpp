@@ -73,7 +73,13 @@ public:
   const std::vector<std::pair<std::string, std::string>>& references() const { return references_; }
 
   [[noreturn]] void fail_at(const toml::node* node, const std::string& key, const std::string& what) const {
-    throw InputError(fmt::format("{}: key '{}': {}", where(node, key), key, what));
+    throw InputError(fmt::format("{}: key '{}': {}", where(node, key), shown(key), what));
+  }
+
+  // A key as a message shows it: a hostile or corrupted one of megabytes is cut to its first 120 characters.
+  static std::string shown(const std::string& key) {
+    if (key.size() <= 200) return key;
+    return fmt::format("{}... ({} characters)", key.substr(0, 120), key.size());
   }
 
   std::string where(const toml::node* node, const std::string& key) const {
@@ -181,6 +187,10 @@ private:
     std::string best;
     std::size_t best_d = 4;
     auto consider = [&](const std::string& cand) {
+      // The distance is at least the difference of the lengths: a candidate that far off is skipped unmeasured
+      // (so a key of megabytes costs nothing here).
+      const std::size_t gap = full.size() > cand.size() ? full.size() - cand.size() : cand.size() - full.size();
+      if (gap >= best_d) return;
       const std::size_t d = edit_distance(full, cand);
       if (d < best_d) { best_d = d; best = cand; }
     };

@@ -154,6 +154,22 @@ if b"asan" not in subprocess.run(["ldd", SINTER], capture_output=True).stdout:
            f"memory estimate: grew by {grown / 1e6:.1f} MB, estimated {estimated / 1e6:.1f} MB")
     print(f"memory: grew by {grown / 1e6:.1f} MB, estimated {estimated / 1e6:.1f} MB")
 
+# A megabyte-long unknown key (a corrupted or hostile file) is refused as any other, its message cut to the key's
+# first 120 characters and its length; the nearest-key guess skips candidates whose length alone rules them out
+# (before: 2 s in Release, over 20 s under ASan, and the whole key in the message).
+big = os.path.join(tmpdir("bad_big_key"), "big_key.toml")
+with open(big, "w") as f:
+    f.write('[scene]\nname = "x"\n[build]\n' + "k" * (1 << 20) + " = 1\n")
+try:
+    r = subprocess.run([SINTER, "run", big, "--out", big + ".out"], capture_output=True, text=True, timeout=60)
+    checks += 1
+    expect(r.returncode == 2 and "unknown key" in r.stderr and "(1048582 characters)" in r.stderr and
+           len(r.stderr) < 1000 and not os.path.exists(big + ".out"),
+           f"a 1 MiB unknown key: rc {r.returncode}, {len(r.stderr)} characters of message")
+except subprocess.TimeoutExpired:
+    checks += 1
+    expect(False, "a 1 MiB unknown key: no answer within 60 s")
+
 # Usage errors are exit status 2 too.
 checks += 1
 expect(run("run").returncode == 2, "sinter run without arguments must exit 2")
