@@ -79,7 +79,9 @@ public:
   // A key as a message shows it: a hostile or corrupted one of megabytes is cut to its first 120 characters.
   static std::string shown(const std::string& key) {
     if (key.size() <= 200) return key;
-    return fmt::format("{}... ({} characters)", key.substr(0, 120), key.size());
+    std::size_t cut = 120;
+    while (cut > 0 && (static_cast<unsigned char>(key[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+    return fmt::format("{}... ({} characters)", key.substr(0, cut), key.size());
   }
 
   std::string where(const toml::node* node, const std::string& key) const {

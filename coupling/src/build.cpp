@@ -62,7 +62,8 @@ double apply_thermal_degradation(ColumnCells& c, const TemperatureHistory& histo
     const double dt = history.times[k + 1] - history.times[k];
     for (std::size_t h = 0; h < hot.size(); ++h) {
       const std::size_t j = hot[h];
-      k_next[h] = law.rate_constant_after(k_prev[h], a[j], b[j]);
+      // Exactly every 256 samples, so the chained rates' rounding cannot build up over a long history.
+      k_next[h] = (k & 255) == 255 ? law.rate_constant(b[j]) : law.rate_constant_after(k_prev[h], a[j], b[j]);
       exposure[j] += law.integral(a[j], b[j], dt, k_prev[h], k_next[h]);
     }
     std::swap(k_prev, k_next);
@@ -144,10 +145,12 @@ RunEstimate Build::estimate_run() const {
   // timeseries row (8 numbers and its stage name).
   const double history = e.samples_per_layer * (e.cells + 3.0) * 8.0;
   e.memory_bytes = history + e.cells * 10.0 * 8.0 + e.timeseries_rows * 104.0;
-  // timeseries.csv (about 140 characters a row), two checkpoints (cells, layers and the last timeseries rows),
-  // the checkpoints' timeseries segments (every row once) and fields.h5.
-  const double checkpoint = e.cells * 10.0 * 8.0 + 4096.0 * 9.0 * 8.0 + layers_ * 40.0 * 8.0 + 20e3;
-  e.disk_bytes = e.timeseries_rows * (140.0 + 9.0 * 8.0) + 2.0 * checkpoint + e.cells * 6.0 * 8.0 + 20e3;
+  // timeseries.csv (about 140 characters a row), two checkpoints (cells, layers and the timeseries rows after
+  // the last sealed segment), the segments (4,096 rows each, written once) and fields.h5.
+  const double sealed_rows = std::floor(e.timeseries_rows / 4096.0) * 4096.0;
+  const double checkpoint =
+      e.cells * 10.0 * 8.0 + (e.timeseries_rows - sealed_rows) * 9.0 * 8.0 + layers_ * 40.0 * 8.0 + 20e3;
+  e.disk_bytes = e.timeseries_rows * 140.0 + sealed_rows * 9.0 * 8.0 + 2.0 * checkpoint + e.cells * 6.0 * 8.0 + 20e3;
   // What cannot run is refused here, with the keys that set it.
   const double ram = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
   if (!std::isfinite(e.samples_per_layer) || e.samples_per_layer > 1e12 || !(e.memory_bytes < ram))

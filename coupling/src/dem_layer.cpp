@@ -38,7 +38,12 @@ void DemLayerCache::count_run() {
 namespace {
 DemScene build_dem_layer_scene(const ParameterValues& values, const std::filesystem::path& scene_dir) {
   try {
-    return make_dem_scene(values, scene_dir);
+    DemScene scene = make_dem_scene(values, scene_dir);
+    // The layer's packing profile comes from Voronoi cells, which do not see periodic images.
+    if (scene.system->periodic().any())
+      throw std::invalid_argument("granular.periodic: a build's DEM layer cannot be periodic (its packing profile's "
+                                  "Voronoi cells would be cut at the faces)");
+    return scene;
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::runtime_error& e) {  // an unreadable particle file, an insertion that cannot succeed: input

@@ -257,7 +257,8 @@ const FileSchema& dem_schema() {
         {"granular.periodic",
          "Periodic boundaries along x and/or y (docs/dem.md): the box repeats, spheres leave through one face and "
          "enter through the other, pairs interact across the faces. Along a periodic axis the box is at least 3 "
-         "(2 r_max + skin) long; cylinder and mesh walls, and planes not normal to z, cannot be used with it; "
+         "(2 r_max + skin) long; cylinder and mesh walls, finite discs, planes with a normal component along a "
+         "periodic axis and [granular.analysis] (its Voronoi cells do not see the images) cannot be used with it; "
          "[granular.insert] then fills the box along that axis.",
          {boolean("x", true, "periodic along x"), boolean("y", true, "periodic along y"),
           number("x_min", 0.0, "m", "box along x"), number("x_max", 0.0, "m", "box along x"),
@@ -720,6 +721,9 @@ DemScene make_dem_scene(const ParameterValues& values, const std::filesystem::pa
                                               scene.end_time, set.dt));
   }
   if (g.has("analysis.enabled") && ParameterView(values, "granular.analysis").boolean("enabled")) {
+    if (set.periodic.any())
+      throw std::invalid_argument("granular.analysis: the Voronoi packing analysis does not see periodic images (its "
+                                  "cells would be cut at the faces): it cannot be used with [granular.periodic]");
     const ParameterView a(values, "granular.analysis");
     DemAnalysis an;
     an.interval = a.number("interval");

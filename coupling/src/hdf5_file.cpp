@@ -52,6 +52,7 @@ H5File H5File::create(const std::filesystem::path& path, std::size_t user_block)
   prepare_library();
   H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "create file-creation properties");
   if (user_block > 0) check(H5Pset_userblock(fcpl.get(), static_cast<hsize_t>(user_block)), "set the user block");
+  check(H5Pset_obj_track_times(fcpl.get(), false), "switch off the root group's modification times");
   return H5File(H5Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), H5Fclose,
                          ("create " + path.string()).c_str()),
                 path.string());
@@ -89,7 +90,9 @@ void write_h5_atomic(const std::filesystem::path& path, const std::function<void
 }
 
 void H5File::create_group(const std::string& name) {
-  H5Handle g(H5Gcreate2(file_.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+  H5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "create group-creation properties");
+  check(H5Pset_obj_track_times(gcpl.get(), false), "switch off the modification times of " + name);
+  H5Handle g(H5Gcreate2(file_.get(), name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
              ("create group " + name).c_str());
 }
 
@@ -105,7 +108,11 @@ template <class T>
 void H5File::write_impl(const std::string& name, const std::vector<T>& v, hid_t type, const std::string& units) {
   const hsize_t dims[1] = {static_cast<hsize_t>(v.size())};
   H5Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, "create dataspace");
-  H5Handle set(H5Dcreate2(file_.get(), name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  // No modification times: the same contents give the same bytes (a checkpoint's sealed segment written again
+  // keeps the checksum every checkpoint recorded for it).
+  H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create dataset-creation properties");
+  check(H5Pset_obj_track_times(dcpl.get(), false), "switch off the modification times of " + name);
+  H5Handle set(H5Dcreate2(file_.get(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                H5Dclose, ("create dataset " + name).c_str());
   if (!v.empty() && H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw std::runtime_error("HDF5: write " + name + " to " + path_ + " failed (disk full or an I/O error)");

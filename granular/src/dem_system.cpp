@@ -162,6 +162,9 @@ void DemSystem::add_plane(const PlaneWall& w) {
     if (settings_.periodic.axis[a] && std::abs(u.normal[a]) > 1e-12)
       throw std::invalid_argument("DEM: a plane wall whose normal has a component along a periodic axis (it would "
                                   "cut the repeating box)");
+  if (settings_.periodic.any() && u.extent > 0.0)
+    throw std::invalid_argument("DEM: a finite disc plane cannot be used with periodic boundaries (it would not "
+                                "repeat across the faces)");
   planes_.push_back(u);
   plane_load_.push_back({});
   wall_shear_.assign(3 * wall_i_.size(), 0.0);

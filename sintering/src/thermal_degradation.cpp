@@ -57,11 +57,17 @@ double ThermalDegradation::integral(double T0, double T1, double dt) const {
   //     K = dt k(Tmax) / (Tmin Tmax) * (1/X) integral_0^X exp(-x) / u(x)^2 dx,   X = (E/R)(1/Tmin - 1/Tmax),
   // the cold end's share falling as exp(-x): parts of width <= 1 in x (5-point Gauss-Legendre, relative error
   // < 1e-13 each) from the hot end, and nothing past x = 40 (a share below 5e-18).
-  const double Tmin = std::max(std::min(T0, T1), 1e-3);
+  // A step that crosses 0 K counts its part above it: T is linear in t, so that part lasts dt Tmax/(Tmax - Tmin).
+  const double Tlow = std::min(T0, T1);
+  if (!(Tlow > 0.0)) dt *= Tmax / (Tmax - Tlow);
+  const double Tmin = std::max(Tlow, 1e-3);
   const double X = E_over_R_ * (Tmax - Tmin) / (Tmin * Tmax);
   if (!(X > 0.0)) return k_hot * dt;  // E = 0: k does not depend on T
   const double span = std::min(X, kTruncation);
-  const int n = std::max(1, static_cast<int>(std::ceil(span / kMaxLogChange)));
+  // Parts of at most 1 in x, and narrow enough that 1/u^2 changes by at most 10 % over one (a low activation
+  // energy: u changes by h Tmax R/E relative over a part).
+  const double part_max = std::min(kMaxLogChange, 0.1 * E_over_R_ / Tmax);
+  const int n = static_cast<int>(std::clamp(std::ceil(span / part_max), 1.0, 1e7));
   const double h = span / n;
   std::array<double, kNodes.size()> decay{};  // exp(-x) at the nodes relative to the part's start
   for (std::size_t q = 0; q < kNodes.size(); ++q) decay[q] = std::exp(-0.5 * h * (1.0 + kNodes[q]));

@@ -371,6 +371,9 @@ bad = {
                             "with periodic x the insertion box along x is the periodic box"),
     "periodic_side_plane": ([per_scene, "--set", "granular.walls.floor.normal_x=1", "--set",
                              "granular.walls.floor.normal_z=0"], "granular.walls.floor: DEM: a plane wall whose normal"),
+    "periodic_disc": ([per_scene, "--set", "granular.walls.floor.extent=0.005"], "granular.walls.floor: DEM: a finite disc"),
+    "periodic_analysis": ([per_scene, "--set", "granular.analysis.enabled=true"],
+                          "granular.analysis: the Voronoi packing analysis does not see periodic images"),
     # two spheres 1 mm apart through the x face (centres 0.5 mm and 15.5 mm in a 16 mm box), radius 1 mm
     "periodic_start_overlap": ([os.path.join(d, "periodic_start.toml")], "overlaps particle 0 by 0.001 m"),
 }

@@ -36,6 +36,13 @@ expect(6 <= done < 12, f"checkpoint has {done} layers, expected between 6 and 11
 checks += 1
 expect(segments >= 1, f"the checkpoint of {done} layers references {segments} timeseries segments, expected >= 1")
 
+# Sealed segments carry no modification times: the killed run wrote its first segment byte for byte as the
+# uninterrupted one did (so a segment written again keeps the checksum every checkpoint recorded).
+seg_name = os.path.join("checkpoint.segments", "timeseries_000000.h5")
+checks += 1
+expect(open(os.path.join(out, seg_name), "rb").read() == open(os.path.join(ref, seg_name), "rb").read(),
+       "the first timeseries segment differs in bytes between two runs of the same scene")
+
 # A segment that is damaged, or that is another segment of the run, is refused (exit 2) naming it.
 import shutil  # noqa: E402
 

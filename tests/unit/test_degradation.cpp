@@ -115,6 +115,19 @@ TEST(ThermalDegradation, LinearRampMatchesTheExponentialIntegral) {
     const long double ref = A * dt / (T1 - T0) * (F(T1) - F(T0));
     EXPECT_NEAR(d.integral(T0, T1, dt) / static_cast<double>(ref), 1.0, 1e-9) << T0 << " -> " << T1;
   }
+  // Low activation energies (1 and 10 kJ/mol, A = 1e10 1/s): k changes little, the factor T^2 of the
+  // integrand in ln k does, and the parts are narrowed for it.
+  for (const double E : {1e3, 1e4}) {
+    const ThermalDegradation low({1e10, E, 1.0});
+    const long double a_low = E / kR;
+    const auto G = [&](long double T) { return T * std::exp(-a_low / T) + a_low * std::expint(-a_low / T); };
+    for (const auto& [T0, T1] : std::vector<std::pair<double, double>>{{300.0, 1500.0}, {300.0, 700.0}, {900.0, 310.0}}) {
+      const long double ref = 1e10L / (T1 - T0) * (G(T1) - G(T0));
+      EXPECT_NEAR(low.integral(T0, T1, 1.0) / static_cast<double>(ref), 1.0, 1e-9) << E << ": " << T0 << " -> " << T1;
+    }
+  }
+  // A step from -100 K to 600 K counts its 6/7 above 0 K: the same as the step 0 -> 600 K over 6/7 of the time.
+  EXPECT_NEAR(d.integral(-100.0, 600.0, 7.0) / d.integral(1e-3, 600.0, 6.0), 1.0, 1e-6);
 }
 
 // With the rates at the ends given (a history's shared samples), small steps take the log-mean: within 1e-9
