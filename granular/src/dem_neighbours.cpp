@@ -79,13 +79,6 @@ std::uint64_t spread3(std::uint64_t v) {
   return v;
 }
 
-template <class T>
-void permute(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vector<T>& scratch) {
-  const std::size_t n = order.size();
-  scratch.resize(n);
-  for (std::size_t k = 0; k < n; ++k) scratch[k] = v[static_cast<std::size_t>(order[k])];
-  std::copy(scratch.begin(), scratch.end(), v.begin());
-}
 }  // namespace
 
 void DemSystem::reorder(const CellGrid& g) {

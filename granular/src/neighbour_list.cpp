@@ -164,16 +164,6 @@ void NeighbourList::build(const ParticleStore& p, const CellGrid& g, double skin
   z0 = p.z;
 }
 
-namespace {
-template <class T>
-void permute(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vector<T>& scratch) {
-  const std::size_t n = order.size();
-  scratch.resize(n);
-  for (std::size_t k = 0; k < n; ++k) scratch[k] = v[static_cast<std::size_t>(order[k])];
-  std::copy(scratch.begin(), scratch.end(), v.begin());
-}
-}  // namespace
-
 void NeighbourList::renumber(const std::vector<std::int32_t>& order, const std::vector<std::int32_t>& rank) {
   const std::size_t n = order.size();
   std::vector<double> sd;

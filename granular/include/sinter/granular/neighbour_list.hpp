@@ -28,6 +28,15 @@ struct CellGrid {
   }
 };
 
+// A per-particle array put in a new storage order: new index k holds old index order[k] (scratch: reused).
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order, std::vector<T>& scratch) {
+  const std::size_t n = order.size();
+  scratch.resize(n);
+  for (std::size_t k = 0; k < n; ++k) scratch[k] = v[static_cast<std::size_t>(order[k])];
+  std::copy(scratch.begin(), scratch.end(), v.begin());
+}
+
 // Runs f(0) .. f(parts - 1) in any order, on any thread (the callers join their parts' results in part order).
 using PartRunner = std::function<void(const std::function<void(std::size_t)>& f, std::size_t parts)>;
 
