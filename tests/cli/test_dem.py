@@ -378,4 +378,9 @@ bad = {
     "periodic_start_overlap": ([os.path.join(d, "periodic_start.toml")], "overlaps particle 0 by 0.001 m"),
 }
 checks += expect_refused("dem", bad, d)
+# The compaction bench's scene (a periodic bed under a descending lid) stays a valid scene that runs.
+r = run("dem", os.path.join(SOURCE, "bench", "compaction", "periodic_compaction.toml"), "--out",
+        tmpdir("dem_compaction"), "-q", "--set", "granular.time=0.002", "--set", "granular.insert.count=200")
+checks += 1
+expect(r.returncode == 0, f"bench/compaction/periodic_compaction.toml: rc {r.returncode}: {r.stderr[-300:]}")
 finish("dem", checks)
