@@ -1,6 +1,7 @@
 """sinter dem: outputs, units, bad input, blow-up diagnosis, kill and bitwise resume."""
 import csv
 import json
+import math
 import os
 import re
 
@@ -378,9 +379,22 @@ bad = {
     "periodic_start_overlap": ([os.path.join(d, "periodic_start.toml")], "overlaps particle 0 by 0.001 m"),
 }
 checks += expect_refused("dem", bad, d)
-# The compaction bench's scene (a periodic bed under a descending lid) stays a valid scene that runs.
-r = run("dem", os.path.join(SOURCE, "bench", "compaction", "periodic_compaction.toml"), "--out",
-        tmpdir("dem_compaction"), "-q", "--set", "granular.time=0.002", "--set", "granular.insert.count=200")
+# The compaction bench's scene (a periodic bed under a descending lid) stays valid: its first 2 ms are a free
+# fall of spheres inserted apart (no contact, the lid far above), so the kinetic energy is N m (g t)^2 / 2,
+# which velocity Verlet integrates exactly under a constant force (to the CSV's 10 digits: measured 1.7e-10).
+comp_out = tmpdir("dem_compaction")
+r = run("dem", os.path.join(SOURCE, "bench", "compaction", "periodic_compaction.toml"), "--out", comp_out, "-q",
+        "--set", "granular.time=0.002", "--set", "granular.insert.count=200")
+rows = list(csv.DictReader(open(os.path.join(comp_out, "timeseries.csv")))) if r.returncode == 0 else []
 checks += 1
-expect(r.returncode == 0, f"bench/compaction/periodic_compaction.toml: rc {r.returncode}: {r.stderr[-300:]}")
+if rows:
+    last = rows[-1]
+    t, ke = float(last["time[s]"]), float(last["kinetic_translational[J]"])
+    m = 1050.0 * 4.0 / 3.0 * math.pi * 1e-9
+    want = 200 * 0.5 * m * (9.81 * t) ** 2
+    expect(abs(ke - want) <= 1e-9 * want and all(float(x["lid_fz[N]"]) == 0.0 for x in rows),
+           f"compaction scene's free fall: kinetic energy {ke} J at {t} s, expected {want} J; lid load "
+           f"{max(abs(float(x['lid_fz[N]'])) for x in rows)} N")
+else:
+    expect(False, f"bench/compaction/periodic_compaction.toml: rc {r.returncode}: {r.stderr[-300:]}")
 finish("dem", checks)

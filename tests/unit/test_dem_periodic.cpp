@@ -298,5 +298,7 @@ TEST(DemPeriodic, SettledBulkPackingEqualsAWalledBoxCentre) {
   const double walled = bulk_packing(settled(32e-3, 6000, false, 7), 8e-3, 24e-3, 8e-3, 24e-3);
   std::printf("bulk packing: periodic 16 x 16 mm %.4f, walled 32 x 32 mm centre %.4f\n", periodic, walled);
   EXPECT_NEAR(periodic, walled, 0.005);
-  EXPECT_NEAR(periodic, 0.598, 0.01);  // bench/periodic_settle: seeds 1-3 give 0.5959-0.5984, LIGGGHTS 0.5944
+  // The peer: LIGGGHTS 3.8.0 on the same scene with boundary p p f (bench/periodic_settle/run.sh, 2026-12-23:
+  // 0.5944; its own insertion), within the 0.01.
+  EXPECT_NEAR(periodic, 0.5944, 0.01);
 }
