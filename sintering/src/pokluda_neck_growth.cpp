@@ -12,6 +12,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sinter/sintering/neck_contact_law.hpp"
 #include "sinter/sintering/neck_growth.hpp"
 
 namespace sinter::sintering {
@@ -110,8 +111,7 @@ const Table& table() {
 // m = 1 - cos(theta) at which ((a/a0) cos theta)^3 = 4 c^3 / ((1 + c)^2 (2 - c)) = rho0/rho. In m,
 // 1 - that = F(m) = m (12 - 15 m + 5 m^2) / ((2 - m)^2 (1 + m)), increasing from F(0) = 0 (F ~ 3m) to
 // F(1) = 1 (theta = pi/2); F(m) <= 3m, so Newton from m = (1 - rho0/rho)/3 approaches from below.
-double one_minus_cos_at_density(double density, double initial_density) {
-  const double target = (density - initial_density) / density;  // 1 - rho0/rho
+double one_minus_cos_at(double target) {  // target = 1 - ((a/a0) cos theta)^3
   if (target <= 0.0) return 0.0;
   if (target >= 1.0) return 1.0;
   double lo = 0.0, hi = 1.0, m = target / 3.0;
@@ -130,7 +130,17 @@ double one_minus_cos_at_density(double density, double initial_density) {
   return m;
 }
 
+double one_minus_cos_at_density(double density, double initial_density) {
+  return one_minus_cos_at((density - initial_density) / density);  // 1 - rho0/rho
+}
+
 }  // namespace
+
+double pokluda_one_minus_cos_at_shrinkage(double shrinkage) {
+  const double g = 1.0 - std::clamp(shrinkage, 0.0, 1.0);
+  // 1 - g^3 without cancellation near contact: (1 - g)(1 + g + g^2).
+  return one_minus_cos_at(std::clamp(shrinkage, 0.0, 1.0) * (1.0 + g + g * g));
+}
 
 double PokludaNeckGrowth::angle(double tau) const {
   const Trig g = table().trig_of_tau(std::max(0.0, tau));
