@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <memory>
 #include <numbers>
 
@@ -73,7 +76,7 @@ TEST(NeckContactLaw, PokludaLawIsTheModelsGeometryAndEnergyBalance) {
 
 // Two spheres at constant temperature, one fixed: the neck radius and the approach follow the project's
 // Pokluda model (state(tau)) within 2 % over the early stage (tau <= 0.3, x/a0 up to 0.53), the issue's
-// bound; forward Euler with du <= 1e-3 per step is first order, so the error measured is ~1e-3.
+// bound; forward Euler with du <= 1e-3 per step is first order: measured 3.7e-4 (approach), 1.9e-4 (neck).
 TEST(NeckNetwork, TwoSpheresFollowPokludasModel) {
   for (bool both_free : {false, true}) {
     NeckNetwork net = two_spheres(both_free);
@@ -130,4 +133,142 @@ TEST(NeckNetwork, NothingMovesBelowTheGlassTransition) {
   EXPECT_EQ(r.dt, 10.0);
   EXPECT_EQ(net.particles().x[1], 2.0 * kA0);
   EXPECT_EQ(net.contacts()[0].approach, 0.0);
+}
+
+namespace {
+// tests/data/periodic_bed_1500.csv: a DEM settle periodic in x and y (0.64 mm square), spheres of 40 um.
+NeckNetworkParticles settled_bed(double T, double z_lo, double z_hi) {
+  std::ifstream in(std::string(SINTER_SOURCE_DIR) + "/tests/data/periodic_bed_1500.csv");
+  EXPECT_TRUE(in.good());
+  NeckNetworkParticles p;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+    double v[4];
+    char comma;
+    std::istringstream row(line);
+    row >> v[0] >> comma >> v[1] >> comma >> v[2] >> comma >> v[3];
+    if (v[2] >= z_lo && v[2] < z_hi) p.push_back(v[0], v[1], v[2], v[3], T, ParticleMotion::Free);
+  }
+  return p;
+}
+constexpr double kBedSide = 0.64e-3;  // m
+
+// Least-squares slope of z(now) against z(start) over the particles that started in [lo, hi).
+double vertical_stretch(const std::vector<double>& z0, const std::vector<double>& z1, double lo, double hi) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < z0.size(); ++i)
+    if (z0[i] >= lo && z0[i] < hi) n += 1, sx += z0[i], sy += z1[i], sxx += z0[i] * z0[i], sxy += z0[i] * z1[i];
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+}  // namespace
+
+// A random packing (the interior of a settled bed, free to shrink laterally through its periodic lengths and
+// vertically through its free top and bottom) under an isothermal hold, against the continuum model (pokluda,
+// rho = rho0 / (1 - dL/L0)^3 with every contact approaching as a free pair). The network's densification is
+// the product of the three measured stretches of the interior.
+TEST(NeckNetwork, RandomPackingDensifiesLikeTheContinuumModel) {
+  NeckNetworkParticles p = settled_bed(kT, 0.0, 1.6e-3);  // 20 d of the bed, its floor layer included
+  const std::vector<double> z0 = p.z;
+  NeckNetworkSettings s;
+  s.period = {kBedSide, kBedSide, 0.0};
+  s.free_strain = {true, true, false};
+  s.solid_density = kRho;
+  NeckNetwork net(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
+  const PokludaNeckGrowth model;
+  const double lo = 0.4e-3, hi = 1.2e-3;  // the interior: 5 d from the floor and from the top
+  double rho0 = 0.0;
+  {
+    std::size_t n = 0;
+    for (double z : z0) n += (z >= lo && z < hi);
+    rho0 = n * 4.0 / 3.0 * std::numbers::pi * kA0 * kA0 * kA0 / (kBedSide * kBedSide * (hi - lo));
+  }
+  // Identical contacts approaching at the free rate make every contact force zero, and isotropic shrinkage is
+  // compatible with that, so the continuum model is this packing's exact solution while all contacts have one
+  // approach. They do not: contacts formed during the hold (4,396 at tau = 0.05, 4,876 at 0.1) start at u = 0
+  // and approach faster than the older ones (free rate 1 at contact, 0.95 at u = 0.1). A tenth of the contacts
+  // 5 % off bounds the density's departure by 0.5 %; measured 0.02 %. The three stretches stay equal.
+  for (double tau : {0.02, 0.05, 0.1}) {
+    net.advance(tau / clock_rate() - net.time());
+    const auto L = net.period();
+    const double sx = L[0] / kBedSide, sy = L[1] / kBedSide, sz = vertical_stretch(z0, net.particles().z, lo, hi);
+    const double rho = rho0 / (sx * sy * sz);
+    const NeckState want = model.state(tau, rho0);
+    EXPECT_NEAR(rho / want.density, 1.0, 5e-3) << tau;
+    for (double stretch : {sx, sy, sz}) EXPECT_NEAR(stretch, 1.0 - want.shrinkage, 5e-3 * want.shrinkage) << tau;
+    RecordProperty("density_tau_" + std::to_string(tau), std::to_string(rho / want.density - 1.0));
+  }
+}
+
+namespace {
+// A periodic lattice of touching spheres (overlap 1e-9 a0, so every contact is found), n cells a side.
+NeckNetwork lattice(bool fcc, int n, double pressure) {
+  NeckNetworkParticles p;
+  const double a = (fcc ? 2.0 * std::sqrt(2.0) : 2.0) * kA0 * (1.0 - 1e-9);
+  const std::vector<std::array<double, 3>> basis =
+      fcc ? std::vector<std::array<double, 3>>{{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}}
+          : std::vector<std::array<double, 3>>{{0, 0, 0}};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (const auto& b : basis)
+          p.push_back((i + b[0] + 0.25) * a, (j + b[1] + 0.25) * a, (k + b[2] + 0.25) * a, kA0, kT,
+                      ParticleMotion::Free);
+  NeckNetworkSettings s;
+  s.period = {n * a, n * a, n * a};
+  s.free_strain = {true, true, true};
+  s.box_pressure = pressure;
+  return NeckNetwork(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
+}
+}  // namespace
+
+// Isotropic pressure on a periodic lattice: every contact carries the same force, which the virial fixes at
+// F = 4 pi a0^2 p / (phi Z) (3 p V = sum over contacts of F d), so the strain rate is the free one times
+// 1 + F / (2 pi gamma a0) (the law's load factor) exactly: simple cubic (Z = 6) and fcc (Z = 12).
+TEST(NeckNetwork, IsotropicPressureSpeedsALatticeByTheVirialLoadFactor) {
+  for (bool fcc : {false, true}) {
+    const double phi = fcc ? std::numbers::pi / (3.0 * std::sqrt(2.0)) : std::numbers::pi / 6.0, Z = fcc ? 12 : 6;
+    NeckNetwork free = lattice(fcc, fcc ? 3 : 4, 0.0);
+    EXPECT_EQ(free.contacts().size(), free.particles().size() * Z / 2);
+    const NeckStepReport r0 = free.step(1e-3);
+    // Free: each axis shrinks at half the pair's approach rate (dL/L0 = u/2), u = tau at contact.
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(r0.strain_rate[a] / clock_rate(), -0.5, 1e-7) << fcc;
+    for (double p : {1e3, 8.87e3, 1e5}) {
+      NeckNetwork loaded = lattice(fcc, fcc ? 3 : 4, p);
+      const NeckStepReport r = loaded.step(1e-3);
+      const double F = 4.0 * std::numbers::pi * kA0 * kA0 * p / (phi * Z);
+      const double factor = 1.0 + F / (2.0 * std::numbers::pi * SurfaceTension{}(kT) * kA0);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.strain_rate[a] / r0.strain_rate[a], factor, 1e-6 * factor) << p;
+    }
+  }
+}
+
+// The random bed on the window under the platform (its top 2 d bound to it, loaded; lateral lengths held, as
+// in the column): the platform's descent rate rises with the load, and linearly once the load keeps the bed
+// on the window (the viscous law is linear; the window, which only pushes, is not: unloaded, the shrinking
+// layer lifts off it but for 7 spheres). So the rate's increments from P to 2P and from 2P to 3P are equal
+// to the solver's tolerance.
+TEST(NeckNetwork, APlatformLoadSpeedsTheBedsCompactionLinearly) {
+  std::vector<double> rate;
+  for (double pressure : {0.0, 8.87e3, 2 * 8.87e3, 3 * 8.87e3}) {
+    NeckNetworkParticles p = settled_bed(kT, 0.0, 1.2e-3);
+    double top = 0.0;
+    for (double z : p.z) top = std::max(top, z);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.z[i] > top - 2 * kA0 * 2) p.motion[i] = ParticleMotion::Platform;
+    NeckNetworkSettings s;
+    s.period = {kBedSide, kBedSide, 0.0};
+    s.window_z = 0.0;
+    s.platform_loaded = true;
+    s.platform_force = pressure * kBedSide * kBedSide;
+    s.solver_tolerance = 1e-12;
+    NeckNetwork net(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
+    const NeckStepReport r = net.step(1e-3);
+    if (pressure > 0.0) EXPECT_GT(r.window_contacts, 40u);
+    rate.push_back(-r.platform_velocity);
+    RecordProperty("descent_at_" + std::to_string(static_cast<int>(pressure)) + "_Pa", std::to_string(rate.back()));
+  }
+  EXPECT_GT(rate[0], 0.0);  // sintering alone pulls the part down (the layer shrinks toward the window side)
+  EXPECT_GT(rate[1], rate[0]);
+  EXPECT_NEAR(rate[3] - rate[2], rate[2] - rate[1], 1e-6 * (rate[2] - rate[1]));
 }
