@@ -16,20 +16,23 @@ namespace sinter::granular {
 double DemSystem::translational_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)
-    e += 0.5 * mass_[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+    if (inv_mass_[i] > 0.0)  // kinematic particles are a driven body, as walls are: not counted
+      e += 0.5 * mass_[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
   return e;
 }
 
 double DemSystem::rotational_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)
-    e += 0.5 * inertia_[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+    if (inv_inertia_[i] > 0.0)
+      e += 0.5 * inertia_[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
   return e;
 }
 
 double DemSystem::potential_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i) e -= mass_[i] * (g_[0] * p_.x[i] + g_[1] * p_.y[i] + g_[2] * p_.z[i]);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (inv_mass_[i] > 0.0) e -= mass_[i] * (g_[0] * p_.x[i] + g_[1] * p_.y[i] + g_[2] * p_.z[i]);
   return e;
 }
 

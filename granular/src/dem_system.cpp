@@ -15,6 +15,8 @@
 namespace sinter::granular {
 namespace {
 constexpr double kPi = std::numbers::pi;
+// The mass of a kinematic particle: m_i m_j / (m_i + m_j) = m_j to rounding for any real sphere, no overflow.
+constexpr double kKinematicMass = 1e250;
 }  // namespace
 
 DemSystem::~DemSystem() = default;
@@ -78,6 +80,17 @@ void DemSystem::check_periodic_box() const {
   }
 }
 
+void DemSystem::set_type_velocity(std::int32_t type, double vx, double vy, double vz) {
+  if (type < 1 || type > static_cast<std::int32_t>(types_.size()) || !types_[static_cast<std::size_t>(type - 1)].kinematic)
+    throw std::invalid_argument("DEM: set_type_velocity needs a kinematic type");
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.type[i] == type) {
+      p_.vx[i] = vx, p_.vy[i] = vy, p_.vz[i] = vz;
+      p_.wx[i] = p_.wy[i] = p_.wz[i] = 0.0;
+    }
+  ++version_;
+}
+
 void DemSystem::derive_per_particle() {
   const std::size_t n = p_.size();
   mass_.resize(n);
@@ -86,12 +99,21 @@ void DemSystem::derive_per_particle() {
   inv_inertia_.resize(n);
   index_of_id_.assign(n, -1);
   identity_ = true;
+  has_kinematic_ = false;
   for (std::size_t i = 0; i < n; ++i) {
     const double r = p_.radius[i];
-    mass_[i] = types_[static_cast<std::size_t>(p_.type[i] - 1)].density * 4.0 / 3.0 * kPi * r * r * r;
-    inertia_[i] = 0.4 * mass_[i] * r * r;
-    inv_mass_[i] = 1.0 / mass_[i];
-    inv_inertia_[i] = 1.0 / inertia_[i];
+    const MaterialType& t = types_[static_cast<std::size_t>(p_.type[i] - 1)];
+    if (t.kinematic) {
+      // Heavy enough that m_i m_j / (m_i + m_j) is m_j to rounding, far from overflow; inverses exactly 0.
+      mass_[i] = inertia_[i] = kKinematicMass;
+      inv_mass_[i] = inv_inertia_[i] = 0.0;
+      has_kinematic_ = true;
+    } else {
+      mass_[i] = t.density * 4.0 / 3.0 * kPi * r * r * r;
+      inertia_[i] = 0.4 * mass_[i] * r * r;
+      inv_mass_[i] = 1.0 / mass_[i];
+      inv_inertia_[i] = 1.0 / inertia_[i];
+    }
     const auto id = static_cast<std::size_t>(p_.id[i]);
     if (id >= n || index_of_id_[id] >= 0) throw std::invalid_argument("DEM: particle ids must be a permutation of 0..n-1");
     index_of_id_[id] = static_cast<std::int32_t>(i);
@@ -274,7 +296,7 @@ namespace {
 // always. Returns whether one of them has moved more than sqrt(lim) since the
 // last build (drift only). The drift also zeroes the forces and contact counts
 // it has used, saving the force pass a sweep over them.
-template <bool Drift, bool Pending = false>
+template <bool Drift, bool Pending = false, bool Kinematic = false>
 inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, double lim, double gx, double gy,
                       double gz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
                       double* __restrict tx, double* __restrict ty, double* __restrict tz, std::int32_t* __restrict nc,
@@ -285,11 +307,13 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
   bool moved = false;
   for (std::size_t i = begin; i < end; ++i) {
     const double im = inv_m[i], ii = inv_i[i];
+    // A kinematic particle (inverse mass 0) feels no gravity either.
+    const double gs = Kinematic ? (im > 0.0 ? 1.0 : 0.0) : 1.0;
     // The half kick; first the previous step's closing one when it is pending (the same forces and gravity).
     for (int k = 0; k < (Pending ? 2 : 1); ++k) {
-      vx[i] += h * (fx[i] * im + gx);
-      vy[i] += h * (fy[i] * im + gy);
-      vz[i] += h * (fz[i] * im + gz);
+      vx[i] += h * (fx[i] * im + gs * gx);
+      vy[i] += h * (fy[i] * im + gs * gy);
+      vz[i] += h * (fz[i] * im + gs * gz);
       wx[i] += h * tx[i] * ii;
       wy[i] += h * ty[i] * ii;
       wz[i] += h * tz[i] * ii;
@@ -310,25 +334,28 @@ inline bool integrate(std::size_t begin, std::size_t end, double h, double dt, d
 }  // namespace
 
 void DemSystem::kick(std::size_t begin, std::size_t end, const double g[3]) {
-  integrate<false>(begin, end, 0.5 * settings_.dt, 0.0, 0.0, g[0], g[1], g[2], fx_.data(), fy_.data(), fz_.data(),
-                   tx_.data(), ty_.data(), tz_.data(), nullptr, inv_mass_.data(), inv_inertia_.data(), p_.vx.data(),
-                   p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), nullptr, nullptr, nullptr,
-                   nullptr, nullptr, nullptr);
+  auto run = [&](auto integrator) {
+    integrator(begin, end, 0.5 * settings_.dt, 0.0, 0.0, g[0], g[1], g[2], fx_.data(), fy_.data(), fz_.data(),
+               tx_.data(), ty_.data(), tz_.data(), nullptr, inv_mass_.data(), inv_inertia_.data(), p_.vx.data(),
+               p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(), p_.wz.data(), nullptr, nullptr, nullptr, nullptr,
+               nullptr, nullptr);
+  };
+  if (has_kinematic_) run(integrate<false, false, true>);
+  else run(integrate<false>);
 }
 
 // Half kick and drift of particles [begin, end), one pass; true if one of them
 // has moved half the skin since the last build.
 bool DemSystem::kick_drift(std::size_t begin, std::size_t end, const double g[3]) {
-  if (kick_deferred_)
-    return integrate<true, true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
-                                 fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(),
-                                 inv_mass_.data(), inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(),
-                                 p_.wx.data(), p_.wy.data(), p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(),
-                                 nl_.x0.data(), nl_.y0.data(), nl_.z0.data());
-  return integrate<true>(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
-                         fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(), inv_mass_.data(),
-                         inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(), p_.wy.data(),
-                         p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), nl_.x0.data(), nl_.y0.data(), nl_.z0.data());
+  auto run = [&](auto integrator) {
+    return integrator(begin, end, 0.5 * settings_.dt, settings_.dt, 0.25 * skin_ * skin_, g[0], g[1], g[2],
+                      fx_.data(), fy_.data(), fz_.data(), tx_.data(), ty_.data(), tz_.data(), ncontact_.data(),
+                      inv_mass_.data(), inv_inertia_.data(), p_.vx.data(), p_.vy.data(), p_.vz.data(), p_.wx.data(),
+                      p_.wy.data(), p_.wz.data(), p_.x.data(), p_.y.data(), p_.z.data(), nl_.x0.data(), nl_.y0.data(),
+                      nl_.z0.data());
+  };
+  if (kick_deferred_) return has_kinematic_ ? run(integrate<true, true, true>) : run(integrate<true, true>);
+  return has_kinematic_ ? run(integrate<true, false, true>) : run(integrate<true>);
 }
 
 // Walls move, time and gravity advance (none of it depends on the particles);

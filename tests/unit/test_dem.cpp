@@ -1040,3 +1040,33 @@ TEST(DemReorder, SameThreadCountBitwiseAndResumeBitwiseWithReordering) {
     EXPECT_EQ(full->time(), second->time());
   }
 }
+
+// A kinematic sphere (MaterialType::kinematic, a piece of a driven rigid body) keeps the velocity it is given
+// under gravity and a contact load, to rounding; a free sphere resting on it under gravity settles at the Hertz
+// overlap of its own weight, 4/3 Y* sqrt(R/2) d^1.5 = m g, as on a fixed sphere of infinite mass.
+TEST(DemKinematic, AKinematicSphereKeepsItsVelocityAndCarriesAFreeOneAtTheHertzOverlap) {
+  const double g = 9.81, v = 1e-3;
+  const double d_eq = std::pow(mass() * g / (4.0 / 3.0 * y_eff() * std::sqrt(0.5 * kR)), 2.0 / 3.0);
+  ParticleStore s;
+  s.push_back(0, 0, 0, kR, 2);
+  s.push_back(0, 0, 2 * kR - d_eq, kR, 1);
+  s.vz[0] = s.vz[1] = v;
+  DemSettings set;
+  set.dt = 2e-7;
+  MaterialType part{kRho, kY, kNu};
+  part.kinematic = true;
+  DemSystem dem(s, {MaterialType{kRho, kY, kNu}, part}, set);
+  const PairParameters p = material(0.3, false);
+  dem.set_pair(1, 1, p);
+  dem.set_pair(1, 2, p);
+  dem.set_pair(2, 2, p);
+  dem.set_gravity(0, 0, -g);
+  dem.run(100000);
+  const auto& q = dem.particles();
+  EXPECT_NEAR(q.z[0], v * dem.time(), 1e-15);
+  EXPECT_EQ(q.vz[0], v);
+  EXPECT_NEAR((2 * kR - (q.z[1] - q.z[0])) / d_eq, 1.0, 0.01);
+  EXPECT_THROW(dem.set_type_velocity(1, 0, 0, 0), std::invalid_argument);
+  dem.set_type_velocity(2, 0, 0, -v);
+  EXPECT_EQ(dem.particles().vz[0], -v);
+}

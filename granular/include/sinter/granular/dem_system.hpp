@@ -25,6 +25,10 @@ struct MaterialType {
   double density = 1050.0;         // kg/m^3
   double youngs_modulus = 5e6;     // Pa (material form)
   double poisson = 0.3;
+  // Particles of a kinematic type are parts of one rigid body moved by a program (a printed part bound to the
+  // platform): they neither feel forces nor gravity and keep the velocity they are given (set_type_velocity).
+  // Against a free sphere they act as a wall does: the pair's effective mass is the free sphere's.
+  bool kinematic = false;
 };
 
 // A numerical blow-up: non-finite values, excessive overlap or an energy jump.
@@ -123,6 +127,8 @@ public:
   MeshWall& mesh(std::size_t w) { return meshes_.at(w); }
   const MeshWall& mesh(std::size_t w) const { return meshes_.at(w); }
   void set_gravity(double gx, double gy, double gz);
+  // The velocity of every particle of a kinematic type (MaterialType::kinematic), zero spin.
+  void set_type_velocity(std::int32_t type, double vx, double vy, double vz);
   void schedule_gravity(const GravityChange& c);  // applied when time reaches c.time
 
   // Critical time step analysis of the current parameters; check_time_step()
@@ -186,6 +192,7 @@ public:
 private:
   void compute_forces();
   void step(bool defer_kick);
+  bool has_kinematic_ = false;  // a kinematic particle exists: the integrator leaves those alone
   bool kick_deferred_ = false;  // within run() only: the last step's closing half kick is still to do
   bool ghosts_deferred_ = false;  // and, with threads and no mesh walls, its ghosts
   void build_neighbours();
