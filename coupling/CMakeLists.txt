@@ -17,6 +17,7 @@ add_library(sinter_coupling STATIC
   src/dem_outputs.cpp
   src/dem_checkpoint.cpp
   src/dem_run.cpp
+  src/particle_column.cpp
   src/models/uniform_deposition.cpp
   src/models/dem_deposition.cpp
   src/models/library_deposition.cpp

@@ -27,7 +27,8 @@ add_executable(test_unit
   unit/test_scene_loader.cpp
   unit/test_outputs.cpp
   unit/test_xct.cpp
-  unit/test_neck_network.cpp)
+  unit/test_neck_network.cpp
+  unit/test_particle_column.cpp)
 target_link_libraries(test_unit PRIVATE sinter_app GTest::gtest_main)
 target_compile_definitions(test_unit PRIVATE SINTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Tests labelled `long` run in the Release stage of scripts/test.sh only (under the sanitizers their code runs

@@ -15,8 +15,9 @@
 namespace sinter::granular {
 namespace {
 constexpr double kPi = std::numbers::pi;
-// The mass of a kinematic particle: m_i m_j / (m_i + m_j) = m_j to rounding for any real sphere, no overflow.
-constexpr double kKinematicMass = 1e250;
+// The mass of a kinematic particle: m_i m_j / (m_i + m_j) = m_j to rounding for any real sphere, and finite
+// (5e99) for a pair of kinematic ones, whose forces then act on nothing (inverse masses 0).
+constexpr double kKinematicMass = 1e100;
 }  // namespace
 
 DemSystem::~DemSystem() = default;
@@ -104,7 +105,6 @@ void DemSystem::derive_per_particle() {
     const double r = p_.radius[i];
     const MaterialType& t = types_[static_cast<std::size_t>(p_.type[i] - 1)];
     if (t.kinematic) {
-      // Heavy enough that m_i m_j / (m_i + m_j) is m_j to rounding, far from overflow; inverses exactly 0.
       mass_[i] = inertia_[i] = kKinematicMass;
       inv_mass_[i] = inv_inertia_[i] = 0.0;
       has_kinematic_ = true;

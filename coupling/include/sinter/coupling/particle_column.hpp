@@ -1,0 +1,119 @@
+#pragma once
+// The particle-scale build (docs/column.md): a column of the real powder, periodic in x and y, built layer by
+// layer as the printer builds it. Each layer:
+//   rise      the part (every particle placed so far, one rigid body with the platform) rises by `rise`;
+//   fill      fresh spheres are placed at random, without overlap, in the gap between the window and the part
+//             (random sequential addition, to fill_packing of the gap), then settle under the scene's gravity
+//             (DEM, the part kinematic);
+//   compress  the part descends by `descent` at compression_speed, pressing the fresh layer onto the window,
+//             then the bed relaxes (DEM);
+//   sinter    over the thermal stage's temperature history every particle takes its temperature at its
+//             height, and every neck sinters (sintering/neck_network.hpp): fresh particles and any part
+//             particle above the glass transition move by the force balance, colder part particles stay
+//             bound to the platform, which is held (or pressed with hold_pressure).
+// z = 0 is the window's face; the part grows downward from the platform, upside down as in the printer.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sinter/sintering/neck_contact_law.hpp"
+#include "sinter/sintering/neck_network.hpp"
+#include "sinter/sintering/surface_tension.hpp"
+#include "sinter/sintering/viscosity.hpp"
+
+namespace sinter::coupling {
+
+struct ParticleColumnSettings {
+  double width = 1.6e-3;          // m, the periodic side along x and y (20 diameters of the 80 um powder)
+  double radius = 40e-6;          // m
+  double rise = 1000e-6;          // m, platform rise per layer
+  double descent = 500e-6;        // m, compression per layer
+  double fill_packing = 0.32;     // solid fraction of the gap's random fill
+  double gravity = -9.81;         // m/s^2 along z: negative pulls toward the window (+1 g), 0, positive (-1 g)
+  double initial_temperature = 298.15;  // K of fresh powder
+  // DEM of the fill and the compression
+  double density = 1050.0;        // kg/m^3
+  double youngs_modulus = 5e6;    // Pa, softened (docs/column.md: the cost it saves and what it changes)
+  double poisson = 0.35;
+  double restitution = 0.5;
+  double friction = 0.5;
+  double rolling_friction = 0.0;
+  double cohesion_energy_density = 0.0;  // J/m^3 (SJKR)
+  double dt = 0.0;                // s; 0: a fifth of the Rayleigh time
+  double settle_time = 0.02;      // s
+  double compression_speed = 0.05;  // m/s
+  double relax_time = 0.005;      // s after the descent
+  int threads = 1;
+  std::uint64_t seed = 1;
+  // Sintering
+  double tangential_ratio = 1.0;
+  double max_approach_step = 2e-3;
+  double viscosity_contrast = 1e4;
+  double hold_pressure = 0.0;     // Pa on the platform while sintering; 0: the platform is held in place
+};
+
+struct ParticleColumnLayer {
+  int index = 0;
+  std::size_t particles = 0;        // fresh spheres of the layer
+  double fill_packing = 0.0;        // of the gap as filled
+  double settled_height = 0.0;      // m, the fresh spheres' top after settling (their highest sphere top)
+  double compaction_pressure = 0.0; // Pa, largest platform stress during the descent
+  double final_pressure = 0.0;      // Pa, the platform stress after the relaxation
+  double density_compressed = 0.0;  // solid fraction of the layer's band after compression
+  double density_sintered = 0.0;    // after sintering
+  double band_low = 0.0, band_high = 0.0;  // m, the band: the layer's sphere centres' lowest and highest
+  double mean_neck_ratio = 0.0;     // over the layer's contacts, neck radius / a0
+  double coordination = 0.0;        // contacts per sphere of the layer
+  double max_temperature = 0.0;     // K, hottest sphere of the layer during the cycle
+  double lift_off = 0.0;            // m, the layer's gap to the window after sintering
+  long dem_steps = 0, sinter_steps = 0, solver_iterations = 0;
+  double dem_seconds = 0.0, sinter_seconds = 0.0;  // wall time
+};
+
+// The temperature a sphere at height z sees at time t of the layer's cycle (t from 0).
+using ColumnTemperature = std::function<double(double z, double t)>;
+
+class ParticleColumn {
+public:
+  ParticleColumn(ParticleColumnSettings settings, std::shared_ptr<const sintering::NeckContactLaw> law,
+                 std::shared_ptr<const sintering::ViscosityModel> viscosity, sintering::SurfaceTension gamma);
+  ~ParticleColumn();
+
+  // Rise, fill, settle and compress the next layer.
+  ParticleColumnLayer& place_layer();
+  // Sinter over one cycle, stepping at the given sample times (from 0; temperatures taken at each interval's
+  // middle).
+  void sinter(const ColumnTemperature& temperature, std::span<const double> sample_times);
+
+  const std::vector<ParticleColumnLayer>& layers() const { return layers_; }
+  // Particle arrays (id order), their layer (1-based) and the necks.
+  std::span<const double> x() const { return x_; }
+  std::span<const double> y() const { return y_; }
+  std::span<const double> z() const { return z_; }
+  std::span<const double> radius() const { return r_; }
+  std::span<const int> layer_of() const { return layer_; }
+  std::span<const double> temperature() const { return T_; }
+  std::span<const sintering::NeckContact> contacts() const { return contacts_; }
+  double platform_height() const { return platform_z_; }
+  const ParticleColumnSettings& settings() const { return s_; }
+  // Sphere volume in z0 <= z < z1 over the column's area.
+  double solid_fraction_in_slab(double z0, double z1) const;
+
+private:
+  void measure_layer(ParticleColumnLayer& L, bool sintered) const;
+
+  ParticleColumnSettings s_;
+  std::shared_ptr<const sintering::NeckContactLaw> law_;
+  std::shared_ptr<const sintering::ViscosityModel> viscosity_;
+  sintering::SurfaceTension gamma_;
+  std::vector<double> x_, y_, z_, r_, T_;
+  std::vector<int> layer_;
+  std::vector<sintering::NeckContact> contacts_;
+  std::vector<ParticleColumnLayer> layers_;
+  double platform_z_ = 0.0;  // m, the platform's face (the substrate the first layer is pressed onto)
+};
+
+}  // namespace sinter::coupling
