@@ -1,6 +1,7 @@
 add_library(sinter_app STATIC
   scene_loader.cpp
   outputs.cpp
+  column_outputs.cpp
   progress.cpp
   run_command.cpp
   sweep_command.cpp

@@ -136,6 +136,7 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
                  {"failures", state.solver_failures},
                  {"linear_solver", state.solver_linear_solver}};
   j["layers"] = layers;
+  if (!info.column.is_null()) j["column"] = info.column;
   return j.dump(2) + "\n";
 }
 

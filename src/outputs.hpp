@@ -4,6 +4,7 @@
 // checkpoint.h5 (the full build state at the last completed layer).
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct RunInfo {
   long dem_layers_computed = 0;  // DEM depositions run by this process (deposition.model = "dem")
   long dem_layers_reused = 0;    // taken from dem_layers.h5 on resume instead
   coupling::RunEstimate estimate;  // what the run was estimated to need before it started
+  nlohmann::ordered_json column;   // the particle column's record (column_outputs.hpp); null: none
 };
 
 std::string summary_json(const coupling::BuildState& state, const RunInfo& info);

@@ -13,6 +13,7 @@
 #include "sinter/coupling/output_lock.hpp"
 #include "commands.hpp"
 #include "sinter/thermal/petsc_session.hpp"
+#include "column_outputs.hpp"
 #include "outputs.hpp"
 #include "progress.hpp"
 #include "scene_loader.hpp"
@@ -72,6 +73,7 @@ private:
 };
 
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
+                                "column.h5", "column.xdmf", "column_layers.csv",
                                 "checkpoint.previous.h5", "checkpoint.damaged.h5", "dem_layers.h5"};
 constexpr const char* kDemLayers = "dem_layers.h5";
 }  // namespace
@@ -186,6 +188,9 @@ int run_command(const RunOptions& o) {
       fmt::print(stderr, "note: {} was locked by a run that did not end normally ({}); taken over\n", o.out.string(),
                  lock->stale_holder());
   };
+  if (o.resume && build->particle_column())
+    throw InputError(o.out.string() + ": cannot resume a particle-column build (column.fidelity = \"particles\"): its "
+                     "spheres and necks are not checkpointed; run it again from the start (docs/column.md)");
   if (o.resume) {
     if (state.layers_done > build->total_layers())
       throw InputError(fmt::format("cannot resume: {}: its contents are inconsistent: layers_done = {} but the scene "
@@ -251,6 +256,10 @@ int run_command(const RunOptions& o) {
     write_text_atomic(o.out / "timeseries.csv", timeseries_csv(state));
     write_text_atomic(o.out / "layers.csv", layers_csv(state));
     write_fields(o.out, state, info.degradation_temperature);
+    if (const auto* column = build->particle_column()) {
+      write_column_outputs(o.out, *column);
+      info.column = column_summary(*column);
+    }
     info.wall_seconds = observer.wall();
     write_text_atomic(o.out / "summary.json", summary_json(state, info));  // last: its presence means complete
   } catch (const std::exception& e) {

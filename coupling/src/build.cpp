@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sinter/coupling/particle_column.hpp"
 #include "sinter/coupling/registry.hpp"
 
 namespace sinter::coupling {
@@ -128,6 +129,47 @@ Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs input
   thermal_ = make_stage(thermal_registry(), "thermal", ctx_);
   sintering_ = make_stage(sintering_registry(), "sintering", ctx_);
   rise_ = make_stage(rise_registry(), "rise", ctx_);
+  if (s.text("column.fidelity") == "particles") {
+    if (!ctx_.powder_sintering)
+      throw std::invalid_argument("column.fidelity: the powder's material has no sintering data for its necks");
+    auto key = [&](const char* k) {
+      const Value* v = ctx_.scene.find(k);
+      if (!v || !std::holds_alternative<double>(*v))
+        throw std::invalid_argument(std::string("column.fidelity: the particle column takes its rise and descent from ") +
+                                    k + ", which this scene's models do not have");
+      return std::get<double>(*v);
+    };
+    const ParameterView c(ctx_.scene, "column");
+    ParticleColumnSettings cs;
+    cs.width = c.number("width");
+    cs.radius = 0.5 * ctx_.powder.diameter;
+    cs.rise = key("deposition.thickness");
+    cs.descent = key("compression.descent");
+    cs.fill_packing = c.number("fill_packing");
+    cs.gravity = -9.81 * c.number("g_level");
+    cs.initial_temperature = s.number("build.initial_temperature");
+    cs.density = ctx_.powder_solid->density;
+    cs.youngs_modulus = c.number("youngs_modulus");
+    cs.poisson = c.number("poisson");
+    cs.restitution = c.number("restitution");
+    cs.friction = c.number("friction");
+    cs.rolling_friction = c.number("rolling_friction");
+    cs.cohesion_energy_density = c.number("cohesion_energy_density");
+    cs.dt = c.number("dt");
+    cs.settle_time = c.number("settle_time");
+    cs.compression_speed = c.number("compression_speed");
+    cs.relax_time = c.number("relax_time");
+    cs.threads = static_cast<int>(c.integer("threads"));
+    cs.seed = static_cast<std::uint64_t>(c.integer("seed"));
+    cs.tangential_ratio = c.number("tangential_ratio");
+    cs.max_approach_step = c.number("max_approach_step");
+    cs.viscosity_contrast = c.number("viscosity_contrast");
+    cs.hold_pressure = c.number("hold_pressure");
+    column_two_way_ = c.text("coupling") == "two_way";
+    column_ = std::make_unique<ParticleColumn>(cs, sintering::make_neck_contact_law(c.text("contact_law")),
+                                               ctx_.powder_sintering->viscosity,
+                                               ctx_.powder_sintering->surface_tension);
+  }
   // Dry-run the first two stages so inconsistent geometry (a descent larger
   // than the deposited layer) is refused before any output is written.
   compression_->compress(deposition_->deposit(initial_state(), 1));
@@ -169,6 +211,16 @@ RunEstimate Build::estimate_run() const {
 bool Build::checks_need_run() const { return ctx_.validate_only && deposition_->deposits_only_when_run(); }
 
 Build::~Build() = default;
+
+void Build::column_density_to_cells(BuildState& state) const {
+  ColumnCells& c = state.cells;
+  double z = 0.0;
+  for (std::size_t i = window_cells(c); i < c.size() && c.body[i] == kLayer; ++i) {
+    // Mass stays in the column: a cell's packing is the spheres' volume in its slab (none are lost).
+    c.packing[i] = std::min(1.0, column_->solid_fraction_in_slab(z, z + c.thickness[i]));
+    z += c.thickness[i];
+  }
+}
 
 BuildState Build::initial_state() const {
   const ParameterView s(ctx_.scene, "");
@@ -266,6 +318,13 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
     c.initial_packing[i] = c.packing[i] = profiled ? layer.packing_profile[i - nw] : layer.packing;
     c.temperature[i] = c.peak_temperature[i] = layer.temperature;
   }
+  if (column_) {
+    column_->place_layer();
+    if (column_two_way_) {
+      column_density_to_cells(state);
+      for (std::size_t i = nw; i < nw + n; ++i) c.initial_packing[i] = c.packing[i];
+    }
+  }
   record(state, "compression", 0.0, k);
 
   observer.on_stage(state, k, "heating");
@@ -347,7 +406,34 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   observer.on_stage(state, k, "sintering");
   double stack_before = 0.0, stack_after = 0.0;
   for (std::size_t i = nw; i < c.size(); ++i) stack_before += c.thickness[i];
-  const SinteringResult sr = sintering_->sinter(state, history_);
+  SinteringResult sr;
+  if (column_) {
+    // Each sphere's temperature: its cell's (by height from the window), linear in time between samples.
+    std::vector<double> top;  // the layer cells' upper faces, from the window
+    std::vector<std::size_t> cell;
+    double z = 0.0;
+    for (std::size_t i = nw; i < c.size() && c.body[i] == kLayer; ++i) {
+      z += c.thickness[i];
+      top.push_back(z);
+      cell.push_back(i);
+    }
+    std::vector<double> times(history_.times.size());
+    for (std::size_t r = 0; r < times.size(); ++r) times[r] = history_.times[r] - t_start;
+    auto temperature = [&](double zp, double t) {
+      const std::size_t j = std::min<std::size_t>(
+          static_cast<std::size_t>(std::upper_bound(top.begin(), top.end(), zp) - top.begin()), top.size() - 1);
+      const std::size_t col = history_.column(cell[j]);
+      const auto it = std::upper_bound(times.begin(), times.end(), t);
+      if (it == times.begin()) return history_.row(0)[col];
+      if (it == times.end()) return history_.row(times.size() - 1)[col];
+      const std::size_t r = static_cast<std::size_t>(it - times.begin());
+      const double w = (t - times[r - 1]) / (times[r] - times[r - 1]);
+      return (1.0 - w) * history_.row(r - 1)[col] + w * history_.row(r)[col];
+    };
+    column_->sinter(temperature, times);
+  }
+  if (column_ && column_two_way_) column_density_to_cells(state);
+  else sr = sintering_->sinter(state, history_);
   for (std::size_t i = nw; i < c.size(); ++i) stack_after += c.thickness[i];
   res.sintering_shrinkage = stack_before - stack_after;
   res.applied_pressure = sr.max_pressure;

@@ -57,6 +57,35 @@ const FileSchema& scene_schema() {
         {"thermal", "Stage 3: the lamp heats the layer through the window, then it cools.", {}, "thermal", "column1d"},
         {"sintering", "Stage 4: temperature history to neck growth and density.", {}, "sintering", "frenkel"},
         {"rise", "Stage 5: the part rises for the next layer.", {}, "rise", "platform"},
+        {"column", "The particle-scale build (docs/column.md): a periodic column of the real powder, layer by layer.",
+         {text("fidelity", "continuum", "continuum: the layer cells only; particles: the column of spheres too")
+              .one_of({"continuum", "particles"}),
+          text("coupling", "two_way",
+               "two_way: the heat solver sees the column's density; one_way: the cells' continuum density")
+              .one_of({"two_way", "one_way"}),
+          number("width", 1.6e-3, "m", "periodic side along x and y (20 diameters of 80 um)").above(0.0),
+          number("fill_packing", 0.29, "", "solid fraction of each layer's random fill of the gap").range(0.0, 0.35).above(0.0),
+          number("g_level", 1.0, "", "gravity toward the window in units of 9.81 m/s^2 (-1: toward the part)")
+              .range(-10.0, 10.0),
+          number("youngs_modulus", 5e6, "Pa", "DEM modulus of the spheres (softened: docs/column.md)").above(0.0),
+          number("poisson", 0.35, "", "DEM Poisson ratio").at_least(0.0).below(0.5),
+          number("restitution", 0.5, "", "DEM restitution coefficient").range(0.0, 1.0).above(0.0),
+          number("friction", 0.5, "", "DEM sliding friction coefficient").at_least(0.0),
+          number("rolling_friction", 0.0, "", "DEM rolling friction coefficient (EPSD2)").at_least(0.0),
+          number("cohesion_energy_density", 0.0, "J/m^3", "DEM SJKR cohesion").at_least(0.0),
+          number("dt", 0.0, "s", "DEM time step; 0: the engine's stable step").at_least(0.0),
+          number("settle_time", 0.02, "s", "DEM time the fill settles under gravity").at_least(0.0),
+          number("compression_speed", 0.05, "m/s", "platform speed of the descent").above(0.0),
+          number("relax_time", 0.005, "s", "DEM time after the descent").at_least(0.0),
+          integer("threads", 1, "DEM threads").range(1, 64),
+          integer("seed", 1, "seed of the random fill (layer k uses seed + 7919 k)").range(0, 1000000000),
+          text("contact_law", "pokluda", "neck contact law (sintering/neck_contact_law.hpp)").one_of({"pokluda"}),
+          number("tangential_ratio", 1.0, "", "tangential / normal viscous coefficient of a neck").above(0.0),
+          number("max_approach_step", 2e-3, "", "largest change of a neck's approach h/a0 in one sintering step")
+              .range(0.0, 0.1).above(0.0),
+          number("viscosity_contrast", 1e4, "", "bound on the ratio of the stiffest to the most fluid neck").at_least(1.0),
+          number("hold_pressure", 0.0, "Pa", "platform pressure while sintering; 0: the platform is held")
+              .at_least(0.0)}},
         {"output", "What is written.",
          {number("interval", 1.0, "s", "timeseries sampling interval").above(0.0)}},
     };

@@ -12,6 +12,8 @@
 
 namespace sinter::coupling {
 
+class ParticleColumn;  // particle_column.hpp
+
 // Thermal degradation of every printed cell over one exposure's history (docs/models.md, "Thermal degradation"):
 // the cell's degraded fraction w grows by the law, the lost solid leaves as gas, so the cell keeps its thickness
 // and its packing falls by the solid lost, packing *= (1 - w1) / (1 - w0); the skeleton the sintering stage
@@ -61,6 +63,8 @@ public:
   const BuildContext& context() const { return ctx_; }
   double printing_area() const { return printing_area_; }
   const RunEstimate& estimate() const { return estimate_; }
+  // The particle-scale column ([column] fidelity = "particles"); null for a continuum build.
+  const ParticleColumn* particle_column() const { return column_.get(); }
 
 private:
   void run_layer(BuildState& state, BuildObserver& observer);
@@ -86,6 +90,10 @@ private:
   std::vector<double> column_exposure_;  // per history column: the degradation law's integral of k dt
   std::vector<double> column_peak_;  // per history column: its hottest sample of the cycle
   RunEstimate estimate_;
+  std::unique_ptr<ParticleColumn> column_;
+  bool column_two_way_ = true;
+  // The particle column's density into the layer cells (two-way coupling), from the window side up.
+  void column_density_to_cells(BuildState& state) const;
 };
 
 }  // namespace sinter::coupling
