@@ -26,6 +26,7 @@ const Field kFields[] = {
     {"particles", [](const ParticleColumnLayer& l) { return static_cast<double>(l.particles); }, "1"},
     {"fill_packing", [](const ParticleColumnLayer& l) { return l.fill_packing; }, "1"},
     {"settled_height", [](const ParticleColumnLayer& l) { return l.settled_height; }, "m"},
+    {"settled_low", [](const ParticleColumnLayer& l) { return l.settled_low; }, "m"},
     {"compaction_pressure", [](const ParticleColumnLayer& l) { return l.compaction_pressure; }, "Pa"},
     {"final_pressure", [](const ParticleColumnLayer& l) { return l.final_pressure; }, "Pa"},
     {"density_compressed", [](const ParticleColumnLayer& l) { return l.density_compressed; }, "1"},

@@ -165,6 +165,7 @@ Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs input
     cs.max_approach_step = c.number("max_approach_step");
     cs.viscosity_contrast = c.number("viscosity_contrast");
     cs.hold_pressure = c.number("hold_pressure");
+    cs.max_temperature = ctx_.powder_sintering->degradation_temperature;
     column_two_way_ = c.text("coupling") == "two_way";
     column_ = std::make_unique<ParticleColumn>(cs, sintering::make_neck_contact_law(c.text("contact_law")),
                                                ctx_.powder_sintering->viscosity,

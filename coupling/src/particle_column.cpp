@@ -41,10 +41,11 @@ ParticleColumn::ParticleColumn(ParticleColumnSettings settings, std::shared_ptr<
   if (!(s_.width >= 3.0 * 2.2 * s_.radius))
     throw std::invalid_argument("column.width: must be at least 3 (2 radius + skin) = " +
                                 std::to_string(3.0 * 2.2 * s_.radius) + " m");
-  if (!(s_.descent >= 0.0 && s_.rise > s_.descent))
-    throw std::invalid_argument("column.descent: must be >= 0 and less than column.rise");
-  if (!(s_.rise - s_.descent >= 2.0 * s_.radius))
-    throw std::invalid_argument("column.rise: the layer (rise - descent) must be at least one diameter thick");
+  if (!(s_.descent >= 0.0 && s_.rise - s_.descent >= 2.0 * s_.radius))
+    throw std::invalid_argument("compression.descent: the particle column's layer (deposition.thickness - "
+                                "compression.descent = " + std::to_string(s_.rise - s_.descent) +
+                                " m) must be at least one particle diameter (" + std::to_string(2.0 * s_.radius) +
+                                " m) thick");
   if (!(s_.fill_packing > 0.0 && s_.fill_packing <= 0.35))
     throw std::invalid_argument("column.fill_packing: must be in (0, 0.35] (random sequential addition jams near 0.38)");
 }
@@ -138,10 +139,14 @@ ParticleColumnLayer& ParticleColumn::place_layer() {
   auto steps_for = [&](double t) { return static_cast<long>(std::ceil(t / set.dt)); };
   dem.run(steps_for(s_.settle_time));
   {
-    double top = 0.0;
+    double top = 0.0, low = 1e300;
     const auto& q = dem.particles();
-    for (std::size_t k = 0; k < fresh.size(); ++k) top = std::max(top, q.z[k] + q.radius[k]);
+    for (std::size_t k = 0; k < fresh.size(); ++k) {
+      top = std::max(top, q.z[k] + q.radius[k]);
+      low = std::min(low, q.z[k] - q.radius[k]);
+    }
     L.settled_height = top;
+    L.settled_low = low;
   }
   // The platform stress: what the fresh spheres push on the part's spheres and on the platform's face.
   auto platform_stress = [&] {
@@ -150,9 +155,11 @@ ParticleColumnLayer& ParticleColumn::place_layer() {
     for (std::size_t k = fresh.size(); k < dem_p.size(); ++k) f += fz[k];
     return f / (W * W);
   };
-  dem.set_type_velocity(kPart, 0.0, 0.0, -s_.compression_speed);
-  dem.plane(1).velocity[2] = -s_.compression_speed;
+  // The speed trimmed so that a whole number of steps travels the descent exactly.
   const long descent_steps = steps_for(s_.descent / s_.compression_speed);
+  const double speed = s_.descent / (static_cast<double>(descent_steps) * set.dt);
+  dem.set_type_velocity(kPart, 0.0, 0.0, -speed);
+  dem.plane(1).velocity[2] = -speed;
   for (long done = 0; done < descent_steps;) {
     const long chunk = std::min<long>(50, descent_steps - done);
     dem.run(chunk);
@@ -213,10 +220,19 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
     bool any_flow = false;
     for (std::size_t i = 0; i < n; ++i) {
       T[i] = temperature(q.z[i], tm);
-      // The fresh layer always moves by the balance; the part where it is soft enough to flow.
+      if (!(T[i] > 0.0 && T[i] <= s_.max_temperature))
+        throw std::invalid_argument(
+            "thermal.lamp.power: the particle column's layer " + std::to_string(L.index) + " reaches " +
+            std::to_string(T[i]) + " K at " + std::to_string(q.z[i] * 1e6) + " um from the window (t = " +
+            std::to_string(tm) + " s), outside the range where its necks sinter viscously (up to the powder's "
+            "degradation temperature, " + std::to_string(s_.max_temperature) + " K): lower the lamp power or "
+            "shorten thermal.sintering_time");
+      // The fresh layer always moves by the balance, the part where it is soft enough to flow; a sphere on the
+      // platform's face (the first layer's, on the substrate) is bonded to it.
       const bool soft = T[i] >= no_flow;
       any_flow = any_flow || soft;
-      motion[i] = (layer_[i] == L.index || soft) ? ParticleMotion::Free : ParticleMotion::Platform;
+      const bool on_platform = q.z[i] + r_[i] >= platform_z_;
+      motion[i] = !on_platform && (layer_[i] == L.index || soft) ? ParticleMotion::Free : ParticleMotion::Platform;
       if (layer_[i] == L.index) L.max_temperature = std::max(L.max_temperature, T[i]);
     }
     if (!any_flow) continue;  // nothing flows over this interval: the network would not move
@@ -243,9 +259,25 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
 }
 
 void ParticleColumn::measure_layer(ParticleColumnLayer& L, bool sintered) const {
-  double lo = 1e300, hi = -1e300, bottom = 1e300;
+  // Spheres with no neck (rattlers, left where they were) count in the slab's volume but do not set the
+  // layer's band or its gap to the window.
+  std::vector<int> per(x_.size(), 0);
+  double neck = 0.0;
+  std::size_t count = 0;
+  for (const auto& c : contacts_) {
+    ++per[c.i];
+    ++per[c.j];
+    if (layer_[c.i] == L.index || layer_[c.j] == L.index) {
+      neck += c.neck_radius / s_.radius;
+      ++count;
+    }
+  }
+  double lo = 1e300, hi = -1e300, bottom = 1e300, z_sum = 0.0, n_layer = 0.0;
   for (std::size_t i = 0; i < x_.size(); ++i)
     if (layer_[i] == L.index) {
+      z_sum += per[i];
+      n_layer += 1.0;
+      if (sintered && per[i] == 0) continue;
       lo = std::min(lo, z_[i]);
       hi = std::max(hi, z_[i]);
       bottom = std::min(bottom, z_[i] - r_[i]);
@@ -256,21 +288,7 @@ void ParticleColumn::measure_layer(ParticleColumnLayer& L, bool sintered) const 
   (sintered ? L.density_sintered : L.density_compressed) = rho;
   if (!sintered) return;
   L.lift_off = std::max(0.0, bottom);
-  double neck = 0.0;
-  std::size_t count = 0;
-  std::vector<int> per(x_.size(), 0);
-  for (const auto& c : contacts_) {
-    ++per[c.i];
-    ++per[c.j];
-    if (layer_[c.i] == L.index || layer_[c.j] == L.index) {
-      neck += c.neck_radius / s_.radius;
-      ++count;
-    }
-  }
   L.mean_neck_ratio = count ? neck / static_cast<double>(count) : 0.0;
-  double z_sum = 0.0, n_layer = 0.0;
-  for (std::size_t i = 0; i < x_.size(); ++i)
-    if (layer_[i] == L.index) z_sum += per[i], n_layer += 1.0;
   L.coordination = n_layer > 0.0 ? z_sum / n_layer : 0.0;
 }
 

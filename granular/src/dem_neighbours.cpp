@@ -40,7 +40,7 @@ void DemSystem::build_neighbours() {
   if (cell_too_small) check_periodic_box();  // throws: the box is narrower than 3 cells
   if (settings_.reorder_interval > 0 && n > 1 && (builds_ - 1) % settings_.reorder_interval == 0) reorder(g);
   const PartRunner runner = part_runner();
-  nl_.build(p_, g, skin_, build_part_count(), runner);
+  nl_.build(p_, g, skin_, build_part_count(), runner, has_kinematic_ ? kinematic_.data() : nullptr);
   plane_points0_.clear();
   for (const auto& w : planes_) plane_points0_.insert(plane_points0_.end(), {w.point[0], w.point[1], w.point[2]});
   build_wall_lists();

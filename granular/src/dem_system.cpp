@@ -15,8 +15,9 @@
 namespace sinter::granular {
 namespace {
 constexpr double kPi = std::numbers::pi;
-// The mass of a kinematic particle: m_i m_j / (m_i + m_j) = m_j to rounding for any real sphere, and finite
-// (5e99) for a pair of kinematic ones, whose forces then act on nothing (inverse masses 0).
+// The mass of a kinematic particle: m_i m_j / (m_i + m_j) = m_j to rounding for any real sphere. Pairs of two
+// kinematic ones are not in the neighbour list (their forces would act on nothing, and a sintered part's
+// necks overlap far more than a contact may).
 constexpr double kKinematicMass = 1e100;
 }  // namespace
 
@@ -101,6 +102,7 @@ void DemSystem::derive_per_particle() {
   index_of_id_.assign(n, -1);
   identity_ = true;
   has_kinematic_ = false;
+  kinematic_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = p_.radius[i];
     const MaterialType& t = types_[static_cast<std::size_t>(p_.type[i] - 1)];
@@ -108,6 +110,7 @@ void DemSystem::derive_per_particle() {
       mass_[i] = inertia_[i] = kKinematicMass;
       inv_mass_[i] = inv_inertia_[i] = 0.0;
       has_kinematic_ = true;
+      kinematic_[i] = 1;
     } else {
       mass_[i] = t.density * 4.0 / 3.0 * kPi * r * r * r;
       inertia_[i] = 0.4 * mass_[i] * r * r;

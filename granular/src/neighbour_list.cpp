@@ -46,7 +46,7 @@ CellGrid NeighbourList::grid(const ParticleStore& p, const PeriodicBox& box, dou
 }
 
 void NeighbourList::build(const ParticleStore& p, const CellGrid& g, double skin, std::size_t parts,
-                          const PartRunner& run) {
+                          const PartRunner& run, const std::uint8_t* rigid) {
   const std::size_t n = p.size();
   const long* dims = g.dims;
   const double* length = g.length;
@@ -99,6 +99,7 @@ void NeighbourList::build(const ParticleStore& p, const CellGrid& g, double skin
       long c[3];
       cell_of(i, c);
       const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+      const bool i_rigid = rigid && rigid[i];
       const std::size_t row_start = out.size();
       for (long dz = -1; dz <= 1; ++dz)
         for (long dy = -1; dy <= 1; ++dy)
@@ -115,7 +116,7 @@ void NeighbourList::build(const ParticleStore& p, const CellGrid& g, double skin
             const auto cell = static_cast<std::size_t>((cz * dims[1] + cy) * dims[0] + cx);
             for (auto q = static_cast<std::size_t>(cstart[cell]), qe = static_cast<std::size_t>(cstart[cell + 1]); q < qe; ++q) {
               const std::int32_t j = cmem[q];
-              if (static_cast<std::size_t>(j) <= i) continue;
+              if (static_cast<std::size_t>(j) <= i || (i_rigid && rigid[j])) continue;
               const double* pj = cpos + 4 * q;
               const double ddx = xi - pj[0] + sx, ddy = yi - pj[1] + sy, ddz = zi - pj[2] + sz;
               const double cut = ri + pj[3] + cut_skin;

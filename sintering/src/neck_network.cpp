@@ -407,7 +407,7 @@ struct NeckNetwork::Impl {
 
 NeckNetwork::NeckNetwork(NeckNetworkParticles particles, NeckNetworkSettings settings,
                          std::shared_ptr<const NeckContactLaw> law, std::shared_ptr<const ViscosityModel> viscosity,
-                         SurfaceTension gamma)
+                         SurfaceTension gamma, std::span<const NeckContact> contacts)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.p = std::move(particles);
@@ -440,6 +440,12 @@ NeckNetwork::NeckNetwork(NeckNetworkParticles particles, NeckNetworkSettings set
   m.skin = 0.2 * m.r_max;
   m.moved.assign(n, 0.0);
   m.velocity.assign(n, Vec3{});
+  for (const NeckContact& k : contacts) {
+    if (k.i >= n || k.j >= n || k.i == k.j) throw std::invalid_argument("neck network: a carried contact names no pair");
+    NeckContact c = k;
+    if (c.i > c.j) std::swap(c.i, c.j);
+    if (m.contact_keys.insert(pair_key(c.i, c.j)).second) m.contacts.push_back(c);
+  }
   m.build_candidates();
   m.update_contacts();
 }
@@ -519,6 +525,11 @@ NeckStepReport NeckNetwork::advance(double duration) {
 void NeckNetwork::set_temperatures(std::span<const double> T) {
   if (T.size() != impl_->p.size()) throw std::invalid_argument("neck network: one temperature per particle is needed");
   std::copy(T.begin(), T.end(), impl_->p.temperature.begin());
+}
+
+void NeckNetwork::set_motions(std::span<const ParticleMotion> motion) {
+  if (motion.size() != impl_->p.size()) throw std::invalid_argument("neck network: one motion per particle is needed");
+  std::copy(motion.begin(), motion.end(), impl_->p.motion.begin());
 }
 
 const NeckNetworkParticles& NeckNetwork::particles() const { return impl_->p; }

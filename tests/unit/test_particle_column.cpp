@@ -1,12 +1,13 @@
-// The particle-scale build (coupling/particle_column.hpp) on a small column.
+// The particle-scale build (coupling/particle_column.hpp) on a small column (10 d wide): the programme of the
+// platform, the solid each layer holds, where gravity settles the fill, and an isothermal hold.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
+#include <numbers>
 
 #include "sinter/coupling/particle_column.hpp"
+#include "sinter/sintering/neck_growth.hpp"
 
 using namespace sinter;
 using namespace sinter::coupling;
@@ -16,37 +17,72 @@ std::shared_ptr<const sintering::ViscosityModel> ps_wlf() {
   return std::make_shared<sintering::WLFViscosity>(sintering::WLFParameters{});
 }
 
-ParticleColumnSettings small_column() {
+ParticleColumnSettings small_column(double g_level = 1.0) {
   ParticleColumnSettings s;
   s.width = 0.8e-3;  // 10 d
   s.threads = 2;
   s.fill_packing = 0.29;
+  s.gravity = -9.81 * g_level;
   return s;
 }
 
-// A lamp-like history: the window side heats to T_peak over 20 s, the heat decays over 400 um, then cools.
-double lamp_like(double z, double t, double T_peak) {
-  const double ramp = t < 20.0 ? t / 20.0 : std::exp(-(t - 20.0) / 5.0);
-  return 298.15 + (T_peak - 298.15) * ramp * std::exp(-z / 400e-6);
+ParticleColumn make(const ParticleColumnSettings& s) {
+  return ParticleColumn(s, std::make_shared<sintering::PokludaNeckContact>(), ps_wlf(), sintering::SurfaceTension{});
 }
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 }  // namespace
 
-TEST(ParticleColumn, TwoLayersFillCompressAndSinter) {
-  ParticleColumn col(small_column(), std::make_shared<sintering::PokludaNeckContact>(), ps_wlf(),
-                     sintering::SurfaceTension{});
+// The first layer: the fill holds fill_packing of the 1000 um gap, and the compression leaves all of it in the
+// 500 um between the window and the platform: its band's density is N V / (A 500 um) but for the caps the
+// DEM's overlaps with the two planes cut off (below 1 % of the radius here, so < 0.5 % of the volume).
+// The platform ends exactly where its programme puts it.
+TEST(ParticleColumn, TheFirstLayerHoldsItsFillBetweenWindowAndPlatform) {
+  const ParticleColumnSettings s = small_column();
+  ParticleColumn col = make(s);
+  const ParticleColumnLayer L = col.place_layer();
+  EXPECT_NEAR(L.fill_packing, s.fill_packing, 0.01);
+  const double layer = s.rise - s.descent;
+  EXPECT_NEAR(col.platform_height(), layer, 1e-12);
+  const double expected = L.particles * sphere_volume(s.radius) / (s.width * s.width * layer);
+  EXPECT_NEAR(col.solid_fraction_in_slab(0.0, layer), expected, 5e-3 * expected);
+  EXPECT_GT(L.compaction_pressure, 0.0);
+}
+
+// Gravity toward the window (+1 g) settles the loose fill onto it (a settled bed of >= 0.45 holds the 0.29 fill
+// in <= 0.65 of the gap); without gravity it stays spread over the gap (its top near the part, 1000 um); at
+// -1 g it settles onto the part, leaving the window side empty.
+TEST(ParticleColumn, GravityLevelSetsWhereTheFillSettles) {
+  const double gap = 1000e-6;
+  ParticleColumn down = make(small_column(1.0)), none = make(small_column(0.0)), up = make(small_column(-1.0));
+  const ParticleColumnLayer a = down.place_layer(), b = none.place_layer(), c = up.place_layer();
+  EXPECT_LT(a.settled_height, 0.65 * gap);
+  EXPECT_LT(a.settled_low, 1e-6);
+  EXPECT_GT(b.settled_height, 0.9 * gap);
+  EXPECT_LT(b.settled_low, 0.1 * gap);
+  EXPECT_GT(c.settled_low, 0.35 * gap);
+  EXPECT_GT(c.settled_height, 0.99 * gap);
+}
+
+// An isothermal hold at 483 K after the first layer: every neck of the layer grows, none faster than an
+// unloaded pair at the same clock would (the constrained layer resists, nothing loads it but 1 g), and the
+// layer, bonded to the platform's face and free at the window, densifies by lifting off the window.
+TEST(ParticleColumn, AnIsothermalHoldGrowsTheNecksAndLiftsTheLayerOffTheWindow) {
+  const ParticleColumnSettings s = small_column();
+  ParticleColumn col = make(s);
+  col.place_layer();
+  const double T = 483.15, hold = 4.0;
   std::vector<double> times;
-  for (int k = 0; k <= 80; ++k) times.push_back(0.5 * k);
-  for (int layer = 1; layer <= 2; ++layer) {
-    const ParticleColumnLayer& L = col.place_layer();
-    std::printf("layer %d: %zu spheres, fill %.3f, settled top %.0f um, max stress %.0f Pa, final %.0f Pa, "
-                "compressed %.4f, DEM %ld steps %.1f s\n",
-                L.index, L.particles, L.fill_packing, L.settled_height * 1e6, L.compaction_pressure,
-                L.final_pressure, L.density_compressed, L.dem_steps, L.dem_seconds);
-    col.sinter([](double z, double t) { return lamp_like(z, t, 483.15); }, times);
-    const ParticleColumnLayer& S = col.layers().back();
-    std::printf("  sintered %.4f, band %.0f-%.0f um, neck %.3f, Z %.2f, Tmax %.1f K, lift-off %.1f um, %ld steps, "
-                "CG %ld, %.1f s\n",
-                S.density_sintered, S.band_low * 1e6, S.band_high * 1e6, S.mean_neck_ratio, S.coordination,
-                S.max_temperature, S.lift_off * 1e6, S.sinter_steps, S.solver_iterations, S.sinter_seconds);
-  }
+  for (int k = 0; k <= 8; ++k) times.push_back(0.5 * k);
+  col.sinter([&](double, double) { return T; }, times);
+  const ParticleColumnLayer& L = col.layers().back();
+  const double tau = sintering::SurfaceTension{}(T) / (ps_wlf()->viscosity(T) * s.radius) * hold;
+  const double free_neck = sintering::PokludaNeckGrowth().state(tau, 0.58).neck_ratio;
+  RecordProperty("mean_neck_over_free_pair", std::to_string(L.mean_neck_ratio / free_neck));
+  RecordProperty("densification", std::to_string(L.density_sintered - L.density_compressed));
+  RecordProperty("lift_off_um", std::to_string(L.lift_off * 1e6));
+  EXPECT_GT(L.mean_neck_ratio, 0.3 * free_neck);
+  EXPECT_LT(L.mean_neck_ratio, 1.02 * free_neck);
+  EXPECT_GT(L.density_sintered, L.density_compressed);
+  EXPECT_GT(L.lift_off, 0.0);
 }

@@ -53,6 +53,9 @@ struct ParticleColumnSettings {
   double max_approach_step = 2e-3;
   double viscosity_contrast = 1e4;
   double hold_pressure = 0.0;     // Pa on the platform while sintering; 0: the platform is held in place
+  // K: a sphere hotter than this stops the build (the powder's degradation temperature: above it the melt
+  // decomposes and flows, which no neck law describes).
+  double max_temperature = 573.15;
 };
 
 struct ParticleColumnLayer {
@@ -60,6 +63,7 @@ struct ParticleColumnLayer {
   std::size_t particles = 0;        // fresh spheres of the layer
   double fill_packing = 0.0;        // of the gap as filled
   double settled_height = 0.0;      // m, the fresh spheres' top after settling (their highest sphere top)
+  double settled_low = 0.0;         // m, and their bottom (lowest sphere bottom)
   double compaction_pressure = 0.0; // Pa, largest platform stress during the descent
   double final_pressure = 0.0;      // Pa, the platform stress after the relaxation
   double density_compressed = 0.0;  // solid fraction of the layer's band after compression

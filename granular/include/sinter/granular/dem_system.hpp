@@ -193,6 +193,7 @@ private:
   void compute_forces();
   void step(bool defer_kick);
   bool has_kinematic_ = false;  // a kinematic particle exists: the integrator leaves those alone
+  std::vector<std::uint8_t> kinematic_;  // per particle (storage order): of a kinematic type
   bool kick_deferred_ = false;  // within run() only: the last step's closing half kick is still to do
   bool ghosts_deferred_ = false;  // and, with threads and no mesh walls, its ghosts
   void build_neighbours();

@@ -47,8 +47,10 @@ public:
   static CellGrid grid(const ParticleStore& p, const PeriodicBox& box, double skin, bool& cell_too_small);
   // The list of the current positions on `g`, each pair listed in the last list keeping its history; the
   // positions become the build positions. In `parts` particle ranges run by `run`, joined in order: the list
-  // is that of the serial loop.
-  void build(const ParticleStore& p, const CellGrid& g, double skin, std::size_t parts, const PartRunner& run);
+  // is that of the serial loop. `rigid` (per particle, or null): pairs of two rigid particles (parts of one
+  // driven body, whose mutual forces act on nothing) are not listed.
+  void build(const ParticleStore& p, const CellGrid& g, double skin, std::size_t parts, const PartRunner& run,
+             const std::uint8_t* rigid = nullptr);
   // After the storage was permuted (new index k holds old index order[k]; rank is the inverse): the list and
   // its history in the new numbering, rows sorted, and the build positions permuted alike.
   void renumber(const std::vector<std::int32_t>& order, const std::vector<std::int32_t>& rank);

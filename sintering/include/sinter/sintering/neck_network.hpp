@@ -87,9 +87,11 @@ struct NeckStepReport {
 
 class NeckNetwork {
 public:
+  // `contacts`: necks carried over from an earlier network of the same particles (their approach kept); any
+  // other touching pair becomes a new contact at overlap_to_approach * overlap / a0.
   NeckNetwork(NeckNetworkParticles particles, NeckNetworkSettings settings,
               std::shared_ptr<const NeckContactLaw> law, std::shared_ptr<const ViscosityModel> viscosity,
-              SurfaceTension gamma);
+              SurfaceTension gamma, std::span<const NeckContact> contacts = {});
   ~NeckNetwork();
   NeckNetwork(NeckNetwork&&) noexcept;
   NeckNetwork& operator=(NeckNetwork&&) noexcept;
@@ -101,6 +103,7 @@ public:
   NeckStepReport advance(double duration);
 
   void set_temperatures(std::span<const double> T);
+  void set_motions(std::span<const ParticleMotion> motion);
   const NeckNetworkParticles& particles() const;
   std::span<const NeckContact> contacts() const;
   std::array<double, 3> period() const;  // current periodic lengths
