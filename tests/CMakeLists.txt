@@ -41,7 +41,7 @@ gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_unit_tes
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
 foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer deposition branch cases lock xct
-          checkpoint_integrity)
+          checkpoint_integrity column)
   add_test(NAME cli.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})

@@ -166,6 +166,7 @@ Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs input
     cs.viscosity_contrast = c.number("viscosity_contrast");
     cs.hold_pressure = c.number("hold_pressure");
     cs.max_temperature = ctx_.powder_sintering->degradation_temperature;
+    cs.network_strain_limit = c.number("network_strain_limit");
     column_two_way_ = c.text("coupling") == "two_way";
     column_ = std::make_unique<ParticleColumn>(cs, sintering::make_neck_contact_law(c.text("contact_law")),
                                                ctx_.powder_sintering->viscosity,

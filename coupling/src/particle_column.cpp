@@ -210,6 +210,7 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
   ns.viscosity_contrast = s_.viscosity_contrast;
   // Necks start at the touching point: the DEM's overlap belongs to its softened modulus.
   ns.overlap_to_approach = 0.0;
+  if (s_.network_strain_limit > 0.0) ns.approach_limit = 2.0 * s_.network_strain_limit;
   sintering::NeckNetwork net(std::move(p), ns, law_, viscosity_, gamma_, contacts_);
   const double no_flow = viscosity_->no_flow_below();
   std::vector<double> T(n);

@@ -85,7 +85,10 @@ const FileSchema& scene_schema() {
               .range(0.0, 0.1).above(0.0),
           number("viscosity_contrast", 1e4, "", "bound on the ratio of the stiffest to the most fluid neck").at_least(1.0),
           number("hold_pressure", 0.0, "Pa", "platform pressure while sintering; 0: the platform is held")
-              .at_least(0.0)}},
+              .at_least(0.0),
+          number("network_strain_limit", 0.0, "",
+                 "a neck stops flowing at this linear shrinkage (2x it in h/a0), as a crosslinked network; 0: none")
+              .range(0.0, 0.5)}},
         {"output", "What is written.",
          {number("interval", 1.0, "s", "timeseries sampling interval").above(0.0)}},
     };

@@ -299,7 +299,7 @@ struct NeckNetwork::Impl {
       for (int a = 0; a < 3; ++a) normal[c][a] = branch[c][a] / d;
       a0[c] = pair_radius(k.i, k.j);
       temp[c] = 0.5 * (p.temperature[k.i] + p.temperature[k.j]);
-      eta[c] = viscosity->viscosity(temp[c]);
+      eta[c] = k.approach >= s.approach_limit ? std::numeric_limits<double>::infinity() : viscosity->viscosity(temp[c]);
       if (std::isfinite(eta[c])) eta_min = std::min(eta_min, eta[c]);
       state[c] = law->at_approach(k.approach);
     }
@@ -423,6 +423,7 @@ NeckNetwork::NeckNetwork(NeckNetworkParticles particles, NeckNetworkSettings set
   if (!(m.s.tangential_ratio > 0.0)) throw std::invalid_argument("neck network: tangential_ratio must be > 0");
   if (!(m.s.max_approach_step > 0.0)) throw std::invalid_argument("neck network: max_approach_step must be > 0");
   if (!(m.s.viscosity_contrast >= 1.0)) throw std::invalid_argument("neck network: viscosity_contrast must be >= 1");
+  if (!(m.s.approach_limit > 0.0)) throw std::invalid_argument("neck network: approach_limit must be > 0");
   for (int a = 0; a < 3; ++a) {
     if (!(m.s.period[a] >= 0.0)) throw std::invalid_argument("neck network: periodic lengths must be >= 0");
     if (m.s.free_strain[a] && !(m.s.period[a] > 0.0))

@@ -272,3 +272,18 @@ TEST(NeckNetwork, APlatformLoadSpeedsTheBedsCompactionLinearly) {
   EXPECT_GT(rate[1], rate[0]);
   EXPECT_NEAR(rate[3] - rate[2], rate[2] - rate[1], 1e-6 * (rate[2] - rate[1]));
 }
+
+// The network limit: a neck that has approached u_limit stops flowing; two spheres held past it end within one
+// step (max_approach_step) beyond the limit, where the unlimited pair goes on (u = 0.30 at tau = 0.3).
+TEST(NeckNetwork, ANeckStopsAtTheApproachLimit) {
+  NeckNetworkParticles p;
+  p.push_back(0.0, 0.0, 0.0, kA0, kT, ParticleMotion::Fixed);
+  p.push_back(2.0 * kA0, 0.0, 0.0, kA0, kT, ParticleMotion::Free);
+  NeckNetworkSettings s;
+  s.approach_limit = 2.0 * 0.0314;  // the continuum cases' network_strain_limit
+  s.max_approach_step = 1e-3;
+  NeckNetwork net(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
+  net.advance(0.3 / clock_rate());
+  EXPECT_GE(net.contacts()[0].approach, s.approach_limit);
+  EXPECT_LE(net.contacts()[0].approach, s.approach_limit + s.max_approach_step);
+}

@@ -53,6 +53,7 @@ struct ParticleColumnSettings {
   double max_approach_step = 2e-3;
   double viscosity_contrast = 1e4;
   double hold_pressure = 0.0;     // Pa on the platform while sintering; 0: the platform is held in place
+  double network_strain_limit = 0.0;  // a neck stops at this linear shrinkage (u = 2 x it); 0: the textbook melt
   // K: a sphere hotter than this stops the build (the powder's degradation temperature: above it the melt
   // decomposes and flows, which no neck law describes).
   double max_temperature = 573.15;

@@ -65,6 +65,9 @@ struct NeckNetworkSettings {
   // then at most 1/viscosity_contrast of the fluid contacts' (reported as capped_contacts).
   double viscosity_contrast = 1e4;
   double overlap_to_approach = 1.0;   // a contact found at overlap delta starts at u = this * delta / a0
+  // A neck that has approached this far stops flowing (a crosslinked network's arrest, the continuum model's
+  // network_strain_limit: u = 2 dL/L0 for a pair): it gets the viscosity bound above. Infinite: none.
+  double approach_limit = std::numeric_limits<double>::infinity();
   double solver_tolerance = 1e-10;    // relative residual
   int solver_max_iterations = 20000;
 };

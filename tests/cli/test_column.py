@@ -1,0 +1,68 @@
+"""The particle-scale build (docs/column.md) end to end: a one-layer column runs, writes column.h5 (which sinter
+xct reads as it is), column.xdmf, column_layers.csv (units in the header) and summary.json's "column", ends
+with the platform exactly where its programme puts it, and gives bitwise the same spheres twice. Bad input
+stops with exit 2, naming the key, writing nothing: a column narrower than the periodic minimum, a layer
+thinner than a diameter, a fill above 0.35, a resume; a lamp that heats the column past the powder's
+degradation temperature stops the build with exit 2 naming thermal.lamp.power."""
+import os
+
+import h5py
+import numpy as np
+
+from common import *  # noqa: F401,F403
+
+checks = 0
+scene = os.path.join(CASES, "paper_ss_column.toml")
+SMALL = FAST + ["--set", "build.layers=1", "--set", "column.width=0.8e-3"]
+
+outs = []
+for k in range(2):
+    d = tmpdir(f"column_{k}")
+    r = run("run", scene, "--out", d, "-q", *SMALL)
+    checks += 1
+    expect(r.returncode == 0, f"column run: rc {r.returncode}: {r.stderr[-800:]}")
+    outs.append(d)
+d = outs[0]
+for f in ("column.h5", "column.xdmf", "column_layers.csv", "summary.json"):
+    checks += 1
+    expect(os.path.exists(os.path.join(d, f)), f"column run: {f} missing")
+s = load_summary(d)
+col = s.get("column", {})
+checks += 1
+expect(len(col.get("layers", [])) == 1 and col["units"]["density_sintered"] == "1", f"summary column: {col}")
+checks += 1
+expect(abs(col["platform_height"] - 500e-6) < 1e-12, f"platform at {col.get('platform_height')} m, expected 500e-6")
+header = open(os.path.join(d, "column_layers.csv")).readline()
+checks += 1
+expect("density_sintered[1]" in header and "compaction_pressure[Pa]" in header, f"column_layers.csv header: {header}")
+with h5py.File(os.path.join(outs[0], "column.h5")) as a, h5py.File(os.path.join(outs[1], "column.h5")) as b:
+    checks += 1
+    expect(a["/x"].shape[0] == col["particles"] and a["/radius"].attrs["units"] in ("m", b"m"),
+           f"column.h5: {a['/x'].shape} spheres, summary {col['particles']}")
+    checks += 1
+    expect(all(np.array_equal(a[k][:], b[k][:]) for k in ("/x", "/y", "/z", "/neck_radius")),
+           "two runs of one scene and seed gave different spheres")
+x = tmpdir("column_xct")
+r = run("xct", os.path.join(d, "column.h5"), "--out", x)
+checks += 1
+expect(r.returncode == 0 and os.path.exists(os.path.join(x, "summary.json")), f"sinter xct column.h5: {r.stderr[-500:]}")
+
+# Bad input: exit 2, the key named, nothing written.
+for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
+                  (["--set", "compression.descent=950e-6"], "compression.descent"),
+                  (["--set", "column.fill_packing=0.4"], "column.fill_packing")):
+    o = os.path.join(tmpdir("column_bad"), "out")
+    r = run("run", scene, "--out", o, "-q", *SMALL, *args)
+    checks += 1
+    expect(r.returncode == 2 and key in r.stderr and not os.path.exists(o),
+           f"{args}: rc {r.returncode}, wrote {os.path.exists(o)}: {r.stderr[-400:]}")
+r = run("run", "--resume", d, "-q")
+checks += 1
+expect(r.returncode == 2 and "cannot resume a particle-column build" in r.stderr, f"resume: rc {r.returncode}: {r.stderr[-400:]}")
+
+o = tmpdir("column_hot")
+r = run("run", scene, "--out", o, "-q", *SMALL, "--set", "thermal.lamp.power=1e5")
+checks += 1
+expect(r.returncode == 2 and "thermal.lamp.power" in r.stderr and "degradation temperature" in r.stderr
+       and not os.path.exists(os.path.join(o, "summary.json")), f"lamp 1e5 W: rc {r.returncode}: {r.stderr[-600:]}")
+finish("cli.column", checks)
