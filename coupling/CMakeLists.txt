@@ -18,6 +18,7 @@ add_library(sinter_coupling STATIC
   src/dem_checkpoint.cpp
   src/dem_run.cpp
   src/particle_column.cpp
+  src/column_state.cpp
   src/models/uniform_deposition.cpp
   src/models/dem_deposition.cpp
   src/models/library_deposition.cpp

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "sinter/coupling/atomic_file.hpp"
@@ -14,37 +16,6 @@ namespace sinter::app {
 using coupling::ParticleColumn;
 using coupling::ParticleColumnLayer;
 
-namespace {
-struct Field {
-  const char* name;
-  double (*get)(const ParticleColumnLayer&);
-  const char* unit;
-};
-// One table for summary.json's column.layers[] and column_layers.csv.
-const Field kFields[] = {
-    {"index", [](const ParticleColumnLayer& l) { return static_cast<double>(l.index); }, "1"},
-    {"particles", [](const ParticleColumnLayer& l) { return static_cast<double>(l.particles); }, "1"},
-    {"fill_packing", [](const ParticleColumnLayer& l) { return l.fill_packing; }, "1"},
-    {"settled_height", [](const ParticleColumnLayer& l) { return l.settled_height; }, "m"},
-    {"settled_low", [](const ParticleColumnLayer& l) { return l.settled_low; }, "m"},
-    {"compaction_pressure", [](const ParticleColumnLayer& l) { return l.compaction_pressure; }, "Pa"},
-    {"final_pressure", [](const ParticleColumnLayer& l) { return l.final_pressure; }, "Pa"},
-    {"density_compressed", [](const ParticleColumnLayer& l) { return l.density_compressed; }, "1"},
-    {"density_sintered", [](const ParticleColumnLayer& l) { return l.density_sintered; }, "1"},
-    {"band_low", [](const ParticleColumnLayer& l) { return l.band_low; }, "m"},
-    {"band_high", [](const ParticleColumnLayer& l) { return l.band_high; }, "m"},
-    {"mean_neck_ratio", [](const ParticleColumnLayer& l) { return l.mean_neck_ratio; }, "1"},
-    {"coordination", [](const ParticleColumnLayer& l) { return l.coordination; }, "1"},
-    {"max_temperature", [](const ParticleColumnLayer& l) { return l.max_temperature; }, "K"},
-    {"lift_off", [](const ParticleColumnLayer& l) { return l.lift_off; }, "m"},
-    {"dem_steps", [](const ParticleColumnLayer& l) { return static_cast<double>(l.dem_steps); }, "1"},
-    {"sinter_steps", [](const ParticleColumnLayer& l) { return static_cast<double>(l.sinter_steps); }, "1"},
-    {"solver_iterations", [](const ParticleColumnLayer& l) { return static_cast<double>(l.solver_iterations); }, "1"},
-    {"dem_seconds", [](const ParticleColumnLayer& l) { return l.dem_seconds; }, "s"},
-    {"sinter_seconds", [](const ParticleColumnLayer& l) { return l.sinter_seconds; }, "s"},
-};
-}  // namespace
-
 nlohmann::ordered_json column_summary(const ParticleColumn& column) {
   nlohmann::ordered_json j;
   const auto& s = column.settings();
@@ -54,12 +25,12 @@ nlohmann::ordered_json column_summary(const ParticleColumn& column) {
   j["necks"] = column.contacts().size();
   j["platform_height"] = column.platform_height();
   nlohmann::ordered_json units;
-  for (const Field& f : kFields) units[f.name] = f.unit;
+  for (const auto& f : coupling::column_layer_fields()) units[f.name] = f.unit;
   j["units"] = units;
   nlohmann::ordered_json layers = nlohmann::ordered_json::array();
   for (const ParticleColumnLayer& l : column.layers()) {
     nlohmann::ordered_json row;
-    for (const Field& f : kFields) row[f.name] = f.get(l);
+    for (const auto& f : coupling::column_layer_fields()) row[f.name] = coupling::column_layer_value(l, f);
     layers.push_back(row);
   }
   j["layers"] = layers;
@@ -68,12 +39,13 @@ nlohmann::ordered_json column_summary(const ParticleColumn& column) {
 
 std::string column_layers_csv(const ParticleColumn& column) {
   std::string out;
-  for (const Field& f : kFields) out += fmt::format("{}{}[{}]", out.empty() ? "" : ",", f.name, f.unit);
+  for (const auto& f : coupling::column_layer_fields())
+    out += fmt::format("{}{}[{}]", out.empty() ? "" : ",", f.name, f.unit);
   out += "\n";
   for (const ParticleColumnLayer& l : column.layers()) {
     bool first = true;
-    for (const Field& f : kFields) {
-      out += fmt::format("{}{:.17g}", first ? "" : ",", f.get(l));
+    for (const auto& f : coupling::column_layer_fields()) {
+      out += fmt::format("{}{:.17g}", first ? "" : ",", coupling::column_layer_value(l, f));
       first = false;
     }
     out += "\n";
@@ -82,34 +54,67 @@ std::string column_layers_csv(const ParticleColumn& column) {
 }
 
 void write_column_outputs(const std::filesystem::path& dir, const ParticleColumn& column) {
-  const auto n = column.x().size();
   const double W = column.settings().width;
-  // Necks as sinter xct reads them: pairs that touch directly, not through the periodic faces (a neck drawn
-  // between a pair's stored positions would cross the column), and with a radius > 0.
+  // The spheres, then the periodic images of those that cross a lateral face, so that the box [0, W)^2 holds
+  // all the solid it has (sinter xct images a box: --box 0,W,0,W,...); /image_of names each image's sphere.
+  std::vector<double> x(column.x().begin(), column.x().end()), y(column.y().begin(), column.y().end());
+  std::vector<double> z(column.z().begin(), column.z().end()), r(column.radius().begin(), column.radius().end());
+  std::vector<double> T(column.temperature().begin(), column.temperature().end());
+  std::vector<std::int32_t> layer(column.layer_of().begin(), column.layer_of().end());
+  const std::size_t n = x.size();
+  std::vector<std::int64_t> image_of(n, -1);
+  std::map<std::tuple<std::size_t, int, int>, std::size_t> image;  // (sphere, shift x, shift y) -> index
+  for (std::size_t i = 0; i < n; ++i)
+    for (int sx = -1; sx <= 1; ++sx)
+      for (int sy = -1; sy <= 1; ++sy) {
+        if (sx == 0 && sy == 0) continue;
+        const double px = x[i] + sx * W, py = y[i] + sy * W;
+        if (px + r[i] <= 0.0 || px - r[i] >= W || py + r[i] <= 0.0 || py - r[i] >= W) continue;
+        image[{i, sx, sy}] = x.size();
+        x.push_back(px);
+        y.push_back(py);
+        z.push_back(z[i]);
+        r.push_back(r[i]);
+        T.push_back(T[i]);
+        layer.push_back(layer[i]);
+        image_of.push_back(static_cast<std::int64_t>(i));
+      }
+  // Necks as sinter xct reads them (radius > 0): between the two spheres, or between a sphere and the image of
+  // its partner across a face, and the mirror neck of that pair's other image when it is in the box too.
   std::vector<std::int64_t> ni, nj;
   std::vector<double> na, nu;
-  for (const auto& c : column.contacts()) {
-    const double dx = column.x()[c.i] - column.x()[c.j], dy = column.y()[c.i] - column.y()[c.j];
-    if (std::abs(dx) > 0.5 * W || std::abs(dy) > 0.5 * W || !(c.neck_radius > 0.0)) continue;
-    ni.push_back(c.i);
-    nj.push_back(c.j);
-    na.push_back(c.neck_radius);
+  auto add = [&](std::size_t a, std::size_t b, const sinter::sintering::NeckContact& c) {
+    ni.push_back(static_cast<std::int64_t>(a));
+    nj.push_back(static_cast<std::int64_t>(b));
+    // A neck past x = r (late coalescence, r (theta) sin(theta) up to 2^(1/3)) is drawn at the sphere's radius.
+    na.push_back(std::min(c.neck_radius, std::min(r[a], r[b])));
     nu.push_back(c.approach);
+  };
+  for (const auto& c : column.contacts()) {
+    if (!(c.neck_radius > 0.0)) continue;
+    const int sx = static_cast<int>(std::lround((x[c.i] - x[c.j]) / W)), sy = static_cast<int>(std::lround((y[c.i] - y[c.j]) / W));
+    if (sx == 0 && sy == 0) {
+      add(c.i, c.j, c);
+      continue;
+    }
+    if (auto it = image.find({c.j, sx, sy}); it != image.end()) add(c.i, it->second, c);
+    if (auto it = image.find({c.i, -sx, -sy}); it != image.end()) add(it->second, c.j, c);
   }
-  std::vector<std::int32_t> layer(column.layer_of().begin(), column.layer_of().end());
-  auto vec = [](std::span<const double> s) { return std::vector<double>(s.begin(), s.end()); };
   coupling::write_h5_atomic(dir / "column.h5", [&](coupling::H5File& f) {
     f.attribute("/", "description",
                 std::string("sinter particle column at the end of the build: spheres periodic in x and y over "
-                            "[0, width); z = 0 at the window's face, the part above"));
+                            "[0, width), then the images of those crossing a lateral face (/image_of >= 0); z = 0 "
+                            "at the window's face, the part above"));
     f.attribute("/", "width", W);
     f.attribute("/", "platform_height", column.platform_height());
-    f.write("/x", vec(column.x()), "m");
-    f.write("/y", vec(column.y()), "m");
-    f.write("/z", vec(column.z()), "m");
-    f.write("/radius", vec(column.radius()), "m");
+    f.attribute("/", "spheres", static_cast<std::int64_t>(n));
+    f.write("/x", x, "m");
+    f.write("/y", y, "m");
+    f.write("/z", z, "m");
+    f.write("/radius", r, "m");
     f.write("/layer", layer, "1 (1-based, the first layer printed is 1)");
-    f.write("/temperature", vec(column.temperature()), "K (at the end of the last cycle)");
+    f.write("/temperature", T, "K (at the end of the last cycle)");
+    f.write("/image_of", image_of, "1 (the sphere an image repeats; -1 for the spheres themselves)");
     f.write("/neck_i", ni, "1 (particle index)");
     f.write("/neck_j", nj, "1 (particle index)");
     f.write("/neck_radius", na, "m");
@@ -127,7 +132,7 @@ void write_column_outputs(const std::filesystem::path& dir, const ParticleColumn
       "      <Attribute Name=\"layer\" Center=\"Node\"><DataItem Dimensions=\"{0}\" NumberType=\"Int\" Format=\"HDF\">column.h5:/layer</DataItem></Attribute>\n"
       "      <Attribute Name=\"temperature\" Center=\"Node\"><DataItem Dimensions=\"{0}\" Format=\"HDF\">column.h5:/temperature</DataItem></Attribute>\n"
       "    </Grid>\n  </Domain>\n</Xdmf>\n",
-      n);
+      x.size());
   coupling::write_text_atomic(dir / "column.xdmf", xdmf);
   coupling::write_text_atomic(dir / "column_layers.csv", column_layers_csv(column));
 }

@@ -404,6 +404,73 @@ std::string describe_build_checkpoint(const std::filesystem::path& path) {
   }
 }
 
+namespace {
+// The particle column (coupling/column_state.hpp) under /column: spheres, necks and the layers' records.
+void write_column_state(H5File& f, const coupling::ColumnState& c) {
+  f.create_group("/column");
+  f.attribute("/column", "platform_z", c.platform_z);
+  f.write("/column/x", c.x, "m");
+  f.write("/column/y", c.y, "m");
+  f.write("/column/z", c.z, "m");
+  f.write("/column/radius", c.radius, "m");
+  f.write("/column/temperature", c.temperature, "K");
+  f.write("/column/layer", c.layer, "1");
+  std::vector<std::int64_t> ni, nj;
+  std::vector<double> nu, na;
+  for (const auto& k : c.necks) {
+    ni.push_back(k.i);
+    nj.push_back(k.j);
+    nu.push_back(k.approach);
+    na.push_back(k.neck_radius);
+  }
+  f.write("/column/neck_i", ni, "1");
+  f.write("/column/neck_j", nj, "1");
+  f.write("/column/neck_approach", nu, "1");
+  f.write("/column/neck_radius", na, "m");
+  f.create_group("/column/layers");
+  for (const auto& field : coupling::column_layer_fields()) {
+    std::vector<double> v;
+    for (const auto& l : c.layers) v.push_back(coupling::column_layer_value(l, field));
+    f.write(std::string("/column/layers/") + field.name, v, field.unit);
+  }
+}
+
+coupling::ColumnState read_column_state(const H5File& f, const std::filesystem::path& path) {
+  coupling::ColumnState c;
+  c.platform_z = f.attribute_double("/column", "platform_z");
+  c.x = f.read_doubles("/column/x");
+  c.y = f.read_doubles("/column/y");
+  c.z = f.read_doubles("/column/z");
+  c.radius = f.read_doubles("/column/radius");
+  c.temperature = f.read_doubles("/column/temperature");
+  c.layer = f.read_int32("/column/layer");
+  const auto ni = f.read_int64("/column/neck_i"), nj = f.read_int64("/column/neck_j");
+  const auto nu = f.read_doubles("/column/neck_approach"), na = f.read_doubles("/column/neck_radius");
+  if (nj.size() != ni.size() || nu.size() != ni.size() || na.size() != ni.size())
+    throw coupling::CheckpointRefused(path.string() + ": its contents are inconsistent: its /column neck arrays differ in length");
+  const auto n = static_cast<std::int64_t>(c.x.size());
+  for (std::size_t k = 0; k < ni.size(); ++k) {
+    if (ni[k] < 0 || nj[k] < 0 || ni[k] >= n || nj[k] >= n || ni[k] == nj[k])
+      throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: /column neck {} joins {} and {}, not two of {} spheres", path.string(), k, ni[k], nj[k], n));
+    sinter::sintering::NeckContact nc;
+    nc.i = static_cast<std::uint32_t>(ni[k]);
+    nc.j = static_cast<std::uint32_t>(nj[k]);
+    nc.approach = nu[k];
+    nc.neck_radius = na[k];
+    c.necks.push_back(nc);
+  }
+  std::size_t rows = 0;
+  for (const auto& field : coupling::column_layer_fields()) {
+    const auto v = f.read_doubles(std::string("/column/layers/") + field.name);
+    if (field.name == std::string("index")) rows = v.size(), c.layers.resize(rows);
+    if (v.size() != rows)
+      throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: /column/layers/{} has {} rows, not {}", path.string(), field.name, v.size(), rows));
+    for (std::size_t k = 0; k < rows; ++k) coupling::set_column_layer_value(c.layers[k], field, v[k]);
+  }
+  return c;
+}
+}  // namespace
+
 void write_checkpoint(const std::filesystem::path& path, const BuildState& s, const std::string& hash,
                       double wall_seconds, const std::vector<InputFile>& files, CheckpointSegments* known) {
   CheckpointSegments local;
@@ -430,7 +497,7 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     check_build_state(r, tmp);
     if (r.layers_done != s.layers_done || r.cells.size() != s.cells.size() ||
         got.rows + r.timeseries.size() != s.timeseries.size() || got.crc.size() != sealed ||
-        !std::equal(got.crc.begin(), got.crc.end(), segments->crc.begin()))
+        !std::equal(got.crc.begin(), got.crc.end(), segments->crc.begin()) || !(r.column == s.column))
       throw std::runtime_error("it reads back with other contents than were written");
   };
   coupling::write_checkpoint_file(path, build_checkpoint_schema(), [&](H5File& f) {
@@ -495,6 +562,7 @@ void write_checkpoint(const std::filesystem::path& path, const BuildState& s, co
     f.write("/layers/deposited_local_mean", local_mean, "1");
     f.write("/layers/deposited_local_std", local_std, "1");
     f.write("/layers/deposited_coverage", coverage, "1");
+    if (!s.column.empty()) write_column_state(f, s.column);
     std::vector<std::int64_t> crcs(segments->crc.begin(), segments->crc.begin() + static_cast<std::ptrdiff_t>(sealed));
     f.write("/timeseries_segments", crcs, "1 (CRC-32 of checkpoint.segments/timeseries_K.h5, K = 0, 1, ...)");
     f.attribute("/timeseries_segments", "rows", static_cast<std::int64_t>(kSegmentRows));
@@ -517,6 +585,24 @@ void check_build_state(const BuildState& s, const std::filesystem::path& path) {
     bad(fmt::format("layers_done = {} but /layers holds {} layers", s.layers_done, s.layers.size()));
   if (!std::isfinite(s.time) || s.time < 0.0) bad(fmt::format("time = {}", s.time));
   if (!std::isfinite(s.platform_position)) bad("platform_position is not finite");
+  if (!s.column.empty()) {
+    const auto& col = s.column;
+    const std::size_t n = col.x.size();
+    for (const std::size_t m : {col.y.size(), col.z.size(), col.radius.size(), col.temperature.size(), col.layer.size()})
+      if (m != n) bad(fmt::format("the /column sphere arrays differ in length ({} and {})", n, m));
+    if (col.layers.size() != static_cast<std::size_t>(s.layers_done))
+      bad(fmt::format("layers_done = {} but /column/layers holds {}", s.layers_done, col.layers.size()));
+    if (!std::isfinite(col.platform_z)) bad("the column's platform_z is not finite");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(col.x[i]) || !std::isfinite(col.y[i]) || !std::isfinite(col.z[i]) || !(col.radius[i] > 0.0) ||
+          !std::isfinite(col.radius[i]) || !(col.temperature[i] > 0.0) || !std::isfinite(col.temperature[i]))
+        bad(fmt::format("column sphere {} has a non-finite position, radius or temperature", i));
+      if (col.layer[i] < 1 || col.layer[i] > s.layers_done) bad(fmt::format("column sphere {} is of layer {}", i, col.layer[i]));
+    }
+    for (const auto& k : col.necks)
+      if (!std::isfinite(k.approach) || !std::isfinite(k.neck_radius) || k.neck_radius < 0.0)
+        bad(fmt::format("a column neck of spheres {} and {} has approach {} and radius {}", k.i, k.j, k.approach, k.neck_radius));
+  }
   const auto& c = s.cells;
   const std::size_t n = c.thickness.size();
   for (const std::size_t m : {c.body.size(), c.layer.size(), c.initial_packing.size(), c.packing.size(), c.tau.size(),
@@ -598,6 +684,7 @@ BuildState read_checkpoint_contents(const std::filesystem::path& path, const std
   s.solver_jacobian_evals = solver.size() > 5 ? solver.at(5) : 0;  // older checkpoints: not counted
   s.solver_linear_setups = solver.size() > 6 ? solver.at(6) : 0;
   if (f.has_attribute("/solver", "linear_solver")) s.solver_linear_solver = f.attribute_string("/solver", "linear_solver");
+  if (f.exists("/column")) s.column = read_column_state(f, path);
   auto& c = s.cells;
   c.thickness = f.read_doubles("/cells/thickness");
   c.body = f.read_int32("/cells/body");

@@ -188,9 +188,6 @@ int run_command(const RunOptions& o) {
       fmt::print(stderr, "note: {} was locked by a run that did not end normally ({}); taken over\n", o.out.string(),
                  lock->stale_holder());
   };
-  if (o.resume && build->particle_column())
-    throw InputError(o.out.string() + ": cannot resume a particle-column build (column.fidelity = \"particles\"): its "
-                     "spheres and necks are not checkpointed; run it again from the start (docs/column.md)");
   if (o.resume) {
     if (state.layers_done > build->total_layers())
       throw InputError(fmt::format("cannot resume: {}: its contents are inconsistent: layers_done = {} but the scene "

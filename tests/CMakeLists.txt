@@ -46,7 +46,7 @@ foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer depos
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})
 endforeach()
-set_tests_properties(cli.cases PROPERTIES LABELS long)
+set_tests_properties(cli.cases cli.column PROPERTIES LABELS long)
 # A full disk (a tmpfs mounted for the test; skipped where it cannot be mounted).
 add_test(NAME cli.disk_full
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_disk_full.py ${SINTER_EXE} ${PROJECT_SOURCE_DIR})

@@ -292,6 +292,8 @@ void Build::record(BuildState& state, const char* stage, double lamp_power, int 
 
 void Build::run(BuildState& state, BuildObserver& observer) {
   if (ctx_.validate_only) throw std::logic_error("Build::run on a build made only to validate its scene");
+  // A resumed particle build continues from the column its checkpoint holds (empty at the start).
+  if (column_) column_->restore(state.column);
   while (state.layers_done < layers_) run_layer(state, observer);
 }
 
@@ -470,6 +472,7 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
     if (c.body[i] == kLayer && c.peak_temperature[i] > t_bad)
       state.layers[static_cast<std::size_t>(c.layer[i] - 1)].overheated_thickness += c.thickness[i];
   state.layers_done = k;
+  if (column_) state.column = column_->state();
   record(state, "rise", 0.0, k);
   observer.on_layer_done(state);
 }

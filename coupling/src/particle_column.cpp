@@ -52,27 +52,40 @@ ParticleColumn::ParticleColumn(ParticleColumnSettings settings, std::shared_ptr<
 
 ParticleColumn::~ParticleColumn() = default;
 
+void ParticleColumn::restore(ColumnState state) {
+  const std::size_t n = state.size();
+  if (state.y.size() != n || state.z.size() != n || state.radius.size() != n || state.temperature.size() != n ||
+      state.layer.size() != n)
+    throw std::invalid_argument("particle column: the state's sphere arrays differ in length");
+  for (const auto& c : state.necks)
+    if (c.i >= n || c.j >= n || c.i == c.j) throw std::invalid_argument("particle column: a neck names no pair of spheres");
+  for (std::size_t i = 0; i < n; ++i)
+    if (state.layer[i] < 1 || state.layer[i] > static_cast<std::int32_t>(state.layers.size()))
+      throw std::invalid_argument("particle column: a sphere's layer is not one of the state's layers");
+  st_ = std::move(state);
+}
+
 ParticleColumnLayer& ParticleColumn::place_layer() {
   const auto t0 = std::chrono::steady_clock::now();
   ParticleColumnLayer L;
-  L.index = static_cast<int>(layers_.size()) + 1;
+  L.index = static_cast<int>(st_.layers.size()) + 1;
   const double W = s_.width, r = s_.radius, d = 2.0 * r;
 
   // Rise: the part and the platform together.
-  platform_z_ += s_.rise;
-  for (double& z : z_) z += s_.rise;
-  const std::size_t n_part = x_.size();
-  double part_bottom = platform_z_;
-  for (std::size_t i = 0; i < n_part; ++i) part_bottom = std::min(part_bottom, z_[i] - r_[i]);
+  st_.platform_z += s_.rise;
+  for (double& z : st_.z) z += s_.rise;
+  const std::size_t n_part = st_.x.size();
+  double part_bottom = st_.platform_z;
+  for (std::size_t i = 0; i < n_part; ++i) part_bottom = std::min(part_bottom, st_.z[i] - st_.radius[i]);
 
   // The part's spheres the fresh ones can reach: within 3 d of its lowest point.
   std::vector<std::size_t> near;
   for (std::size_t i = 0; i < n_part; ++i)
-    if (z_[i] - r_[i] < part_bottom + 3.0 * d) near.push_back(i);
+    if (st_.z[i] - st_.radius[i] < part_bottom + 3.0 * d) near.push_back(i);
 
   // Fill: random sequential addition in the gap, clear of the part.
   granular::InsertionRequest req;
-  req.region = {{0.0, 0.0, 0.0}, {W, W, std::min(platform_z_, part_bottom + d)}};
+  req.region = {{0.0, 0.0, 0.0}, {W, W, std::min(st_.platform_z, part_bottom + d)}};
   req.periodic[0] = req.periodic[1] = true;
   req.radius = r;
   req.count = static_cast<std::int64_t>(std::llround(s_.fill_packing * W * W * part_bottom / sphere_volume(r)));
@@ -80,21 +93,21 @@ ParticleColumnLayer& ParticleColumn::place_layer() {
   req.seed = s_.seed + static_cast<std::uint64_t>(L.index) * 7919u;
   req.blocked = [&](double px, double py, double pz, double pr) {
     for (std::size_t i : near) {
-      double dx = px - x_[i], dy = py - y_[i];
+      double dx = px - st_.x[i], dy = py - st_.y[i];
       dx -= W * std::round(dx / W);
       dy -= W * std::round(dy / W);
-      const double dz = pz - z_[i], reach = pr + r_[i];
+      const double dz = pz - st_.z[i], reach = pr + st_.radius[i];
       if (dx * dx + dy * dy + dz * dz < reach * reach) return true;
     }
     return false;
   };
   granular::ParticleStore fresh = granular::insert_random(req);
-  L.particles = fresh.size();
+  L.particles = static_cast<long>(fresh.size());
   L.fill_packing = static_cast<double>(fresh.size()) * sphere_volume(r) / (W * W * part_bottom);
 
   // DEM: the fresh spheres, the reachable part (kinematic), the window and the platform.
   granular::ParticleStore dem_p = fresh;
-  for (std::size_t i : near) dem_p.push_back(x_[i], y_[i], z_[i], r_[i], kPart);
+  for (std::size_t i : near) dem_p.push_back(st_.x[i], st_.y[i], st_.z[i], st_.radius[i], kPart);
   for (std::size_t k = 0; k < dem_p.size(); ++k) dem_p.id[k] = static_cast<std::int32_t>(k);
   granular::MaterialType powder{s_.density, s_.youngs_modulus, s_.poisson};
   granular::MaterialType part = powder;
@@ -123,7 +136,7 @@ ParticleColumnLayer& ParticleColumn::place_layer() {
     window.type = kFresh;
     dem->add_plane(window);
     granular::PlaneWall platform;
-    platform.point[2] = platform_z_;
+    platform.point[2] = st_.platform_z;
     platform.normal[2] = -1.0;
     platform.type = kFresh;
     dem->add_plane(platform);
@@ -173,31 +186,31 @@ ParticleColumnLayer& ParticleColumn::place_layer() {
   L.dem_steps = dem.steps_done();
 
   // The part moved by exactly what it was driven by; the fresh spheres are where the DEM left them.
-  const double moved = dem.plane(1).point[2] - platform_z_;
-  platform_z_ += moved;
-  for (std::size_t i = 0; i < n_part; ++i) z_[i] += moved;
+  const double moved = dem.plane(1).point[2] - st_.platform_z;
+  st_.platform_z += moved;
+  for (std::size_t i = 0; i < n_part; ++i) st_.z[i] += moved;
   const auto& q = dem.particles();
   for (std::size_t k = 0; k < fresh.size(); ++k) {
-    x_.push_back(q.x[k] - W * std::floor(q.x[k] / W));
-    y_.push_back(q.y[k] - W * std::floor(q.y[k] / W));
-    z_.push_back(q.z[k]);
-    r_.push_back(q.radius[k]);
-    T_.push_back(s_.initial_temperature);
-    layer_.push_back(L.index);
+    st_.x.push_back(q.x[k] - W * std::floor(q.x[k] / W));
+    st_.y.push_back(q.y[k] - W * std::floor(q.y[k] / W));
+    st_.z.push_back(q.z[k]);
+    st_.radius.push_back(q.radius[k]);
+    st_.temperature.push_back(s_.initial_temperature);
+    st_.layer.push_back(L.index);
   }
   L.dem_seconds = seconds_since(t0);
   measure_layer(L, false);
-  layers_.push_back(L);
-  return layers_.back();
+  st_.layers.push_back(L);
+  return st_.layers.back();
 }
 
 void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<const double> sample_times) {
-  if (layers_.empty()) throw std::logic_error("particle column: sinter before place_layer");
+  if (st_.layers.empty()) throw std::logic_error("particle column: sinter before place_layer");
   const auto t0 = std::chrono::steady_clock::now();
-  ParticleColumnLayer& L = layers_.back();
-  const std::size_t n = x_.size();
+  ParticleColumnLayer& L = st_.layers.back();
+  const std::size_t n = st_.x.size();
   sintering::NeckNetworkParticles p;
-  for (std::size_t i = 0; i < n; ++i) p.push_back(x_[i], y_[i], z_[i], r_[i], T_[i], ParticleMotion::Free);
+  for (std::size_t i = 0; i < n; ++i) p.push_back(st_.x[i], st_.y[i], st_.z[i], st_.radius[i], st_.temperature[i], ParticleMotion::Free);
   sintering::NeckNetworkSettings ns;
   ns.period = {s_.width, s_.width, 0.0};
   ns.window_z = 0.0;
@@ -211,9 +224,9 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
   // Necks start at the touching point: the DEM's overlap belongs to its softened modulus.
   ns.overlap_to_approach = 0.0;
   if (s_.network_strain_limit > 0.0) ns.approach_limit = 2.0 * s_.network_strain_limit;
-  sintering::NeckNetwork net(std::move(p), ns, law_, viscosity_, gamma_, contacts_);
+  sintering::NeckNetwork net(std::move(p), ns, law_, viscosity_, gamma_, st_.necks);
   const double no_flow = viscosity_->no_flow_below();
-  std::vector<double> T(n);
+  std::vector<double> T(st_.temperature);
   std::vector<ParticleMotion> motion(n);
   for (std::size_t k = 0; k + 1 < sample_times.size(); ++k) {
     const double ta = sample_times[k], tb = sample_times[k + 1], tm = 0.5 * (ta + tb);
@@ -232,9 +245,9 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
       // platform's face (the first layer's, on the substrate) is bonded to it.
       const bool soft = T[i] >= no_flow;
       any_flow = any_flow || soft;
-      const bool on_platform = q.z[i] + r_[i] >= platform_z_;
-      motion[i] = !on_platform && (layer_[i] == L.index || soft) ? ParticleMotion::Free : ParticleMotion::Platform;
-      if (layer_[i] == L.index) L.max_temperature = std::max(L.max_temperature, T[i]);
+      const bool on_platform = q.z[i] + st_.radius[i] >= st_.platform_z;
+      motion[i] = !on_platform && (st_.layer[i] == L.index || soft) ? ParticleMotion::Free : ParticleMotion::Platform;
+      if (st_.layer[i] == L.index) L.max_temperature = std::max(L.max_temperature, T[i]);
     }
     if (!any_flow) continue;  // nothing flows over this interval: the network would not move
     net.set_temperatures(T);
@@ -249,12 +262,12 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
   }
   const auto& q = net.particles();
   for (std::size_t i = 0; i < n; ++i) {
-    x_[i] = q.x[i];
-    y_[i] = q.y[i];
-    z_[i] = q.z[i];
-    T_[i] = T.empty() ? T_[i] : T[i];
+    st_.x[i] = q.x[i];
+    st_.y[i] = q.y[i];
+    st_.z[i] = q.z[i];
+    st_.temperature[i] = T[i];
   }
-  contacts_.assign(net.contacts().begin(), net.contacts().end());
+  st_.necks.assign(net.contacts().begin(), net.contacts().end());
   L.sinter_seconds = seconds_since(t0);
   measure_layer(L, true);
 }
@@ -262,26 +275,28 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
 void ParticleColumn::measure_layer(ParticleColumnLayer& L, bool sintered) const {
   // Spheres with no neck (rattlers, left where they were) count in the slab's volume but do not set the
   // layer's band or its gap to the window.
-  std::vector<int> per(x_.size(), 0);
+  std::vector<int> per(st_.x.size(), 0);
   double neck = 0.0;
-  std::size_t count = 0;
-  for (const auto& c : contacts_) {
+  std::size_t count = 0, late = 0;
+  for (const auto& c : st_.necks) {
     ++per[c.i];
     ++per[c.j];
-    if (layer_[c.i] == L.index || layer_[c.j] == L.index) {
+    if (st_.layer[c.i] == L.index || st_.layer[c.j] == L.index) {
       neck += c.neck_radius / s_.radius;
       ++count;
+      late += c.neck_radius > 0.5 * s_.radius;
     }
   }
+  L.late_neck_fraction = count ? static_cast<double>(late) / static_cast<double>(count) : 0.0;
   double lo = 1e300, hi = -1e300, bottom = 1e300, z_sum = 0.0, n_layer = 0.0;
-  for (std::size_t i = 0; i < x_.size(); ++i)
-    if (layer_[i] == L.index) {
+  for (std::size_t i = 0; i < st_.x.size(); ++i)
+    if (st_.layer[i] == L.index) {
       z_sum += per[i];
       n_layer += 1.0;
       if (sintered && per[i] == 0) continue;
-      lo = std::min(lo, z_[i]);
-      hi = std::max(hi, z_[i]);
-      bottom = std::min(bottom, z_[i] - r_[i]);
+      lo = std::min(lo, st_.z[i]);
+      hi = std::max(hi, st_.z[i]);
+      bottom = std::min(bottom, st_.z[i] - st_.radius[i]);
     }
   L.band_low = lo;
   L.band_high = hi;
@@ -295,7 +310,7 @@ void ParticleColumn::measure_layer(ParticleColumnLayer& L, bool sintered) const 
 
 double ParticleColumn::solid_fraction_in_slab(double z0, double z1) const {
   double v = 0.0;
-  for (std::size_t i = 0; i < z_.size(); ++i) v += sphere_slab_volume(z_[i], r_[i], z0, z1);
+  for (std::size_t i = 0; i < st_.z.size(); ++i) v += sphere_slab_volume(st_.z[i], st_.radius[i], z0, z1);
   return v / (s_.width * s_.width * (z1 - z0));
 }
 

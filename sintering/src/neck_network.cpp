@@ -66,8 +66,12 @@ struct NeckNetwork::Impl {
   std::vector<NeckContactState> state;
   std::vector<int> dof;  // 3 per particle: its velocity component's unknown, or -1
   std::vector<Vec3> velocity, force;
-  std::vector<std::uint8_t> on_window;
+  std::vector<std::uint8_t> rigid, window, touching;  // per contact; per group root (window, touching)
+  std::vector<ParticleMotion> motion, group_motion;      // per sphere: its group's; per group root
+  std::vector<int> group_dof, component;
+  std::vector<double> group_force;
   std::vector<int> parent;
+  std::vector<std::uint8_t> anchored, root_anchored, root_pinned;
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::VectorXd q, rhs;
   int platform_dof = -1;
@@ -190,41 +194,78 @@ struct NeckNetwork::Impl {
     while (parent[a] != a) a = parent[a] = parent[parent[a]];
     return a;
   }
+  int find_component(int a) {
+    while (component[a] != a) a = component[a] = component[component[a]];
+    return a;
+  }
 
-  // Unknown numbering. Free particles on the window have no vertical unknown; a cluster of free particles
-  // that touches nothing fixed (a rattler, or a fully periodic packing) has one particle pinned, which
-  // removes its rigid translation from the system (it has no other null mode while beta > 0).
-  int number_unknowns(std::size_t& pinned) {
+  // Rigid groups: spheres joined by necks that cannot flow (colder than the flow range, or at the network
+  // limit) move as one, with one velocity (spheres do not rotate). A group holding a platform-bound or fixed
+  // sphere is bound likewise. Solving for groups rather than putting an infinite viscosity between spheres
+  // keeps the system's condition number that of the flowing necks. Once per step.
+  void form_groups() {
     const std::size_t n = p.size();
     parent.resize(n);
     std::iota(parent.begin(), parent.end(), 0);
-    std::vector<std::uint8_t> anchored(n, 0);
-    for (const NeckContact& k : contacts) {
-      const bool fi = p.motion[k.i] == ParticleMotion::Free, fj = p.motion[k.j] == ParticleMotion::Free;
-      if (fi && fj) parent[find(static_cast<int>(k.i))] = find(static_cast<int>(k.j));
-      else if (fi) anchored[k.i] = 1;
-      else if (fj) anchored[k.j] = 1;
+    for (std::size_t c = 0; c < contacts.size(); ++c)
+      if (rigid[c]) parent[find(static_cast<int>(contacts[c].i))] = find(static_cast<int>(contacts[c].j));
+    group_motion.assign(n, ParticleMotion::Free);
+    for (std::size_t i = 0; i < n; ++i) {
+      ParticleMotion& g = group_motion[static_cast<std::size_t>(find(static_cast<int>(i)))];
+      if (p.motion[i] == ParticleMotion::Fixed || (p.motion[i] == ParticleMotion::Platform && g == ParticleMotion::Free))
+        g = p.motion[i];
     }
-    std::vector<std::uint8_t> root_anchored(n, 0), root_pinned(n, 0);
+    motion.resize(n);
+    for (std::size_t i = 0; i < n; ++i) motion[i] = group_motion[static_cast<std::size_t>(find(static_cast<int>(i)))];
+    // The window: a free group touching it starts held by it (the active set below releases it).
+    window.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i)
-      if (anchored[i]) root_anchored[find(static_cast<int>(i))] = 1;
-    dof.assign(3 * n, -1);
+      if (motion[i] == ParticleMotion::Free && p.z[i] - p.radius[i] <= s.window_z)
+        window[static_cast<std::size_t>(find(static_cast<int>(i)))] = 1;
+  }
+
+  // Unknown numbering, per round of the window's active set: three per free group (two on the window). A set
+  // of free groups joined by flowing necks that touches nothing bound (a rattler, or a fully periodic packing)
+  // has one group pinned, which removes its rigid translation (it has no other null mode while beta > 0).
+  int number_unknowns(std::size_t& pinned) {
+    const std::size_t n = p.size();
+    component.resize(n);
+    std::iota(component.begin(), component.end(), 0);
+    anchored.assign(n, 0);
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      if (rigid[c]) continue;
+      const int gi = find(static_cast<int>(contacts[c].i)), gj = find(static_cast<int>(contacts[c].j));
+      const bool fi = motion[contacts[c].i] == ParticleMotion::Free, fj = motion[contacts[c].j] == ParticleMotion::Free;
+      if (fi && fj) component[find_component(gi)] = find_component(gj);
+      else if (fi) anchored[static_cast<std::size_t>(gi)] = 1;
+      else if (fj) anchored[static_cast<std::size_t>(gj)] = 1;
+    }
+    root_anchored.assign(n, 0);
+    root_pinned.assign(n, 0);
+    for (std::size_t g = 0; g < n; ++g)
+      if (anchored[g]) root_anchored[static_cast<std::size_t>(find_component(static_cast<int>(g)))] = 1;
+    group_dof.assign(3 * n, -1);
     int count = 0;
     pinned = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.motion[i] != ParticleMotion::Free) continue;
-      const int r = find(static_cast<int>(i));
+    for (std::size_t g = 0; g < n; ++g) {
+      if (find(static_cast<int>(g)) != static_cast<int>(g) || group_motion[g] != ParticleMotion::Free) continue;
+      const auto r = static_cast<std::size_t>(find_component(static_cast<int>(g)));
       if (!root_anchored[r] && !root_pinned[r]) {
         root_pinned[r] = 1;
         ++pinned;
         continue;
       }
       for (int a = 0; a < 3; ++a)
-        if (!(a == 2 && on_window[i])) dof[3 * i + a] = count++;
+        if (!(a == 2 && window[g])) group_dof[3 * g + a] = count++;
+    }
+    dof.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto g = static_cast<std::size_t>(find(static_cast<int>(i)));
+      for (int a = 0; a < 3; ++a) dof[3 * i + a] = group_dof[3 * g + a];
     }
     platform_dof = -1;
-    if (s.platform_loaded && std::any_of(p.motion.begin(), p.motion.end(),
-                                         [](ParticleMotion m) { return m == ParticleMotion::Platform; }))
+    if (s.platform_loaded &&
+        std::any_of(motion.begin(), motion.end(), [](ParticleMotion m) { return m == ParticleMotion::Platform; }))
       platform_dof = count++;
     for (int a = 0; a < 3; ++a) strain_dof[a] = (periodic(a) && s.free_strain[a]) ? count++ : -1;
     return count;
@@ -247,8 +288,8 @@ struct NeckNetwork::Impl {
       add(dof[3 * k.j + a], a, -1.0);
     }
     if (platform_dof >= 0) {
-      if (p.motion[k.i] == ParticleMotion::Platform) add(platform_dof, 2, 1.0);
-      if (p.motion[k.j] == ParticleMotion::Platform) add(platform_dof, 2, -1.0);
+      if (motion[k.i] == ParticleMotion::Platform) add(platform_dof, 2, 1.0);
+      if (motion[k.j] == ParticleMotion::Platform) add(platform_dof, 2, -1.0);
     }
     for (int a = 0; a < 3; ++a) add(strain_dof[a], a, l[a]);
     // Drop columns that cancelled (both particles on the platform).
@@ -262,7 +303,7 @@ struct NeckNetwork::Impl {
     Vec3 v{};
     for (int a = 0; a < 3; ++a)
       if (dof[3 * i + a] >= 0) v[a] = q[dof[3 * i + a]];
-    if (platform_dof >= 0 && p.motion[i] == ParticleMotion::Platform) v[2] = q[platform_dof];
+    if (platform_dof >= 0 && motion[i] == ParticleMotion::Platform) v[2] = q[platform_dof];
     return v;
   }
 
@@ -305,16 +346,18 @@ struct NeckNetwork::Impl {
     }
     if (!std::isfinite(eta_min)) return false;
     const double eta_cap = s.viscosity_contrast * eta_min;
-    rep.capped_contacts = 0;
-    for (std::size_t c = 0; c < nc; ++c)
-      if (!(eta[c] <= eta_cap)) {
+    rep.capped_contacts = rep.rigid_contacts = 0;
+    rigid.assign(nc, 0);
+    for (std::size_t c = 0; c < nc; ++c) {
+      if (!std::isfinite(eta[c])) {
+        rigid[c] = 1;
+        ++rep.rigid_contacts;
+      } else if (eta[c] > eta_cap) {
         eta[c] = eta_cap;
         ++rep.capped_contacts;
       }
-
-    on_window.assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      on_window[i] = p.motion[i] == ParticleMotion::Free && p.z[i] - p.radius[i] <= s.window_z;
+    }
+    form_groups();
     velocity.resize(n);
     force.resize(n);
     for (int round = 0; round < 32; ++round) {
@@ -344,18 +387,29 @@ struct NeckNetwork::Impl {
         throw std::runtime_error(m.str());
       }
       for (std::size_t i = 0; i < n; ++i) velocity[i] = particle_velocity(i);
-      // The window only pushes: release particles it would have to pull, catch those moving into it.
+      // The window only pushes: release groups it would have to pull, catch those moving into it.
       net_forces();
-      bool changed = false;
+      group_force.assign(n, 0.0);
+      touching.assign(n, 0);
       for (std::size_t i = 0; i < n; ++i) {
-        if (p.motion[i] != ParticleMotion::Free || dof[3 * i] < 0) continue;  // fixed, or pinned
-        if (on_window[i] && force[i][2] > 0.0) on_window[i] = 0, changed = true;
-        else if (!on_window[i] && p.z[i] - p.radius[i] <= s.window_z + 1e-12 * p.radius[i] && velocity[i][2] < 0.0)
-          on_window[i] = 1, changed = true;
+        const auto g = static_cast<std::size_t>(find(static_cast<int>(i)));
+        group_force[g] += force[i][2];
+        touching[g] = touching[g] || p.z[i] - p.radius[i] <= s.window_z + 1e-12 * p.radius[i];
+      }
+      bool changed = false;
+      for (std::size_t g = 0; g < n; ++g) {
+        if (find(static_cast<int>(g)) != static_cast<int>(g) || group_motion[g] != ParticleMotion::Free ||
+            group_dof[3 * g] < 0)
+          continue;  // bound, or pinned
+        if (window[g] && group_force[g] > 0.0) window[g] = 0, changed = true;
+        else if (!window[g] && touching[g] && velocity[g][2] < 0.0) window[g] = 1, changed = true;
       }
       if (!changed) break;
     }
-    rep.window_contacts = static_cast<std::size_t>(std::count(on_window.begin(), on_window.end(), 1));
+    rep.window_contacts = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      rep.window_contacts += window[static_cast<std::size_t>(find(static_cast<int>(i)))] &&
+                             p.z[i] - p.radius[i] <= s.window_z + 1e-12 * p.radius[i];
     return true;
   }
 
@@ -392,6 +446,7 @@ struct NeckNetwork::Impl {
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int a = 0; a < 3; ++a) force[i][a] = mass(i) * s.gravity[a];
     for (std::size_t c = 0; c < contacts.size(); ++c) {
+      if (rigid[c]) continue;  // inside a rigid group: its force cancels in the group's balance
       const Vec3 v = relative_velocity(c);
       const Vec3& nn = normal[c];
       const double Cn = eta[c] * a0[c] * state[c].resistance, Ct = s.tangential_ratio * Cn;

@@ -1,10 +1,12 @@
-"""The particle-scale build (docs/column.md) end to end: a one-layer column runs, writes column.h5 (which sinter
+"""The particle-scale build (docs/column.md) end to end: a two-layer column runs, writes column.h5 (which sinter
 xct reads as it is), column.xdmf, column_layers.csv (units in the header) and summary.json's "column", ends
-with the platform exactly where its programme puts it, and gives bitwise the same spheres twice. Bad input
-stops with exit 2, naming the key, writing nothing: a column narrower than the periodic minimum, a layer
-thinner than a diameter, a fill above 0.35, a resume; a lamp that heats the column past the powder's
-degradation temperature stops the build with exit 2 naming thermal.lamp.power."""
+with the platform exactly where its programme puts it, gives bitwise the same spheres twice, and killed after
+a layer and resumed gives them again. Bad input stops with exit 2, naming the key, writing nothing: a column
+narrower than the periodic minimum, a layer thinner than a diameter, a fill above 0.35; a lamp that heats
+the column past the powder's degradation temperature stops the build with exit 2 naming thermal.lamp.power."""
 import os
+import subprocess
+import time
 
 import h5py
 import numpy as np
@@ -13,7 +15,7 @@ from common import *  # noqa: F401,F403
 
 checks = 0
 scene = os.path.join(CASES, "paper_ss_column.toml")
-SMALL = FAST + ["--set", "build.layers=1", "--set", "column.width=0.8e-3"]
+SMALL = FAST + ["--set", "build.layers=2", "--set", "column.width=0.8e-3"]
 
 outs = []
 for k in range(2):
@@ -29,15 +31,41 @@ for f in ("column.h5", "column.xdmf", "column_layers.csv", "summary.json"):
 s = load_summary(d)
 col = s.get("column", {})
 checks += 1
-expect(len(col.get("layers", [])) == 1 and col["units"]["density_sintered"] == "1", f"summary column: {col}")
+expect(len(col.get("layers", [])) == 2 and col["units"]["density_sintered"] == "1", f"summary column: {col}")
 checks += 1
-expect(abs(col["platform_height"] - 500e-6) < 1e-12, f"platform at {col.get('platform_height')} m, expected 500e-6")
+expect(abs(col["platform_height"] - 1000e-6) < 1e-12, f"platform at {col.get('platform_height')} m, expected 1000e-6")
 header = open(os.path.join(d, "column_layers.csv")).readline()
 checks += 1
 expect("density_sintered[1]" in header and "compaction_pressure[Pa]" in header, f"column_layers.csv header: {header}")
+# Killed after its first layer's checkpoint and resumed: the same spheres, necks and layer records as the
+# uninterrupted run (the column is in checkpoint.h5).
+k = tmpdir("column_killed")
+p = subprocess.Popen([SINTER, "run", scene, "--out", k, "-q", *SMALL], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+ck = os.path.join(k, "checkpoint.h5")
+while p.poll() is None:
+    try:
+        with h5py.File(ck) as f:
+            if f.attrs["layers_done"] >= 1:
+                break
+    except (OSError, KeyError):
+        pass
+    time.sleep(0.2)
+p.kill()
+p.wait()
+r = run("run", "--resume", k, "-q")
+checks += 1
+expect(r.returncode == 0, f"resume of a killed column run: rc {r.returncode}: {r.stderr[-600:]}")
+outs.append(k)
+checks += 1
+expect(load_summary(k)["column"]["layers"][-1]["density_sintered"] == col["layers"][-1]["density_sintered"],
+       "the resumed column's last layer differs from the uninterrupted run's")
+with h5py.File(os.path.join(outs[0], "column.h5")) as a, h5py.File(os.path.join(outs[2], "column.h5")) as b:
+    checks += 1
+    expect(all(np.array_equal(a[q][:], b[q][:]) for q in ("/x", "/y", "/z", "/neck_radius")),
+           "a killed and resumed column run gave other spheres than an uninterrupted one")
 with h5py.File(os.path.join(outs[0], "column.h5")) as a, h5py.File(os.path.join(outs[1], "column.h5")) as b:
     checks += 1
-    expect(a["/x"].shape[0] == col["particles"] and a["/radius"].attrs["units"] in ("m", b"m"),
+    expect(a.attrs["spheres"] == col["particles"] and a["/x"].shape[0] >= col["particles"] and a["/radius"].attrs["units"] in ("m", b"m"),
            f"column.h5: {a['/x'].shape} spheres, summary {col['particles']}")
     checks += 1
     expect(all(np.array_equal(a[k][:], b[k][:]) for k in ("/x", "/y", "/z", "/neck_radius")),
@@ -56,9 +84,6 @@ for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
     checks += 1
     expect(r.returncode == 2 and key in r.stderr and not os.path.exists(o),
            f"{args}: rc {r.returncode}, wrote {os.path.exists(o)}: {r.stderr[-400:]}")
-r = run("run", "--resume", d, "-q")
-checks += 1
-expect(r.returncode == 2 and "cannot resume a particle-column build" in r.stderr, f"resume: rc {r.returncode}: {r.stderr[-400:]}")
 
 o = tmpdir("column_hot")
 r = run("run", scene, "--out", o, "-q", *SMALL, "--set", "thermal.lamp.power=1e5")

@@ -287,3 +287,23 @@ TEST(NeckNetwork, ANeckStopsAtTheApproachLimit) {
   EXPECT_GE(net.contacts()[0].approach, s.approach_limit);
   EXPECT_LE(net.contacts()[0].approach, s.approach_limit + s.max_approach_step);
 }
+
+// Rigid groups: a neck at the limit joins its spheres into one body. In the chain A (fixed) - B - C with B-C
+// arrested, the flowing neck A-B approaches at the free rate of its own approach (nothing else loads it) and
+// C moves exactly with B.
+TEST(NeckNetwork, AnArrestedNeckMovesItsSpheresAsOne) {
+  NeckNetworkParticles p;
+  p.push_back(0.0, 0.0, 0.0, kA0, kT, ParticleMotion::Fixed);
+  p.push_back(2.0 * kA0, 0.0, 0.0, kA0, kT, ParticleMotion::Free);
+  p.push_back(4.0 * kA0 * (1.0 - 0.01), 0.0, 0.0, kA0, kT, ParticleMotion::Free);  // overlap 0.04 a0 with B
+  NeckNetworkSettings s;
+  s.approach_limit = 0.03;  // B-C starts past it
+  NeckNetwork net(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
+  ASSERT_EQ(net.contacts().size(), 2u);
+  const double xb = net.particles().x[1], xc = net.particles().x[2];
+  const NeckStepReport r = net.step(1e-3);
+  EXPECT_EQ(r.rigid_contacts, 1u);
+  EXPECT_NEAR(r.max_rate / clock_rate(), 1.0, 1e-8);  // A-B at u = 0: the free rate
+  EXPECT_NEAR(net.particles().x[2] - xc, net.particles().x[1] - xb, 1e-18);
+  EXPECT_LT(net.particles().x[1], xb);
+}

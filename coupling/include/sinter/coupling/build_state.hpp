@@ -6,6 +6,8 @@
 #include <variant>
 #include <vector>
 
+#include "sinter/coupling/column_state.hpp"
+
 namespace sinter::coupling {
 
 enum class CellBody : std::int32_t { Window = 0, Substrate = 1, Layer = 2 };
@@ -113,6 +115,7 @@ struct BuildState {
   long solver_linear_iters = 0;  // Krylov iterations (fv3d); 0 for direct (banded) solves
   long solver_jacobian_evals = 0, solver_linear_setups = 0;  // factorisations (band) or PC setups (KSP)
   std::string solver_linear_solver;  // of the last thermal cycle run by this process ("" before one)
+  ColumnState column;  // the particle column ([column] fidelity = "particles"); empty otherwise
 };
 
 // Thickness-weighted mean and standard deviation of packing over the cells

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "sinter/coupling/column_state.hpp"
 #include "sinter/sintering/neck_contact_law.hpp"
 #include "sinter/sintering/neck_network.hpp"
 #include "sinter/sintering/surface_tension.hpp"
@@ -59,25 +60,6 @@ struct ParticleColumnSettings {
   double max_temperature = 573.15;
 };
 
-struct ParticleColumnLayer {
-  int index = 0;
-  std::size_t particles = 0;        // fresh spheres of the layer
-  double fill_packing = 0.0;        // of the gap as filled
-  double settled_height = 0.0;      // m, the fresh spheres' top after settling (their highest sphere top)
-  double settled_low = 0.0;         // m, and their bottom (lowest sphere bottom)
-  double compaction_pressure = 0.0; // Pa, largest platform stress during the descent
-  double final_pressure = 0.0;      // Pa, the platform stress after the relaxation
-  double density_compressed = 0.0;  // solid fraction of the layer's band after compression
-  double density_sintered = 0.0;    // after sintering
-  double band_low = 0.0, band_high = 0.0;  // m, the band: the layer's sphere centres' lowest and highest
-  double mean_neck_ratio = 0.0;     // over the layer's contacts, neck radius / a0
-  double coordination = 0.0;        // contacts per sphere of the layer
-  double max_temperature = 0.0;     // K, hottest sphere of the layer during the cycle
-  double lift_off = 0.0;            // m, the layer's gap to the window after sintering
-  long dem_steps = 0, sinter_steps = 0, solver_iterations = 0;
-  double dem_seconds = 0.0, sinter_seconds = 0.0;  // wall time
-};
-
 // The temperature a sphere at height z sees at time t of the layer's cycle (t from 0).
 using ColumnTemperature = std::function<double(double z, double t)>;
 
@@ -93,17 +75,20 @@ public:
   // middle).
   void sinter(const ColumnTemperature& temperature, std::span<const double> sample_times);
 
-  const std::vector<ParticleColumnLayer>& layers() const { return layers_; }
+  const std::vector<ParticleColumnLayer>& layers() const { return st_.layers; }
   // Particle arrays (id order), their layer (1-based) and the necks.
-  std::span<const double> x() const { return x_; }
-  std::span<const double> y() const { return y_; }
-  std::span<const double> z() const { return z_; }
-  std::span<const double> radius() const { return r_; }
-  std::span<const int> layer_of() const { return layer_; }
-  std::span<const double> temperature() const { return T_; }
-  std::span<const sintering::NeckContact> contacts() const { return contacts_; }
-  double platform_height() const { return platform_z_; }
+  std::span<const double> x() const { return st_.x; }
+  std::span<const double> y() const { return st_.y; }
+  std::span<const double> z() const { return st_.z; }
+  std::span<const double> radius() const { return st_.radius; }
+  std::span<const std::int32_t> layer_of() const { return st_.layer; }
+  std::span<const double> temperature() const { return st_.temperature; }
+  std::span<const sintering::NeckContact> contacts() const { return st_.necks; }
+  double platform_height() const { return st_.platform_z; }
   const ParticleColumnSettings& settings() const { return s_; }
+  // Everything the column carries between layers (a checkpoint), and the column continued from one.
+  const ColumnState& state() const { return st_; }
+  void restore(ColumnState state);
   // Sphere volume in z0 <= z < z1 over the column's area.
   double solid_fraction_in_slab(double z0, double z1) const;
 
@@ -114,11 +99,7 @@ private:
   std::shared_ptr<const sintering::NeckContactLaw> law_;
   std::shared_ptr<const sintering::ViscosityModel> viscosity_;
   sintering::SurfaceTension gamma_;
-  std::vector<double> x_, y_, z_, r_, T_;
-  std::vector<int> layer_;
-  std::vector<sintering::NeckContact> contacts_;
-  std::vector<ParticleColumnLayer> layers_;
-  double platform_z_ = 0.0;  // m, the platform's face (the substrate the first layer is pressed onto)
+  ColumnState st_;
 };
 
 }  // namespace sinter::coupling

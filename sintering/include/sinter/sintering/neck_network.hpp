@@ -60,13 +60,14 @@ struct NeckNetworkSettings {
   double solid_density = 1050.0;      // kg/m^3
   double tangential_ratio = 1.0;      // beta: tangential / normal viscous coefficient, > 0
   double max_approach_step = 2e-3;    // largest change of a contact's u = h/a0 in one step
-  // Contacts colder than the flow range, or more viscous than this factor times the most fluid contact of
-  // the step, get that bound: it keeps the system's condition number finite. Their approach over the step is
-  // then at most 1/viscosity_contrast of the fluid contacts' (reported as capped_contacts).
+  // Necks colder than the flow range, or at approach_limit, are rigid: their spheres move as one group (one
+  // velocity; rigid_contacts). A flowing neck more viscous than this factor times the most fluid neck of the
+  // step gets that bound, which keeps the system's condition number finite; its approach over the step is
+  // then at most 1/viscosity_contrast of the fluid necks' (capped_contacts).
   double viscosity_contrast = 1e4;
   double overlap_to_approach = 1.0;   // a contact found at overlap delta starts at u = this * delta / a0
   // A neck that has approached this far stops flowing (a crosslinked network's arrest, the continuum model's
-  // network_strain_limit: u = 2 dL/L0 for a pair): it gets the viscosity bound above. Infinite: none.
+  // network_strain_limit: u = 2 dL/L0 for a pair): it becomes rigid. Infinite: none.
   double approach_limit = std::numeric_limits<double>::infinity();
   double solver_tolerance = 1e-10;    // relative residual
   int solver_max_iterations = 20000;
@@ -84,6 +85,7 @@ struct NeckStepReport {
   int solver_iterations = 0;
   double solver_error = 0.0;    // relative residual reached
   std::size_t contacts = 0, capped_contacts = 0, window_contacts = 0, pinned_clusters = 0;
+  std::size_t rigid_contacts = 0;  // necks that cannot flow: their spheres move as one group
   double platform_velocity = 0.0;           // m/s, +z away from the window
   std::array<double, 3> strain_rate{0.0, 0.0, 0.0};  // 1/s, of the free periodic axes
 };
