@@ -66,6 +66,9 @@ struct NeckNetwork::Impl {
   std::vector<NeckContactState> state;
   std::vector<int> dof;  // 3 per particle: its velocity component's unknown, or -1
   std::vector<Vec3> velocity, force;
+  // Per contact, what it does this step: flows, is rigid (joins its spheres' group), or is idle (both spheres
+  // bound alike).
+  static constexpr std::uint8_t kFlowing = 0, kRigid = 1, kIdle = 2;
   std::vector<std::uint8_t> rigid, window, touching;  // per contact; per group root (window, touching)
   std::vector<ParticleMotion> motion, group_motion;      // per sphere: its group's; per group root
   std::vector<int> group_dof, component;
@@ -78,6 +81,9 @@ struct NeckNetwork::Impl {
   std::array<int, 3> strain_dof{-1, -1, -1};
 
   bool periodic(int a) const { return L[a] > 0.0; }
+  bool strain_dof_possible() const {
+    return (periodic(0) && s.free_strain[0]) || (periodic(1) && s.free_strain[1]) || (periodic(2) && s.free_strain[2]);
+  }
   double coord(std::size_t i, int a) const { return a == 0 ? p.x[i] : a == 1 ? p.y[i] : p.z[i]; }
   double& coord(std::size_t i, int a) { return a == 0 ? p.x[i] : a == 1 ? p.y[i] : p.z[i]; }
 
@@ -177,6 +183,8 @@ struct NeckNetwork::Impl {
     }
     contacts.resize(kept);
     for (const auto& [i, j] : candidates) {
+      // Two bound spheres do not move toward each other: no new neck between them.
+      if (p.motion[i] != ParticleMotion::Free && p.motion[j] != ParticleMotion::Free) continue;
       const Vec3 l = min_image(i, j);
       const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dot(l, l));
       if (overlap < 0.0 || contact_keys.count(pair_key(i, j))) continue;
@@ -184,10 +192,10 @@ struct NeckNetwork::Impl {
       k.i = i;
       k.j = j;
       k.approach = s.overlap_to_approach * overlap / pair_radius(i, j);
+      k.neck_radius = law->at_approach(k.approach).neck_ratio * pair_radius(i, j);
       contacts.push_back(k);
       contact_keys.insert(pair_key(i, j));
     }
-    for (NeckContact& k : contacts) k.neck_radius = law->at_approach(k.approach).neck_ratio * pair_radius(k.i, k.j);
   }
 
   int find(int a) {
@@ -208,7 +216,7 @@ struct NeckNetwork::Impl {
     parent.resize(n);
     std::iota(parent.begin(), parent.end(), 0);
     for (std::size_t c = 0; c < contacts.size(); ++c)
-      if (rigid[c]) parent[find(static_cast<int>(contacts[c].i))] = find(static_cast<int>(contacts[c].j));
+      if (rigid[c] == kRigid) parent[find(static_cast<int>(contacts[c].i))] = find(static_cast<int>(contacts[c].j));
     group_motion.assign(n, ParticleMotion::Free);
     for (std::size_t i = 0; i < n; ++i) {
       ParticleMotion& g = group_motion[static_cast<std::size_t>(find(static_cast<int>(i)))];
@@ -233,7 +241,7 @@ struct NeckNetwork::Impl {
     std::iota(component.begin(), component.end(), 0);
     anchored.assign(n, 0);
     for (std::size_t c = 0; c < contacts.size(); ++c) {
-      if (rigid[c]) continue;
+      if (rigid[c] != kFlowing) continue;
       const int gi = find(static_cast<int>(contacts[c].i)), gj = find(static_cast<int>(contacts[c].j));
       const bool fi = motion[contacts[c].i] == ParticleMotion::Free, fj = motion[contacts[c].j] == ParticleMotion::Free;
       if (fi && fj) component[find_component(gi)] = find_component(gj);
@@ -333,8 +341,16 @@ struct NeckNetwork::Impl {
     temp.resize(nc);
     state.resize(nc);
     double eta_min = std::numeric_limits<double>::infinity();
+    const bool strain = strain_dof_possible();
+    rigid.assign(nc, 0);
     for (std::size_t c = 0; c < nc; ++c) {
       const NeckContact& k = contacts[c];
+      // Two spheres bound alike (both to the platform, or both fixed) and no box strain: the neck does
+      // nothing this step (most of a tall part's necks); its law is not even evaluated.
+      if (!strain && p.motion[k.i] != ParticleMotion::Free && p.motion[k.i] == p.motion[k.j]) {
+        rigid[c] = kIdle;
+        continue;
+      }
       branch[c] = min_image(k.i, k.j);
       const double d = std::sqrt(dot(branch[c], branch[c]));
       for (int a = 0; a < 3; ++a) normal[c][a] = branch[c][a] / d;
@@ -347,10 +363,10 @@ struct NeckNetwork::Impl {
     if (!std::isfinite(eta_min)) return false;
     const double eta_cap = s.viscosity_contrast * eta_min;
     rep.capped_contacts = rep.rigid_contacts = 0;
-    rigid.assign(nc, 0);
     for (std::size_t c = 0; c < nc; ++c) {
+      if (rigid[c] == kIdle) continue;
       if (!std::isfinite(eta[c])) {
-        rigid[c] = 1;
+        rigid[c] = kRigid;
         ++rep.rigid_contacts;
       } else if (eta[c] > eta_cap) {
         eta[c] = eta_cap;
@@ -418,6 +434,7 @@ struct NeckNetwork::Impl {
     rhs = Eigen::VectorXd::Zero(unknowns);
     std::array<Column, 12> col;
     for (std::size_t c = 0; c < contacts.size(); ++c) {
+      if (rigid[c] != kFlowing) continue;
       const int m = columns(contacts[c], branch[c], col);
       if (m == 0) continue;
       const Vec3& nn = normal[c];
@@ -446,7 +463,7 @@ struct NeckNetwork::Impl {
     for (std::size_t i = 0; i < p.size(); ++i)
       for (int a = 0; a < 3; ++a) force[i][a] = mass(i) * s.gravity[a];
     for (std::size_t c = 0; c < contacts.size(); ++c) {
-      if (rigid[c]) continue;  // inside a rigid group: its force cancels in the group's balance
+      if (rigid[c] != kFlowing) continue;  // inside a rigid group its force cancels in the group's balance
       const Vec3 v = relative_velocity(c);
       const Vec3& nn = normal[c];
       const double Cn = eta[c] * a0[c] * state[c].resistance, Ct = s.tangential_ratio * Cn;
@@ -525,7 +542,7 @@ NeckStepReport NeckNetwork::step(double dt_limit) {
   std::vector<double>& rate = m.rate;
   rate.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) {
-    rate[c] = -dot(m.relative_velocity(c), m.normal[c]) / m.a0[c];
+    rate[c] = m.rigid[c] == Impl::kIdle ? 0.0 : -dot(m.relative_velocity(c), m.normal[c]) / m.a0[c];
     rep.max_rate = std::max(rep.max_rate, std::abs(rate[c]));
   }
   double dt = dt_limit;
@@ -534,7 +551,12 @@ NeckStepReport NeckNetwork::step(double dt_limit) {
   for (int a = 0; a < 3; ++a)
     if (m.strain_dof[a] >= 0) rep.strain_rate[a] = m.q[m.strain_dof[a]];
   if (m.platform_dof >= 0) rep.platform_velocity = m.q[m.platform_dof];
-  for (std::size_t c = 0; c < nc; ++c) m.contacts[c].approach += rate[c] * dt;
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (rate[c] == 0.0) continue;
+    NeckContact& k = m.contacts[c];
+    k.approach += rate[c] * dt;
+    k.neck_radius = m.law->at_approach(k.approach).neck_ratio * m.pair_radius(k.i, k.j);
+  }
   double max_moved = 0.0;
   for (std::size_t i = 0; i < m.p.size(); ++i) {
     double d2 = 0.0;

@@ -73,7 +73,7 @@ with h5py.File(os.path.join(outs[0], "column.h5")) as a, h5py.File(os.path.join(
 x = tmpdir("column_xct")
 r = run("xct", os.path.join(d, "column.h5"), "--out", x)
 checks += 1
-expect(r.returncode == 0 and os.path.exists(os.path.join(x, "summary.json")), f"sinter xct column.h5: {r.stderr[-500:]}")
+expect(r.returncode == 0 and os.path.exists(os.path.join(x, "xct.json")), f"sinter xct column.h5: {r.stderr[-500:]}")
 
 # Bad input: exit 2, the key named, nothing written.
 for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
