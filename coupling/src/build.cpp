@@ -218,8 +218,10 @@ void Build::column_density_to_cells(BuildState& state) const {
   ColumnCells& c = state.cells;
   double z = 0.0;
   for (std::size_t i = window_cells(c); i < c.size() && c.body[i] == kLayer; ++i) {
-    // Mass stays in the column: a cell's packing is the spheres' volume in its slab (none are lost).
-    c.packing[i] = std::min(1.0, column_->solid_fraction_in_slab(z, z + c.thickness[i]));
+    // Mass stays in the column: a cell's packing is the spheres' volume in its slab (none are lost). A slab
+    // the spheres have left (the gap a shrinking layer opens at the window) is air to the heat solver, which
+    // needs a packing > 0: 1e-6. The pairwise law past its early stage can put more than 1 in a slab: 1.
+    c.packing[i] = std::clamp(column_->solid_fraction_in_slab(z, z + c.thickness[i]), 1e-6, 1.0);
     z += c.thickness[i];
   }
 }
