@@ -15,7 +15,7 @@ for variant in textbook network; do
     rm -rf "$OUT/$variant"
     build/sinter run cases/paper_ss_column.toml --out "$OUT/$variant" -q --set column.network_strain_limit=$limit "$@"
   fi
-  box=$(/usr/bin/python3 "$(dirname "$0")/part_box.py" "$OUT/$variant/summary.json")
+  box=$(/usr/bin/python3 "$(dirname "$0")/part_box.py" "$OUT/$variant/column.h5")
   rm -rf "$OUT/${variant}_xct"
   build/sinter xct "$OUT/$variant/column.h5" --out "$OUT/${variant}_xct" --box "$box"
 done

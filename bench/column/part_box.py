@@ -1,9 +1,11 @@
-"""The imaged box of a column's part: the periodic square, and z over the printed layers' bands (the lowest
-centre of the last layer to the highest of the first)."""
-import json
+"""The imaged box of a column's part (column.h5): the periodic square, and z from the lowest to the highest
+sphere centre of the printed layers (the layers' own band records were taken when each was printed; the part
+has risen since)."""
 import sys
 
-c = json.load(open(sys.argv[1]))["column"]
-lo = min(l["band_low"] for l in c["layers"])
-hi = max(l["band_high"] for l in c["layers"])
-print(f"0,{c['width']!r},0,{c['width']!r},{lo!r},{hi!r}")
+import h5py
+
+with h5py.File(sys.argv[1]) as f:
+    w = float(f.attrs["width"])
+    z = f["/z"][:]
+print(f"0,{w!r},0,{w!r},{float(z.min())!r},{float(z.max())!r}")
