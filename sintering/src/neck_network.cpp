@@ -64,6 +64,7 @@ struct NeckNetwork::Impl {
   std::vector<Vec3> branch, normal;
   std::vector<double> a0, eta, temp, rate;
   std::vector<NeckContactState> state;
+  std::vector<double> law_u, visc_T, visc;  // state[c] is the law at approach law_u[c]; visc[c] = eta(visc_T[c])
   std::vector<int> dof;  // 3 per particle: its velocity component's unknown, or -1
   std::vector<Vec3> velocity, force;
   // Per contact, what it does this step: flows, is rigid (joins its spheres' group), or is idle (both spheres
@@ -179,9 +180,22 @@ struct NeckNetwork::Impl {
         contact_keys.erase(pair_key(k.i, k.j));
         continue;
       }
+      // The per-contact caches move with their contact.
+      if (c < state.size()) {
+        state[kept] = state[c];
+        law_u[kept] = law_u[c];
+        visc_T[kept] = visc_T[c];
+        visc[kept] = visc[c];
+      }
       contacts[kept++] = k;
     }
     contacts.resize(kept);
+    if (state.size() > kept) {
+      state.resize(kept);
+      law_u.resize(kept);
+      visc_T.resize(kept);
+      visc.resize(kept);
+    }
     for (const auto& [i, j] : candidates) {
       // Two bound spheres do not move toward each other: no new neck between them.
       if (p.motion[i] != ParticleMotion::Free && p.motion[j] != ParticleMotion::Free) continue;
@@ -339,7 +353,13 @@ struct NeckNetwork::Impl {
     a0.resize(nc);
     eta.resize(nc);
     temp.resize(nc);
+    // Caches: the law at a contact's approach and the viscosity at its temperature are evaluated (a virtual
+    // call each) only when those change, not every step.
+    const double none = std::numeric_limits<double>::quiet_NaN();
     state.resize(nc);
+    law_u.resize(nc, none);
+    visc_T.resize(nc, none);
+    visc.resize(nc, none);
     double eta_min = std::numeric_limits<double>::infinity();
     const bool strain = strain_dof_possible();
     rigid.assign(nc, 0);
@@ -356,9 +376,10 @@ struct NeckNetwork::Impl {
       for (int a = 0; a < 3; ++a) normal[c][a] = branch[c][a] / d;
       a0[c] = pair_radius(k.i, k.j);
       temp[c] = 0.5 * (p.temperature[k.i] + p.temperature[k.j]);
-      eta[c] = k.approach >= s.approach_limit ? std::numeric_limits<double>::infinity() : viscosity->viscosity(temp[c]);
+      if (!(visc_T[c] == temp[c])) visc_T[c] = temp[c], visc[c] = viscosity->viscosity(temp[c]);
+      eta[c] = k.approach >= s.approach_limit ? std::numeric_limits<double>::infinity() : visc[c];
       if (std::isfinite(eta[c])) eta_min = std::min(eta_min, eta[c]);
-      state[c] = law->at_approach(k.approach);
+      if (!(law_u[c] == k.approach)) law_u[c] = k.approach, state[c] = law->at_approach(k.approach);
     }
     if (!std::isfinite(eta_min)) return false;
     const double eta_cap = s.viscosity_contrast * eta_min;
@@ -555,7 +576,9 @@ NeckStepReport NeckNetwork::step(double dt_limit) {
     if (rate[c] == 0.0) continue;
     NeckContact& k = m.contacts[c];
     k.approach += rate[c] * dt;
-    k.neck_radius = m.law->at_approach(k.approach).neck_ratio * m.pair_radius(k.i, k.j);
+    m.law_u[c] = k.approach;  // evaluated once here, used by the next step's solve
+    m.state[c] = m.law->at_approach(k.approach);
+    k.neck_radius = m.state[c].neck_ratio * m.pair_radius(k.i, k.j);
   }
   double max_moved = 0.0;
   for (std::size_t i = 0; i < m.p.size(); ++i) {
