@@ -414,6 +414,7 @@ void write_column_state(H5File& f, const coupling::ColumnState& c) {
   f.write("/column/z", c.z, "m");
   f.write("/column/radius", c.radius, "m");
   f.write("/column/temperature", c.temperature, "K");
+  f.write("/column/degraded", c.degraded, "1");
   f.write("/column/layer", c.layer, "1");
   std::vector<std::int64_t> ni, nj;
   std::vector<double> nu, na;
@@ -443,6 +444,7 @@ coupling::ColumnState read_column_state(const H5File& f, const std::filesystem::
   c.z = f.read_doubles("/column/z");
   c.radius = f.read_doubles("/column/radius");
   c.temperature = f.read_doubles("/column/temperature");
+  if (f.exists("/column/degraded")) c.degraded = f.read_doubles("/column/degraded");  // else none lost (older)
   c.layer = f.read_int32("/column/layer");
   const auto ni = f.read_int64("/column/neck_i"), nj = f.read_int64("/column/neck_j");
   const auto nu = f.read_doubles("/column/neck_approach"), na = f.read_doubles("/column/neck_radius");
@@ -461,7 +463,9 @@ coupling::ColumnState read_column_state(const H5File& f, const std::filesystem::
   }
   std::size_t rows = 0;
   for (const auto& field : coupling::column_layer_fields()) {
-    const auto v = f.read_doubles(std::string("/column/layers/") + field.name);
+    const std::string name = std::string("/column/layers/") + field.name;
+    if (field.name == std::string("degraded_mass_fraction") && !f.exists(name)) continue;  // older: none lost
+    const auto v = f.read_doubles(name);
     if (field.name == std::string("index")) rows = v.size(), c.layers.resize(rows);
     if (v.size() != rows)
       throw coupling::CheckpointRefused(fmt::format("{}: its contents are inconsistent: /column/layers/{} has {} rows, not {}", path.string(), field.name, v.size(), rows));

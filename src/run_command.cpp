@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <fstream>
 #include <iostream>
 
@@ -36,6 +37,7 @@ public:
   void on_layer_done(const coupling::BuildState& s) override {
     if (writer_) {
       try {
+        if (after_layer_) after_layer_(s);  // before the checkpoint: a resumed run writes it again, not never
         write_checkpoint(checkpoint_, s, hash_, wall(), files_, &segments_);
       } catch (const std::exception& e) {
         throw std::runtime_error(fmt::format("writing {} failed: {}; {}", checkpoint_.string(), e.what(), intact()));
@@ -54,6 +56,8 @@ public:
                          : "; sinter run --resume " + dir + " continues from it with the same scene");
   }
   void set_checkpointed(int layers) { checkpointed_ = layers; }
+  // Outputs written after each layer, before its checkpoint (the column's snapshots).
+  void set_after_layer(std::function<void(const coupling::BuildState&)> f) { after_layer_ = std::move(f); }
   // The timeseries segments the checkpoint resumed from references (written once, never again).
   void set_segments(CheckpointSegments s) { segments_ = std::move(s); }
   double wall() const {
@@ -69,11 +73,12 @@ private:
   std::chrono::steady_clock::time_point start_;
   bool writer_;
   int checkpointed_ = 0;  // layers in the last checkpoint written (or resumed from)
+  std::function<void(const coupling::BuildState&)> after_layer_;
   CheckpointSegments segments_;
 };
 
 const char* const kOutputs[] = {"summary.json", "timeseries.csv", "layers.csv", "fields.h5", "fields.xdmf", "checkpoint.h5",
-                                "column.h5", "column.xdmf", "column_layers.csv",
+                                "column.h5", "column.xdmf", "column_layers.csv", "column_snapshots.xdmf",
                                 "checkpoint.previous.h5", "checkpoint.damaged.h5", "dem_layers.h5"};
 constexpr const char* kDemLayers = "dem_layers.h5";
 }  // namespace
@@ -207,6 +212,7 @@ int run_command(const RunOptions& o) {
     fs::create_directories(o.out);
     take_lock();
     for (const char* f : kOutputs) fs::remove(o.out / f);
+    fs::remove_all(o.out / kColumnSnapshotDir);
     fs::remove_all(o.out / kSegmentDir);
     write_text_atomic(o.out / "materials.resolved.toml", scene.resolved_materials_toml);
     write_text_atomic(o.out / "scene.resolved.toml", scene.resolved_scene_toml);
@@ -220,6 +226,13 @@ int run_command(const RunOptions& o) {
   RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer);
   observer.set_checkpointed(have_checkpoint ? state.layers_done : 0);
   observer.set_segments(std::move(segments));
+  if (const auto* column = build->particle_column(); column && build->column_snapshot_every() > 0) {
+    const int every = build->column_snapshot_every(), last = build->total_layers();
+    const double width = column->settings().width;
+    observer.set_after_layer([&o, every, last, width](const coupling::BuildState& s) {
+      if (s.layers_done % every == 0 || s.layers_done == last) write_column_snapshot(o.out, s.column, width);
+    });
+  }
   try {
     build->run(state, observer);
   } catch (const std::runtime_error& e) {

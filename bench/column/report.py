@@ -27,9 +27,9 @@ print("layer  spheres(total)  DEM s  sinter s  sinter steps  compaction Pa  rho 
       "neck/a0  Tmax K   continuum rho")
 total = 0
 for lc, l0 in zip(col["column"]["layers"], cont["layers"]):
-    total += lc["particles"]
-    print(f"{lc['index']:5d}  {total:14d}  {lc['dem_seconds']:5.1f}  {lc['sinter_seconds']:8.1f}  "
-          f"{lc['sinter_steps']:12d}  {lc['compaction_pressure']:13.0f}  {lc['density_compressed']:14.4f}  "
+    total += int(lc["particles"])
+    print(f"{int(lc['index']):5d}  {total:14d}  {lc['dem_seconds']:5.1f}  {lc['sinter_seconds']:8.1f}  "
+          f"{int(lc['sinter_steps']):12d}  {lc['compaction_pressure']:13.0f}  {lc['density_compressed']:14.4f}  "
           f"{lc['density_sintered']:12.4f}  {lc['mean_neck_ratio']:7.4f}  {lc['max_temperature']:6.1f}   "
           f"{l0['density_mean']:.4f}")
 n = len(col["column"]["layers"])

@@ -165,9 +165,12 @@ Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs input
     cs.max_approach_step = c.number("max_approach_step");
     cs.viscosity_contrast = c.number("viscosity_contrast");
     cs.hold_pressure = c.number("hold_pressure");
-    cs.max_temperature = ctx_.powder_sintering->degradation_temperature;
+    cs.degradation = ctx_.powder_sintering->degradation;
+    cs.max_degraded_fraction = c.number("max_degraded_fraction");
     cs.network_strain_limit = c.number("network_strain_limit");
     column_two_way_ = c.text("coupling") == "two_way";
+    column_sinter_interval_ = c.number("sinter_interval");
+    column_snapshot_every_ = static_cast<int>(c.integer("snapshot_every"));
     column_ = std::make_unique<ParticleColumn>(cs, sintering::make_neck_contact_law(c.text("contact_law")),
                                                ctx_.powder_sintering->viscosity,
                                                ctx_.powder_sintering->surface_tension);
@@ -176,6 +179,11 @@ Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs input
   // than the deposited layer) is refused before any output is written.
   compression_->compress(deposition_->deposit(initial_state(), 1));
   estimate_ = estimate_run();
+  if (column_sinter_interval_ > 0.0 && !(thermal_->cycle_time() / column_sinter_interval_ <= 1e7))
+    throw std::invalid_argument(fmt::format(
+        "column.sinter_interval: {:.6g} s samples the {:.6g} s cycle more than 1e7 times: raise it (0: the thermal "
+        "stage's history_interval, {:.6g} s)", column_sinter_interval_, thermal_->cycle_time(),
+        thermal_->history_interval()));
 }
 
 RunEstimate Build::estimate_run() const {
@@ -218,7 +226,7 @@ void Build::column_density_to_cells(BuildState& state) const {
   ColumnCells& c = state.cells;
   double z = 0.0;
   for (std::size_t i = window_cells(c); i < c.size() && c.body[i] == kLayer; ++i) {
-    // Mass stays in the column: a cell's packing is the spheres' volume in its slab (none are lost). A slab
+    // A cell's packing is the spheres' volume in its slab (less what thermal degradation took from them). A slab
     // the spheres have left (the gap a shrinking layer opens at the window) is air to the heat solver, which
     // needs a packing > 0: 1e-6. The pairwise law past its early stage can put more than 1 in a slab: 1.
     c.packing[i] = std::clamp(column_->solid_fraction_in_slab(z, z + c.thickness[i]), 1e-6, 1.0);
@@ -425,6 +433,16 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
     }
     std::vector<double> times(history_.times.size());
     for (std::size_t r = 0; r < times.size(); ++r) times[r] = history_.times[r] - t_start;
+    // The column's own sampling of the history: every sintering step takes one interval at least, so a
+    // coarser one is fewer force balances (the network still sub-steps where necks move fast).
+    std::vector<double> column_times;
+    if (column_sinter_interval_ > 0.0 && !times.empty()) {
+      const double end = times.back();
+      const auto steps = static_cast<std::size_t>(std::ceil((end - times.front()) / column_sinter_interval_ - 1e-9));
+      for (std::size_t j = 0; j < steps; ++j)
+        column_times.push_back(times.front() + static_cast<double>(j) * column_sinter_interval_);
+      column_times.push_back(end);
+    }
     auto temperature = [&](double zp, double t) {
       const std::size_t j = std::min<std::size_t>(
           static_cast<std::size_t>(std::upper_bound(top.begin(), top.end(), zp) - top.begin()), top.size() - 1);
@@ -436,7 +454,7 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
       const double w = (t - times[r - 1]) / (times[r] - times[r - 1]);
       return (1.0 - w) * history_.row(r - 1)[col] + w * history_.row(r)[col];
     };
-    column_->sinter(temperature, times);
+    column_->sinter(temperature, column_times.empty() ? times : column_times);
   }
   if (column_ && column_two_way_) column_density_to_cells(state);
   else sr = sintering_->sinter(state, history_);
@@ -449,7 +467,8 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
     res.sintered_depth += c.thickness[i];
   }
   // Thermal degradation over the same history, after sintering: the lost solid leaves as gas (docs/models.md).
-  if (degradation_) apply_thermal_degradation(c, history_, *degradation_, column_exposure_);
+  // A two-way column lost its spheres' solid already, and the cells' packing is the column's.
+  if (degradation_ && !(column_ && column_two_way_)) apply_thermal_degradation(c, history_, *degradation_, column_exposure_);
   state.time = t_start + thermal_->cycle_time();
   record(state, "sintering", 0.0, k);
 
@@ -468,6 +487,8 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
     l.density_mean = ls.mean;
     l.density_std = ls.std;
     l.degraded_mass_fraction = degraded.at(static_cast<std::size_t>(l.index - 1));
+    if (column_ && column_two_way_)  // the column's spheres lost it (the cells' packing is theirs)
+      l.degraded_mass_fraction = column_->layers().at(static_cast<std::size_t>(l.index - 1)).degraded_mass_fraction;
     l.overheated_thickness = 0.0;
   }
   for (std::size_t i = 0; i < c.size(); ++i)

@@ -20,6 +20,7 @@ const std::vector<ColumnLayerField>& column_layer_fields() {
       {"late_neck_fraction", &L::late_neck_fraction, "1"},
       {"coordination", &L::coordination, "1"},
       {"max_temperature", &L::max_temperature, "K"},
+      {"degraded_mass_fraction", &L::degraded_mass_fraction, "1"},
       {"lift_off", &L::lift_off, "m"},
       {"dem_steps", &L::dem_steps, "1"},
       {"sinter_steps", &L::sinter_steps, "1"},
@@ -39,7 +40,7 @@ void set_column_layer_value(ParticleColumnLayer& layer, const ColumnLayerField& 
 }
 
 bool ColumnState::operator==(const ColumnState& o) const {
-  if (x != o.x || y != o.y || z != o.z || radius != o.radius || temperature != o.temperature || layer != o.layer ||
+  if (x != o.x || y != o.y || z != o.z || radius != o.radius || temperature != o.temperature || degraded != o.degraded || layer != o.layer ||
       platform_z != o.platform_z || necks.size() != o.necks.size() || layers.size() != o.layers.size())
     return false;
   for (std::size_t k = 0; k < necks.size(); ++k)

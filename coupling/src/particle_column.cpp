@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "sinter/granular/dem_system.hpp"
@@ -54,8 +55,9 @@ ParticleColumn::~ParticleColumn() = default;
 
 void ParticleColumn::restore(ColumnState state) {
   const std::size_t n = state.size();
+  if (state.degraded.empty()) state.degraded.assign(n, 0.0);  // a column from before thermal degradation
   if (state.y.size() != n || state.z.size() != n || state.radius.size() != n || state.temperature.size() != n ||
-      state.layer.size() != n)
+      state.layer.size() != n || state.degraded.size() != n)
     throw std::invalid_argument("particle column: the state's sphere arrays differ in length");
   for (const auto& c : state.necks)
     if (c.i >= n || c.j >= n || c.i == c.j) throw std::invalid_argument("particle column: a neck names no pair of spheres");
@@ -196,6 +198,7 @@ ParticleColumnLayer& ParticleColumn::place_layer() {
     st_.z.push_back(q.z[k]);
     st_.radius.push_back(q.radius[k]);
     st_.temperature.push_back(s_.initial_temperature);
+    st_.degraded.push_back(0.0);
     st_.layer.push_back(L.index);
   }
   L.dem_seconds = seconds_since(t0);
@@ -228,19 +231,21 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
   const double no_flow = viscosity_->no_flow_below();
   std::vector<double> T(st_.temperature);
   std::vector<ParticleMotion> motion(n);
+  std::optional<sintering::ThermalDegradation> degradation;
+  if (s_.degradation.pre_exponential > 0.0) degradation.emplace(s_.degradation);
+  std::vector<double> exposure(degradation ? n : 0, 0.0);
   for (std::size_t k = 0; k + 1 < sample_times.size(); ++k) {
     const double ta = sample_times[k], tb = sample_times[k + 1], tm = 0.5 * (ta + tb);
     const auto& q = net.particles();
     bool any_flow = false;
     for (std::size_t i = 0; i < n; ++i) {
       T[i] = temperature(q.z[i], tm);
-      if (!(T[i] > 0.0 && T[i] <= s_.max_temperature))
-        throw std::invalid_argument(
-            "thermal.lamp.power: the particle column's layer " + std::to_string(L.index) + " reaches " +
-            std::to_string(T[i]) + " K at " + std::to_string(q.z[i] * 1e6) + " um from the window (t = " +
-            std::to_string(tm) + " s), outside the range where its necks sinter viscously (up to the powder's "
-            "degradation temperature, " + std::to_string(s_.max_temperature) + " K): lower the lamp power or "
-            "shorten thermal.sintering_time");
+      if (!(T[i] > 0.0 && std::isfinite(T[i])))
+        throw std::invalid_argument("thermal: the particle column's layer " + std::to_string(L.index) +
+                                    " got a temperature of " + std::to_string(T[i]) + " K from the thermal stage");
+      // The solid lost over the interval, at its middle's temperature (midpoint rule: a relative error of
+      // (d ln k)^2 / 24 per interval, 0.7 % where k changes by 50 % over one).
+      if (degradation) exposure[i] += degradation->integral(T[i], T[i], tb - ta);
       // The fresh layer always moves by the balance, the part where it is soft enough to flow; a sphere on the
       // platform's face (the first layer's, on the substrate) is bonded to it.
       const bool soft = T[i] >= no_flow;
@@ -268,8 +273,38 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
     st_.temperature[i] = T[i];
   }
   st_.necks.assign(net.contacts().begin(), net.contacts().end());
+  if (degradation) degrade(*degradation, exposure, L.index);
   L.sinter_seconds = seconds_since(t0);
   measure_layer(L, true);
+}
+
+void ParticleColumn::degrade(const sintering::ThermalDegradation& law, std::span<const double> exposure, int layer) {
+  // The lost solid leaves as gas and the sphere shrinks about its centre, keeping its necks (clamped to its new
+  // radius); each sphere starts with the same solid, so a layer's loss is the mean of its spheres'.
+  double worst = 0.0;
+  std::size_t worst_i = 0;
+  for (std::size_t i = 0; i < st_.x.size(); ++i) {
+    if (!(exposure[i] > 0.0)) continue;
+    st_.degraded[i] = law.degraded(st_.degraded[i], exposure[i]);
+    st_.radius[i] = s_.radius * std::cbrt(1.0 - st_.degraded[i]);
+    if (st_.degraded[i] > worst) worst = st_.degraded[i], worst_i = i;
+  }
+  for (auto& c : st_.necks) c.neck_radius = std::min({c.neck_radius, st_.radius[c.i], st_.radius[c.j]});
+  std::vector<double> lost(st_.layers.size(), 0.0), count(st_.layers.size(), 0.0);
+  for (std::size_t i = 0; i < st_.x.size(); ++i) {
+    lost[static_cast<std::size_t>(st_.layer[i] - 1)] += st_.degraded[i];
+    count[static_cast<std::size_t>(st_.layer[i] - 1)] += 1.0;
+  }
+  for (std::size_t k = 0; k < st_.layers.size(); ++k)
+    st_.layers[k].degraded_mass_fraction = count[k] > 0.0 ? lost[k] / count[k] : 0.0;
+  if (worst > s_.max_degraded_fraction)
+    throw std::invalid_argument(
+        "thermal.lamp.power: in layer " + std::to_string(layer) + "'s cycle a sphere of layer " +
+        std::to_string(st_.layer[worst_i]) + ", " + std::to_string(st_.z[worst_i] * 1e6) +
+        " um from the window, has lost " + std::to_string(100.0 * worst) + " % of its solid to thermal degradation "
+        "(column.max_degraded_fraction = " + std::to_string(s_.max_degraded_fraction) +
+        "): the melt decomposes there, which the particle column does not model; lower the lamp power or shorten "
+        "thermal.sintering_time");
 }
 
 void ParticleColumn::measure_layer(ParticleColumnLayer& L, bool sintered) const {

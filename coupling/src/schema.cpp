@@ -88,7 +88,16 @@ const FileSchema& scene_schema() {
               .at_least(0.0),
           number("network_strain_limit", 0.0, "",
                  "a neck stops flowing at this linear shrinkage (2x it in h/a0), as a crosslinked network; 0: none")
-              .range(0.0, 0.5)}},
+              .range(0.0, 0.5),
+          number("sinter_interval", 0.0, "s",
+                 "the column's sampling of the temperature history while sintering; 0: the thermal stage's samples")
+              .at_least(0.0),
+          integer("snapshot_every", 0,
+                  "write column_snapshots/layer_NNNN.h5 after every this many layers and the last; 0: none")
+              .range(0, 1000000),
+          number("max_degraded_fraction", 0.05, "",
+                 "a sphere that loses more of its solid to thermal degradation stops the build (the melt foams)")
+              .range(0.0, 1.0).above(0.0)}},
         {"output", "What is written.",
          {number("interval", 1.0, "s", "timeseries sampling interval").above(0.0)}},
     };

@@ -1,9 +1,11 @@
 """The particle-scale build (docs/column.md) end to end: a two-layer column runs, writes column.h5 (which sinter
 xct reads as it is), column.xdmf, column_layers.csv (units in the header) and summary.json's "column", ends
-with the platform exactly where its programme puts it, gives bitwise the same spheres twice, and killed after
-a layer and resumed gives them again. Bad input stops with exit 2, naming the key, writing nothing: a column
-narrower than the periodic minimum, a layer thinner than a diameter, a fill above 0.35; a lamp that heats
-the column past the powder's degradation temperature stops the build with exit 2 naming thermal.lamp.power."""
+with the platform exactly where its programme puts it, gives bitwise the same spheres twice (the second run
+also writing a snapshot after each layer, column_snapshots/ with a temporal XDMF), and killed after a layer and
+resumed gives them again. Bad input stops with exit 2, naming the key, writing nothing: a column narrower than
+the periodic minimum, a layer thinner than a diameter, a fill above 0.35, a sintering interval sampling the
+cycle more than 1e7 times; a lamp whose heat takes more than column.max_degraded_fraction of a sphere's solid
+(thermal degradation) stops the build with exit 2 naming thermal.lamp.power."""
 import os
 import subprocess
 import time
@@ -20,7 +22,8 @@ SMALL = FAST + ["--set", "build.layers=2", "--set", "column.width=0.8e-3"]
 outs = []
 for k in range(2):
     d = tmpdir(f"column_{k}")
-    r = run("run", scene, "--out", d, "-q", *SMALL)
+    # The second run also writes a snapshot after each layer, which must not change what it computes.
+    r = run("run", scene, "--out", d, "-q", *SMALL, *(["--set", "column.snapshot_every=1"] if k else []))
     checks += 1
     expect(r.returncode == 0, f"column run: rc {r.returncode}: {r.stderr[-800:]}")
     outs.append(d)
@@ -70,6 +73,18 @@ with h5py.File(os.path.join(outs[0], "column.h5")) as a, h5py.File(os.path.join(
     checks += 1
     expect(all(np.array_equal(a[k][:], b[k][:]) for k in ("/x", "/y", "/z", "/neck_radius")),
            "two runs of one scene and seed gave different spheres")
+snaps = os.path.join(outs[1], "column_snapshots")
+checks += 1
+expect(sorted(os.listdir(snaps)) == ["layer_0001.h5", "layer_0002.h5"], f"snapshots: {os.listdir(snaps)}")
+with h5py.File(os.path.join(snaps, "layer_0002.h5")) as a, h5py.File(os.path.join(outs[1], "column.h5")) as b, \
+        h5py.File(os.path.join(snaps, "layer_0001.h5")) as c:
+    checks += 1
+    expect(all(np.array_equal(a[q][:], b[q][:]) for q in ("/x", "/z", "/radius", "/neck_radius")) and a.attrs["layers"] == 2
+           and c.attrs["layers"] == 1 and c.attrs["spheres"] < a.attrs["spheres"],
+           "the last layer's snapshot is not the final column, or the first is not the first layer's")
+xdmf = open(os.path.join(outs[1], "column_snapshots.xdmf")).read()
+checks += 1
+expect(xdmf.count("<Time Value=") == 2 and "column_snapshots/layer_0002.h5:/x" in xdmf, "column_snapshots.xdmf")
 x = tmpdir("column_xct")
 r = run("xct", os.path.join(d, "column.h5"), "--out", x)
 checks += 1
@@ -78,7 +93,8 @@ expect(r.returncode == 0 and os.path.exists(os.path.join(x, "xct.json")), f"sint
 # Bad input: exit 2, the key named, nothing written.
 for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
                   (["--set", "compression.descent=950e-6"], "compression.descent"),
-                  (["--set", "column.fill_packing=0.4"], "column.fill_packing")):
+                  (["--set", "column.fill_packing=0.4"], "column.fill_packing"),
+                  (["--set", "column.sinter_interval=1e-300"], "column.sinter_interval")):
     o = os.path.join(tmpdir("column_bad"), "out")
     r = run("run", scene, "--out", o, "-q", *SMALL, *args)
     checks += 1
@@ -88,6 +104,6 @@ for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
 o = tmpdir("column_hot")
 r = run("run", scene, "--out", o, "-q", *SMALL, "--set", "thermal.lamp.power=1e5")
 checks += 1
-expect(r.returncode == 2 and "thermal.lamp.power" in r.stderr and "degradation temperature" in r.stderr
+expect(r.returncode == 2 and "thermal.lamp.power" in r.stderr and "thermal degradation" in r.stderr
        and not os.path.exists(os.path.join(o, "summary.json")), f"lamp 1e5 W: rc {r.returncode}: {r.stderr[-600:]}")
 finish("cli.column", checks)

@@ -86,3 +86,39 @@ TEST(ParticleColumn, AnIsothermalHoldGrowsTheNecksAndLiftsTheLayerOffTheWindow) 
   EXPECT_GT(L.density_sintered, L.density_compressed);
   EXPECT_GT(L.lift_off, 0.0);
 }
+
+// Thermal degradation at a constant temperature, with a rate constant k = A (E = 0: 1/s) and a melt too stiff to
+// sinter in the hold: every sphere loses w = 1 - exp(-k t) of its solid (the law's exact solution, which the
+// midpoint rule integrates exactly at constant T) and shrinks in place to r (1 - w)^(1/3), so the column's solid
+// falls by (1 - w) and the layer reports w. A loss past column.max_degraded_fraction stops with the lamp's key.
+TEST(ParticleColumn, ThermalDegradationShrinksEverySphereByTheLawsLoss) {
+  ParticleColumnSettings s = small_column();
+  s.degradation = {.pre_exponential = 1.0, .activation_energy = 0.0, .order = 1.0};
+  s.max_degraded_fraction = 0.05;
+  s.settle_time = 0.002;  // the packing does not matter here
+  s.relax_time = 0.0;
+  auto stiff = std::make_shared<sintering::ArrheniusViscosity>(sintering::ArrheniusParameters{.eta_ref = 1e14});
+  ParticleColumn col(s, std::make_shared<sintering::PokludaNeckContact>(), stiff, sintering::SurfaceTension{});
+  col.place_layer();
+  const double before = col.solid_fraction_in_slab(-1e-3, 2e-3);
+  const std::vector<double> times{0.0, 0.01, 0.02};
+  col.sinter([](double, double) { return 483.15; }, times);
+  const double w = 1.0 - std::exp(-0.02);
+  for (std::size_t i = 0; i < col.radius().size(); ++i) {
+    ASSERT_NEAR(col.degraded()[i], w, 1e-14);
+    ASSERT_NEAR(col.radius()[i], s.radius * std::cbrt(1.0 - w), 1e-18);
+  }
+  EXPECT_NEAR(col.layers().back().degraded_mass_fraction, w, 1e-14);
+  EXPECT_NEAR(col.solid_fraction_in_slab(-1e-3, 2e-3) / before, 1.0 - w, 1e-5);  // necks move centres by < 1e-6 r
+  for (const auto& c : col.contacts()) ASSERT_LE(c.neck_radius, col.radius()[c.i]);
+  // A second layer's cycle takes the first layer's spheres past 5 %: 1 - exp(-0.06) = 5.8 %.
+  col.place_layer();
+  const std::vector<double> longer{0.0, 0.02, 0.04};
+  try {
+    col.sinter([](double, double) { return 483.15; }, longer);
+    FAIL() << "a 5.8 % loss did not stop the build";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("thermal.lamp.power"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("column.max_degraded_fraction"), std::string::npos) << e.what();
+  }
+}

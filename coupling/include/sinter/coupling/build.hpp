@@ -65,6 +65,8 @@ public:
   const RunEstimate& estimate() const { return estimate_; }
   // The particle-scale column ([column] fidelity = "particles"); null for a continuum build.
   const ParticleColumn* particle_column() const { return column_.get(); }
+  // [column] snapshot_every: the column is written after every this many layers (and the last); 0: never.
+  int column_snapshot_every() const { return column_snapshot_every_; }
 
 private:
   void run_layer(BuildState& state, BuildObserver& observer);
@@ -92,6 +94,8 @@ private:
   RunEstimate estimate_;
   std::unique_ptr<ParticleColumn> column_;
   bool column_two_way_ = true;
+  double column_sinter_interval_ = 0.0;  // s; 0: the thermal history's own samples
+  int column_snapshot_every_ = 0;
   // The particle column's density into the layer cells (two-way coupling), from the window side up.
   void column_density_to_cells(BuildState& state) const;
 };

@@ -28,6 +28,7 @@ struct ParticleColumnLayer {
   double late_neck_fraction = 0.0;
   double coordination = 0.0;        // contacts per sphere of the layer
   double max_temperature = 0.0;     // K, hottest sphere of the layer during the cycle
+  double degraded_mass_fraction = 0.0;  // of the layer's solid as placed, lost to thermal degradation so far
   double lift_off = 0.0;            // m, the layer's gap to the window after sintering
   long dem_steps = 0, sinter_steps = 0, solver_iterations = 0;
   double dem_seconds = 0.0, sinter_seconds = 0.0;  // wall time
@@ -46,6 +47,7 @@ void set_column_layer_value(ParticleColumnLayer& layer, const ColumnLayerField& 
 
 struct ColumnState {
   std::vector<double> x, y, z, radius, temperature;  // m, K; x and y in [0, width)
+  std::vector<double> degraded;                      // per sphere, the fraction of its solid lost (0..1)
   std::vector<std::int32_t> layer;                   // 1-based
   std::vector<sintering::NeckContact> necks;
   std::vector<ParticleColumnLayer> layers;

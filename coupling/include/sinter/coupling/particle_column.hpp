@@ -23,6 +23,7 @@
 #include "sinter/sintering/neck_contact_law.hpp"
 #include "sinter/sintering/neck_network.hpp"
 #include "sinter/sintering/surface_tension.hpp"
+#include "sinter/sintering/thermal_degradation.hpp"
 #include "sinter/sintering/viscosity.hpp"
 
 namespace sinter::coupling {
@@ -55,9 +56,13 @@ struct ParticleColumnSettings {
   double viscosity_contrast = 1e4;
   double hold_pressure = 0.0;     // Pa on the platform while sintering; 0: the platform is held in place
   double network_strain_limit = 0.0;  // a neck stops at this linear shrinkage (u = 2 x it); 0: the textbook melt
-  // K: a sphere hotter than this stops the build (the powder's degradation temperature: above it the melt
-  // decomposes and flows, which no neck law describes).
-  double max_temperature = 573.15;
+  // Thermal degradation of the spheres (sintering/thermal_degradation.hpp, the cells' law): each sphere loses
+  // solid over its own temperature history and shrinks in place, r = radius (1 - w)^(1/3); none when the
+  // pre-exponential factor is 0.
+  sintering::DegradationParameters degradation;
+  // A sphere that has lost more than this fraction of its solid stops the build: a decomposing melt foams and
+  // flows, which a sphere shrinking in place among its necks does not describe.
+  double max_degraded_fraction = 0.05;
 };
 
 // The temperature a sphere at height z sees at time t of the layer's cycle (t from 0).
@@ -83,6 +88,7 @@ public:
   std::span<const double> radius() const { return st_.radius; }
   std::span<const std::int32_t> layer_of() const { return st_.layer; }
   std::span<const double> temperature() const { return st_.temperature; }
+  std::span<const double> degraded() const { return st_.degraded; }
   std::span<const sintering::NeckContact> contacts() const { return st_.necks; }
   double platform_height() const { return st_.platform_z; }
   const ParticleColumnSettings& settings() const { return s_; }
@@ -94,6 +100,8 @@ public:
 
 private:
   void measure_layer(ParticleColumnLayer& L, bool sintered) const;
+  // Applies each sphere's degradation exposure (integral of k dt over the cycle) and refreshes the layers' loss.
+  void degrade(const sintering::ThermalDegradation& law, std::span<const double> exposure, int layer);
 
   ParticleColumnSettings s_;
   std::shared_ptr<const sintering::NeckContactLaw> law_;
