@@ -464,7 +464,10 @@ coupling::ColumnState read_column_state(const H5File& f, const std::filesystem::
   std::size_t rows = 0;
   for (const auto& field : coupling::column_layer_fields()) {
     const std::string name = std::string("/column/layers/") + field.name;
-    if (field.name == std::string("degraded_mass_fraction") && !f.exists(name)) continue;  // older: none lost
+    // Fields later versions added: an older checkpoint has none (nothing lost, memory not recorded).
+    if ((field.name == std::string("degraded_mass_fraction") || field.name == std::string("peak_memory")) &&
+        !f.exists(name))
+      continue;
     const auto v = f.read_doubles(name);
     if (field.name == std::string("index")) rows = v.size(), c.layers.resize(rows);
     if (v.size() != rows)

@@ -24,14 +24,14 @@ rss_0, wall_0 = peak_and_wall(os.path.join(out, "continuum.time"))
 print(f"column {col['column']['width'] * 1e3:.2f} mm wide, {col['column']['particles']} spheres, "
       f"{col['column']['necks']} necks at the end")
 print("layer  spheres(total)  DEM s  sinter s  sinter steps  compaction Pa  rho compressed  rho sintered  "
-      "neck/a0  Tmax K   continuum rho")
+      "neck/a0  Tmax K   continuum rho  peak MiB")
 total = 0
 for lc, l0 in zip(col["column"]["layers"], cont["layers"]):
     total += int(lc["particles"])
     print(f"{int(lc['index']):5d}  {total:14d}  {lc['dem_seconds']:5.1f}  {lc['sinter_seconds']:8.1f}  "
           f"{int(lc['sinter_steps']):12d}  {lc['compaction_pressure']:13.0f}  {lc['density_compressed']:14.4f}  "
           f"{lc['density_sintered']:12.4f}  {lc['mean_neck_ratio']:7.4f}  {lc['max_temperature']:6.1f}   "
-          f"{l0['density_mean']:.4f}")
+          f"{l0['density_mean']:.4f}  {lc.get('peak_memory', 0.0) / 2**20:8.0f}")
 n = len(col["column"]["layers"])
 dem = sum(l["dem_seconds"] for l in col["column"]["layers"])
 sin = sum(l["sinter_seconds"] for l in col["column"]["layers"])

@@ -171,6 +171,7 @@ Build::Build(ParameterValues scene, ParameterValues materials, BuildInputs input
     column_two_way_ = c.text("coupling") == "two_way";
     column_sinter_interval_ = c.number("sinter_interval");
     column_snapshot_every_ = static_cast<int>(c.integer("snapshot_every"));
+    thermal_->set_probe(c.number("position_x"), c.number("position_y"));  // fv3d: the column's own lateral cell
     column_ = std::make_unique<ParticleColumn>(cs, sintering::make_neck_contact_law(c.text("contact_law")),
                                                ctx_.powder_sintering->viscosity,
                                                ctx_.powder_sintering->surface_tension);
@@ -443,16 +444,18 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
         column_times.push_back(times.front() + static_cast<double>(j) * column_sinter_interval_);
       column_times.push_back(end);
     }
+    // fv3d samples the lateral cell at the column's position; a 1-D model's history is the column's already.
+    const TemperatureHistory& th = thermal_->probe_history() ? *thermal_->probe_history() : history_;
     auto temperature = [&](double zp, double t) {
       const std::size_t j = std::min<std::size_t>(
           static_cast<std::size_t>(std::upper_bound(top.begin(), top.end(), zp) - top.begin()), top.size() - 1);
-      const std::size_t col = history_.column(cell[j]);
+      const std::size_t col = th.column(cell[j]);
       const auto it = std::upper_bound(times.begin(), times.end(), t);
-      if (it == times.begin()) return history_.row(0)[col];
-      if (it == times.end()) return history_.row(times.size() - 1)[col];
+      if (it == times.begin()) return th.row(0)[col];
+      if (it == times.end()) return th.row(times.size() - 1)[col];
       const std::size_t r = static_cast<std::size_t>(it - times.begin());
       const double w = (t - times[r - 1]) / (times[r] - times[r - 1]);
-      return (1.0 - w) * history_.row(r - 1)[col] + w * history_.row(r)[col];
+      return (1.0 - w) * th.row(r - 1)[col] + w * th.row(r)[col];
     };
     column_->sinter(temperature, column_times.empty() ? times : column_times);
   }

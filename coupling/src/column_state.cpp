@@ -27,6 +27,7 @@ const std::vector<ColumnLayerField>& column_layer_fields() {
       {"solver_iterations", &L::solver_iterations, "1"},
       {"dem_seconds", &L::dem_seconds, "s"},
       {"sinter_seconds", &L::sinter_seconds, "s"},
+      {"peak_memory", &L::peak_memory, "B"},
   };
   return fields;
 }

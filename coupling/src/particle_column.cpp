@@ -8,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include <sys/resource.h>
+
 #include "sinter/granular/dem_system.hpp"
 #include "sinter/granular/insertion.hpp"
 
@@ -275,6 +277,7 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
   st_.necks.assign(net.contacts().begin(), net.contacts().end());
   if (degradation) degrade(*degradation, exposure, L.index);
   L.sinter_seconds = seconds_since(t0);
+  if (rusage u{}; ::getrusage(RUSAGE_SELF, &u) == 0) L.peak_memory = static_cast<double>(u.ru_maxrss) * 1024.0;  // KiB
   measure_layer(L, true);
 }
 

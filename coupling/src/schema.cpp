@@ -64,6 +64,9 @@ const FileSchema& scene_schema() {
                "two_way: the heat solver sees the column's density; one_way: the cells' continuum density")
               .one_of({"two_way", "one_way"}),
           number("width", 1.6e-3, "m", "periodic side along x and y (20 diameters of 80 um)").above(0.0),
+          number("position_x", 0.0, "m",
+                 "the column's place in the printing area, from its centre (fv3d: the lateral cell it samples)"),
+          number("position_y", 0.0, "m", "the same along y"),
           number("fill_packing", 0.29, "", "solid fraction of each layer's random fill of the gap").range(0.0, 0.35).above(0.0),
           number("g_level", 1.0, "", "gravity toward the window in units of 9.81 m/s^2 (-1: toward the part)")
               .range(-10.0, 10.0),

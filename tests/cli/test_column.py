@@ -2,7 +2,8 @@
 xct reads as it is), column.xdmf, column_layers.csv (units in the header) and summary.json's "column", ends
 with the platform exactly where its programme puts it, gives bitwise the same spheres twice (the second run
 also writing a snapshot after each layer, column_snapshots/ with a temporal XDMF), and killed after a layer and
-resumed gives them again. Bad input stops with exit 2, naming the key, writing nothing: a column narrower than
+resumed gives them again. With fv3d the column takes the temperatures of the lateral cell at its
+position (hotter under the lamp's hot zone than in a corner). Bad input stops with exit 2, naming the key, writing nothing: a column narrower than
 the periodic minimum, a layer thinner than a diameter, a fill above 0.35, a sintering interval sampling the
 cycle more than 1e7 times; a lamp whose heat takes more than column.max_degraded_fraction of a sphere's solid
 (thermal degradation) stops the build with exit 2 naming thermal.lamp.power."""
@@ -100,6 +101,30 @@ for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
     checks += 1
     expect(r.returncode == 2 and key in r.stderr and not os.path.exists(o),
            f"{args}: rc {r.returncode}, wrote {os.path.exists(o)}: {r.stderr[-400:]}")
+
+# fv3d: the column samples the lateral cell at its position. Under the hot_zones lamp (zone 1 at the centre,
+# 1.5x the background) a column at the centre runs hotter than one in the corner cell, where a column that
+# took the lateral mean (or ignored its position) would see the same temperatures in both.
+FV3D = ["--set", "thermal.model=fv3d", "--set", "thermal.grid.nx=5", "--set", "thermal.grid.ny=5",
+        "--set", "thermal.lamp.map=hot_zones", "--set", "build.layers=1", "--set", "column.width=0.8e-3",
+        "--set", "column.settle_time=0.005", "--set", "column.relax_time=0.001", *FAST]
+hottest = {}
+for name, (px, py) in (("centre", (0.0, 0.0)), ("corner", (-0.028, -0.028))):
+    o = tmpdir(f"column_fv3d_{name}")
+    r = run("run", scene, "--out", o, "-q", *FV3D, "--set", f"column.position_x={px}", "--set",
+            f"column.position_y={py}", mpi=True)
+    checks += 1
+    expect(r.returncode == 0, f"fv3d column at the {name}: rc {r.returncode}: {r.stderr[-600:]}")
+    if r.returncode == 0:
+        hottest[name] = load_summary(o)["column"]["layers"][0]["max_temperature"]
+checks += 1
+expect(len(hottest) == 2 and hottest["centre"] > hottest["corner"] + 1.0,
+       f"fv3d: the column's hottest sphere at the centre and in the corner: {hottest} K")
+o = os.path.join(tmpdir("column_fv3d_outside"), "out")
+r = run("run", scene, "--out", o, "-q", *FV3D, "--set", "column.position_x=0.05", mpi=True)
+checks += 1
+expect(r.returncode == 2 and "column.position_x" in r.stderr and not os.path.exists(o),
+       f"a column outside the fv3d grid: rc {r.returncode}: {r.stderr[-400:]}")
 
 o = tmpdir("column_hot")
 r = run("run", scene, "--out", o, "-q", *SMALL, "--set", "thermal.lamp.power=1e5")

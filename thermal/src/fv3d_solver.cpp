@@ -842,6 +842,19 @@ std::vector<double> Fv3dSolver::row_means() const {
   return sum;
 }
 
+std::vector<double> Fv3dSolver::column_profile(int i, int j) const {
+  const Impl& m = *impl_;
+  if (i < 0 || i >= m.nx || j < 0 || j >= m.ny) throw std::out_of_range("Fv3dSolver::column_profile: no such column");
+  std::vector<double> local(m.g.nz(), 0.0), all(m.g.nz(), 0.0);
+  if (i >= m.xs && i < m.xs + m.xm && j >= m.ys && j < m.ys + m.ym) {
+    const detail::VecReadView Y(m.Y.get());
+    for (PetscInt k = m.zs; k < m.zs + m.zm; ++k) local[static_cast<std::size_t>(k)] = Y[m.oidx(i, j, k)];
+  }
+  // Each row is owned by one rank: the sum is its value.
+  MPI_Allreduce(local.data(), all.data(), static_cast<int>(all.size()), MPI_DOUBLE, MPI_SUM, m.comm);
+  return all;
+}
+
 std::vector<double> Fv3dSolver::gather() const {
   const Impl& m = *impl_;
   std::vector<double> local(m.g.cells(), 0.0), all(m.g.cells(), 0.0);

@@ -1,5 +1,7 @@
 #include "fv3d_thermal.hpp"
 
+#include <fmt/format.h>
+
 #include "thermal_common.hpp"
 
 #include <algorithm>
@@ -115,6 +117,19 @@ Fv3dThermal::Fv3dThermal(const ParameterView& p, const BuildContext& ctx) {
   thermal::PetscSession::ensure();
 }
 
+bool Fv3dThermal::set_probe(double x, double y) {
+  // The grid is centred on the printing area's centre; cell i spans [-W/2 + i W/nx, -W/2 + (i+1) W/nx).
+  const double u = (x + 0.5 * width_) / width_ * nx_, v = (y + 0.5 * depth_) / depth_ * ny_;
+  if (!(u >= 0.0 && u < nx_ && v >= 0.0 && v < ny_))
+    throw std::invalid_argument(fmt::format(
+        "column.position_x, column.position_y: ({:.6g}, {:.6g}) m lies outside the fv3d grid ({:.6g} x {:.6g} m "
+        "about the printing area's centre)", x, y, width_, depth_));
+  probe_ = true;
+  probe_i_ = static_cast<int>(u);
+  probe_j_ = static_cast<int>(v);
+  return true;
+}
+
 ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory& history,
                                           const std::function<void(const ThermalSample&)>& on_sample) {
   const ColumnCells& c = state.cells;
@@ -136,12 +151,17 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
   const double H0 = solver.stored_heat();
   history.clear(c.size());
   history.append(state.time, state.cells.temperature);
+  if (probe_) {
+    probe_history_.clear(c.size());
+    probe_history_.append(state.time, state.cells.temperature);  // laterally uniform at the start
+  }
 
   bool lamp_on = true;
   std::vector<double> means;
   auto observer = [&](double t) {
     means = solver.row_means();
     history.append(t, means);
+    if (probe_) probe_history_.append(t, solver.column_profile(probe_i_, probe_j_));
     if (on_sample) on_sample(ThermalSample{t, lamp_on, means});
   };
   const double t0 = state.time, t1 = t0 + on_time_, t2 = t1 + off_time_;

@@ -25,6 +25,8 @@ public:
   double cycle_time() const override { return on_time_ + off_time_; }
   double lamp_power() const override { return power_; }
   double history_interval() const override { return history_dt_; }
+  bool set_probe(double x, double y) override;
+  const TemperatureHistory* probe_history() const override { return probe_ ? &probe_history_ : nullptr; }
   static ModelDescription description();
 
   // The last cycle's lamp split (W on the footprint at lamp on) and solver statistics.
@@ -42,6 +44,9 @@ private:
   double power_, on_time_, off_time_, history_dt_;
   thermal::Fv3dLampBudget budget_;
   thermal::Fv3dStats stats_;
+  bool probe_ = false;
+  int probe_i_ = 0, probe_j_ = 0;  // the lateral cell holding the probe
+  TemperatureHistory probe_history_;
 };
 
 }  // namespace sinter::coupling

@@ -32,6 +32,7 @@ struct ParticleColumnLayer {
   double lift_off = 0.0;            // m, the layer's gap to the window after sintering
   long dem_steps = 0, sinter_steps = 0, solver_iterations = 0;
   double dem_seconds = 0.0, sinter_seconds = 0.0;  // wall time
+  double peak_memory = 0.0;         // bytes, the process's peak resident memory by the end of the layer
 };
 
 // ParticleColumnLayer's members as one table (name, member, unit): summary.json's column.layers[],

@@ -112,6 +112,12 @@ public:
   virtual double lamp_power() const = 0;
   // s between the temperature samples handed to the sintering stage (the history's size: cycle_time() / it).
   virtual double history_interval() const = 0;
+  // A model with lateral resolution records, beside the history, the temperatures of the lateral column at
+  // (x, y) (m from the printing area's centre), as the particle column samples them. False: it has none (its
+  // history is already the column's); the position must lie in its grid (else std::invalid_argument).
+  virtual bool set_probe(double /*x*/, double /*y*/) { return false; }
+  // The last cycle's probe history (same times as the history), or null without a probe.
+  virtual const TemperatureHistory* probe_history() const { return nullptr; }
 };
 
 // What the sintering stage reports of one exposure.

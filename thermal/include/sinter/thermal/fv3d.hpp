@@ -116,6 +116,7 @@ public:
   void advance(double t0, double t1, double lamp_scale, double sample_dt, const Observer& observer);
 
   std::vector<double> row_means() const;       // K, lateral mean of each z row (every rank)
+  std::vector<double> column_profile(int i, int j) const;  // K, the z rows of lateral cell (i, j) (every rank)
   std::vector<double> gather() const;          // K, every cell, index i + nx*(j + ny*k) (every rank)
   double max_temperature() const;
   double stored_heat(double T_ref = 273.15) const;  // J, exact integral of rho c_p dT
