@@ -105,13 +105,18 @@ for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
 # fv3d: the column samples the lateral cell at its position. Under the hot_zones lamp (zone 1 at the centre,
 # 1.5x the background) a column at the centre runs hotter than one in the corner cell, where a column that
 # took the lateral mean (or ignored its position) would see the same temperatures in both.
+# The case's lamp coupling (irradiated_area) is column1d's; fv3d takes the lamp's map instead.
+fv3d_scene = os.path.join(tmpdir("column_fv3d_scene"), "column_fv3d.toml")
+with open(fv3d_scene, "w") as f:
+    f.write("".join(l for l in open(scene) if not l.startswith("irradiated_area")).replace(
+        'materials = "materials.toml"', f'materials = "{os.path.join(CASES, "materials.toml")}"'))
 FV3D = ["--set", "thermal.model=fv3d", "--set", "thermal.grid.nx=5", "--set", "thermal.grid.ny=5",
         "--set", "thermal.lamp.map=hot_zones", "--set", "build.layers=1", "--set", "column.width=0.8e-3",
         "--set", "column.settle_time=0.005", "--set", "column.relax_time=0.001", *FAST]
 hottest = {}
 for name, (px, py) in (("centre", (0.0, 0.0)), ("corner", (-0.028, -0.028))):
     o = tmpdir(f"column_fv3d_{name}")
-    r = run("run", scene, "--out", o, "-q", *FV3D, "--set", f"column.position_x={px}", "--set",
+    r = run("run", fv3d_scene, "--out", o, "-q", *FV3D, "--set", f"column.position_x={px}", "--set",
             f"column.position_y={py}", mpi=True)
     checks += 1
     expect(r.returncode == 0, f"fv3d column at the {name}: rc {r.returncode}: {r.stderr[-600:]}")
@@ -121,7 +126,7 @@ checks += 1
 expect(len(hottest) == 2 and hottest["centre"] > hottest["corner"] + 1.0,
        f"fv3d: the column's hottest sphere at the centre and in the corner: {hottest} K")
 o = os.path.join(tmpdir("column_fv3d_outside"), "out")
-r = run("run", scene, "--out", o, "-q", *FV3D, "--set", "column.position_x=0.05", mpi=True)
+r = run("run", fv3d_scene, "--out", o, "-q", *FV3D, "--set", "column.position_x=0.05", mpi=True)
 checks += 1
 expect(r.returncode == 2 and "column.position_x" in r.stderr and not os.path.exists(o),
        f"a column outside the fv3d grid: rc {r.returncode}: {r.stderr[-400:]}")
