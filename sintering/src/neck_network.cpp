@@ -79,6 +79,9 @@ struct NeckNetwork::Impl {
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::VectorXd q, rhs;
   int platform_dof = -1;
+  // A loaded platform whose bound spheres reach the window is held by it (the window only pushes): it loses its
+  // unknown, as a free group on the window loses its vertical one.
+  bool platform_held = false;
   std::array<int, 3> strain_dof{-1, -1, -1};
 
   bool periodic(int a) const { return L[a] > 0.0; }
@@ -244,6 +247,14 @@ struct NeckNetwork::Impl {
     for (std::size_t i = 0; i < n; ++i)
       if (motion[i] == ParticleMotion::Free && p.z[i] - p.radius[i] <= s.window_z)
         window[static_cast<std::size_t>(find(static_cast<int>(i)))] = 1;
+    platform_held = s.platform_loaded && platform_on_window();
+  }
+
+  // A sphere bound to the platform (alone or in a rigid group) touches the window.
+  bool platform_on_window() const {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (motion[i] == ParticleMotion::Platform && p.z[i] - p.radius[i] <= s.window_z + 1e-12 * p.radius[i]) return true;
+    return false;
   }
 
   // Unknown numbering, per round of the window's active set: three per free group (two on the window). A set
@@ -286,7 +297,7 @@ struct NeckNetwork::Impl {
       for (int a = 0; a < 3; ++a) dof[3 * i + a] = group_dof[3 * g + a];
     }
     platform_dof = -1;
-    if (s.platform_loaded &&
+    if (s.platform_loaded && !platform_held &&
         std::any_of(motion.begin(), motion.end(), [](ParticleMotion m) { return m == ParticleMotion::Platform; }))
       platform_dof = count++;
     for (int a = 0; a < 3; ++a) strain_dof[a] = (periodic(a) && s.free_strain[a]) ? count++ : -1;
@@ -440,6 +451,15 @@ struct NeckNetwork::Impl {
           continue;  // bound, or pinned
         if (window[g] && group_force[g] > 0.0) window[g] = 0, changed = true;
         else if (!window[g] && touching[g] && velocity[g][2] < 0.0) window[g] = 1, changed = true;
+      }
+      if (s.platform_loaded) {
+        // The platform's balance without the window: the load and what its spheres' necks push on it.
+        double fz = -s.platform_force;
+        for (std::size_t i = 0; i < n; ++i)
+          if (motion[i] == ParticleMotion::Platform) fz += force[i][2] - mass(i) * s.gravity[2];
+        if (platform_held && fz > 0.0) platform_held = false, changed = true;
+        else if (!platform_held && platform_dof >= 0 && q[platform_dof] < 0.0 && platform_on_window())
+          platform_held = true, changed = true;
       }
       if (!changed) break;
     }

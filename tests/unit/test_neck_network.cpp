@@ -307,3 +307,29 @@ TEST(NeckNetwork, AnArrestedNeckMovesItsSpheresAsOne) {
   EXPECT_NEAR(net.particles().x[2] - xc, net.particles().x[1] - xb, 1e-18);
   EXPECT_LT(net.particles().x[1], xb);
 }
+
+// A loaded platform whose bound spheres reach the window is held by it: the window only pushes. Sphere A is
+// bound to the platform and rests on the window; B beside it joined A's group through a neck past the network
+// limit, so nothing flows between the platform and the window. The load must then be carried by the window
+// (the platform stays, no sphere enters the window), not accelerate the platform through it (a singular
+// force balance). With a flowing neck instead, the load would drive the platform into the window at
+// -F / (beta eta a0 C): held, it does not move either, and the neck still sinters at its free rate.
+TEST(NeckNetwork, ALoadedPlatformOnTheWindowIsHeldByIt) {
+  for (const double limit : {0.03, 1.0}) {  // B's neck rigid (starts at u = 0.04), or flowing
+    NeckNetworkParticles p;
+    p.push_back(0.0, 0.0, kA0, kA0, kT, ParticleMotion::Platform);
+    p.push_back(2.0 * kA0 * (1.0 - 0.01), 0.0, kA0 + 1e-3 * kA0, kA0, kT, ParticleMotion::Free);
+    NeckNetworkSettings s;
+    s.window_z = 0.0;
+    s.platform_loaded = true;
+    s.platform_force = 1e-6;  // N: 300x the pair's sintering force
+    s.approach_limit = limit;
+    NeckNetwork net(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
+    ASSERT_EQ(net.contacts().size(), 1u);
+    NeckStepReport r;
+    ASSERT_NO_THROW(r = net.step(1e-3)) << "limit " << limit;
+    EXPECT_EQ(r.platform_velocity, 0.0) << "limit " << limit;
+    EXPECT_EQ(net.particles().z[0], kA0) << "limit " << limit;
+    if (limit > 0.5) EXPECT_NEAR(r.max_rate / clock_rate(), 1.0, 0.05) << "the flowing neck, at u = 0.04";
+  }
+}
