@@ -26,7 +26,16 @@ for name, sample in VARIANTS:
     if not os.path.exists(os.path.join(out, name, "summary.json")):
         continue
     s = json.load(open(os.path.join(out, name, "summary.json")))
-    x = json.load(open(os.path.join(out, f"{name}_xct", "xct.json")))
+    xp = os.path.join(out, f"{name}_xct", "xct.json")
+    if not os.path.exists(xp):  # a collapsed part sinter xct could not image
+        s = json.load(open(os.path.join(out, name, "summary.json")))
+        L = s["column"]["layers"]
+        print(f"== {name} ({sample}): {len(L)} layers, column {s['column']['width'] * 1e3:.2f} mm wide, not imaged; "
+              "true density per layer " + " ".join(f"{l['density_sintered']:.3f}" for l in L) +
+              "; coordination " + " ".join(f"{l['coordination']:.1f}" for l in L) +
+              "; late necks " + " ".join(f"{l['late_neck_fraction']:.2f}" for l in L))
+        continue
+    x = json.load(open(xp))
     layers = s["column"]["layers"]
     rho = [l["density_sintered"] for l in layers]
     cost = open(os.path.join(out, f"{name}.time")).read().split() if os.path.exists(os.path.join(out, f"{name}.time")) else ["?", "s", "0", "KiB"]

@@ -22,7 +22,9 @@ run_variant() {  # name scene [--set ...]
   fi
   if [ ! -f "$OUT/${name}_xct/xct.json" ]; then
     rm -rf "$OUT/${name}_xct"
-    build/sinter xct "$OUT/$name/column.h5" --out "$OUT/${name}_xct" --box "$(/usr/bin/python3 "$here/part_box.py" "$OUT/$name/column.h5")" > /dev/null
+    # A part the pairwise law has collapsed (the textbook oven) has no box to image: sinter xct says so.
+    build/sinter xct "$OUT/$name/column.h5" --out "$OUT/${name}_xct" --box "$(/usr/bin/python3 "$here/part_box.py" "$OUT/$name/column.h5")" > /dev/null \
+      || echo "$name: not imaged"
   fi
 }
 P="--set column.width=$WIDTH --set build.layers=$LAYERS"
@@ -36,5 +38,7 @@ run_variant rs_network_0g cases/paper_rs_column.toml $P --set column.g_level=0
 run_variant oven_network cases/oven_column.toml
 run_variant ss_textbook cases/paper_ss_column.toml $P --set column.network_strain_limit=0
 run_variant rs_textbook cases/paper_rs_column.toml $P --set column.network_strain_limit=0
-run_variant oven_textbook cases/oven_column.toml --set column.network_strain_limit=0
+# 5 d: the textbook melt coalesces every neck of the oven's hour and its spheres collapse onto one another,
+# which takes the 10 d column more than 15 min (the 5 d one 3 min) for a result that means nothing more.
+run_variant oven_textbook cases/oven_column.toml --set column.network_strain_limit=0 --set column.width=0.4e-3
 /usr/bin/python3 "$here/mechanism.py" "$OUT" ../shared/reference/paper-data.toml
