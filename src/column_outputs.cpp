@@ -36,6 +36,20 @@ nlohmann::ordered_json column_summary(const ParticleColumn& column) {
     layers.push_back(row);
   }
   j["layers"] = layers;
+  // Past the pairwise law's early stage (x/a0 > 0.5) neighbouring necks impinge, which the law does not see: a
+  // layer mostly there, or whose band holds more solid than it can, is the law's breakdown, not a density.
+  std::vector<int> past;
+  for (const ParticleColumnLayer& l : column.layers())
+    if (l.late_neck_fraction > 0.5 || l.density_sintered > 1.0) past.push_back(l.index);
+  if (!past.empty())
+    j["warning"] = fmt::format(
+        "the particle column's necks are past the pairwise law's early stage (x/a0 > 0.5) in {} of its {} layers "
+        "(first: layer {}): their densities (up to {:.3g}) are the law's breakdown, not predictions; the "
+        "network limit (column.network_strain_limit) or a cooler cycle keeps the necks in the law's range",
+        past.size(), column.layers().size(), past.front(),
+        std::max_element(column.layers().begin(), column.layers().end(), [](const auto& a, const auto& b) {
+          return a.density_sintered < b.density_sintered;
+        })->density_sintered);
   return j;
 }
 

@@ -279,6 +279,8 @@ int run_command(const RunOptions& o) {
 
   if (const std::string w = overheating_warning(state, info.degradation_temperature); !w.empty())
     fmt::print(stderr, "warning: {}\n", w);
+  if (info.column.is_object() && info.column.contains("warning"))
+    fmt::print(stderr, "warning: {}\n", info.column["warning"].get<std::string>());
   const auto part = coupling::density_stats(state.cells, 1, state.layers_done);
   fmt::print("predicted part density {:.4f} +/- {:.4f} over {} layers (max temperature {:.1f} K); outputs in {}\n",
              part.mean, part.std, state.layers_done, state.max_temperature, o.out.string());

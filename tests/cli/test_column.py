@@ -3,7 +3,8 @@ xct reads as it is), column.xdmf, column_layers.csv (units in the header) and su
 with the platform exactly where its programme puts it, gives bitwise the same spheres twice (the second run
 also writing a snapshot after each layer, column_snapshots/ with a temporal XDMF), and killed after a layer and
 resumed gives them again. With fv3d the column takes the temperatures of the lateral cell at its
-position (hotter under the lamp's hot zone than in a corner). Bad input stops with exit 2, naming the key, writing nothing: a column narrower than
+position (hotter under the lamp's hot zone than in a corner). A column whose necks run past the pairwise
+law's early stage warns, on the console and in summary.json. Bad input stops with exit 2, naming the key, writing nothing: a column narrower than
 the periodic minimum, a layer thinner than a diameter, a fill above 0.35, a sintering interval sampling the
 cycle more than 1e7 times; a lamp whose heat takes more than column.max_degraded_fraction of a sphere's solid
 (thermal degradation) stops the build with exit 2 naming thermal.lamp.power."""
@@ -130,6 +131,19 @@ r = run("run", fv3d_scene, "--out", o, "-q", *FV3D, "--set", "column.position_x=
 checks += 1
 expect(r.returncode == 2 and "column.position_x" in r.stderr and not os.path.exists(o),
        f"a column outside the fv3d grid: rc {r.returncode}: {r.stderr[-400:]}")
+
+# Past the pairwise law's early stage the column says so: the textbook melt held a minute at 200 C (tau ~ 4)
+# coalesces the oven's layer (its band's density passes 1); the network-limit runs above stay in range.
+o = tmpdir("column_late")
+r = run("run", os.path.join(CASES, "oven_column.toml"), "--out", o, "-q", "--set", "column.network_strain_limit=0",
+        "--set", "column.width=0.4e-3", "--set", "thermal.hold_time=60", "--set", "thermal.cooling_time=1",
+        "--set", "column.settle_time=0.01", "--set", "column.relax_time=0.001")
+checks += 1
+late = load_summary(o)["column"] if r.returncode == 0 else {}
+expect(r.returncode == 0 and "past the pairwise law's early stage" in r.stderr and "warning" in late
+       and late["layers"][0]["late_neck_fraction"] > 0.5, f"textbook oven: rc {r.returncode}: {r.stderr[-600:]}")
+checks += 1
+expect("warning" not in col, f"a network-limit column warned: {col.get('warning')}")
 
 o = tmpdir("column_hot")
 r = run("run", scene, "--out", o, "-q", *SMALL, "--set", "thermal.lamp.power=1e5")
