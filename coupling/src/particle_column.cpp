@@ -245,9 +245,6 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
       if (!(T[i] > 0.0 && std::isfinite(T[i])))
         throw std::invalid_argument("thermal: the particle column's layer " + std::to_string(L.index) +
                                     " got a temperature of " + std::to_string(T[i]) + " K from the thermal stage");
-      // The solid lost over the interval, at its middle's temperature (midpoint rule: a relative error of
-      // (d ln k)^2 / 24 per interval, 0.7 % where k changes by 50 % over one).
-      if (degradation) exposure[i] += degradation->integral(T[i], T[i], tb - ta);
       // The fresh layer always moves by the balance, the part where it is soft enough to flow; a sphere on the
       // platform's face (the first layer's, on the substrate) is bonded to it.
       const bool soft = T[i] >= no_flow;
@@ -255,6 +252,13 @@ void ParticleColumn::sinter(const ColumnTemperature& temperature, std::span<cons
       const bool on_platform = q.z[i] + st_.radius[i] >= st_.platform_z;
       motion[i] = !on_platform && (st_.layer[i] == L.index || soft) ? ParticleMotion::Free : ParticleMotion::Platform;
       if (st_.layer[i] == L.index) L.max_temperature = std::max(L.max_temperature, T[i]);
+    }
+    // The solid lost over the interval, at its middle's temperature (midpoint rule: a relative error of
+    // (d ln k)^2 / 24 per interval). An interval too cold to count for its hottest sphere is skipped whole.
+    if (degradation) {
+      const double hottest = *std::max_element(T.begin(), T.end());
+      if (!degradation->negligible(hottest, tb - ta))
+        for (std::size_t i = 0; i < n; ++i) exposure[i] += degradation->integral(T[i], T[i], tb - ta);
     }
     if (!any_flow) continue;  // nothing flows over this interval: the network would not move
     net.set_temperatures(T);

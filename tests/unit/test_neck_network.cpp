@@ -309,27 +309,36 @@ TEST(NeckNetwork, AnArrestedNeckMovesItsSpheresAsOne) {
 }
 
 // A loaded platform whose bound spheres reach the window is held by it: the window only pushes. Sphere A is
-// bound to the platform and rests on the window; B beside it joined A's group through a neck past the network
-// limit, so nothing flows between the platform and the window. The load must then be carried by the window
-// (the platform stays, no sphere enters the window), not accelerate the platform through it (a singular
-// force balance). With a flowing neck instead, the load would drive the platform into the window at
-// -F / (beta eta a0 C): held, it does not move either, and the neck still sinters at its free rate.
+// bound to the platform and rests on the window; B beside it (u = 0.04) joins A's group through a neck past
+// the network limit 0.03, so nothing flows between the platform and the window, while a free pair D-E
+// elsewhere (u = 0.02) flows. The load must be carried by the window (the platform stays, no sphere enters
+// it), not make the platform's balance singular. With B's neck flowing instead (limit 1), the load would drive
+// the platform into the window at -F / (beta eta a0 C); held, it does not move, and B approaches it as an
+// unloaded pair. Either way the fastest neck is D-E's, at the law's free rate at u = 0.02.
 TEST(NeckNetwork, ALoadedPlatformOnTheWindowIsHeldByIt) {
-  for (const double limit : {0.03, 1.0}) {  // B's neck rigid (starts at u = 0.04), or flowing
+  for (const double limit : {0.03, 1.0}) {
     NeckNetworkParticles p;
-    p.push_back(0.0, 0.0, kA0, kA0, kT, ParticleMotion::Platform);
-    p.push_back(2.0 * kA0 * (1.0 - 0.01), 0.0, kA0 + 1e-3 * kA0, kA0, kT, ParticleMotion::Free);
+    p.push_back(0.0, 0.0, kA0, kA0, kT, ParticleMotion::Platform);                                   // A
+    p.push_back(2.0 * kA0 * (1.0 - 0.02), 0.0, kA0 + 1e-3 * kA0, kA0, kT, ParticleMotion::Free);    // B
+    p.push_back(10.0 * kA0, 0.0, kA0, kA0, kT, ParticleMotion::Free);                                // D
+    p.push_back(10.0 * kA0 + 2.0 * kA0 * (1.0 - 0.01), 0.0, kA0 + 1e-3 * kA0, kA0, kT, ParticleMotion::Free);  // E
     NeckNetworkSettings s;
     s.window_z = 0.0;
     s.platform_loaded = true;
-    s.platform_force = 1e-6;  // N: 300x the pair's sintering force
+    s.platform_force = 1e-6;  // N: 300x a pair's sintering force
     s.approach_limit = limit;
     NeckNetwork net(std::move(p), s, std::make_shared<PokludaNeckContact>(), ps_wlf(), SurfaceTension{});
-    ASSERT_EQ(net.contacts().size(), 1u);
+    ASSERT_EQ(net.contacts().size(), 2u);
     NeckStepReport r;
     ASSERT_NO_THROW(r = net.step(1e-3)) << "limit " << limit;
+    EXPECT_EQ(r.rigid_contacts, limit < 0.5 ? 1u : 0u);
     EXPECT_EQ(r.platform_velocity, 0.0) << "limit " << limit;
     EXPECT_EQ(net.particles().z[0], kA0) << "limit " << limit;
-    if (limit > 0.5) EXPECT_NEAR(r.max_rate / clock_rate(), 1.0, 0.05) << "the flowing neck, at u = 0.04";
+    double u_de = 0.0;
+    for (const auto& c : net.contacts())
+      if (c.i >= 2) u_de = c.approach;
+    EXPECT_NEAR(u_de, 0.02 + r.max_rate * r.dt, 1e-6);
+    const double free_de = PokludaNeckContact().at_approach(0.02 + 1e-12).free_rate;
+    EXPECT_NEAR(r.max_rate / clock_rate(), free_de, 1e-6) << "limit " << limit;
   }
 }
