@@ -23,6 +23,7 @@ add_library(sinter_coupling STATIC
   src/models/dem_deposition.cpp
   src/models/library_deposition.cpp
   src/models/platform_compression.cpp
+  src/models/kawakita_compression.cpp
   src/models/thermal_common.cpp
   src/models/column1d_thermal.cpp
   src/models/column_coarsening.cpp

@@ -21,7 +21,8 @@ add_library(sinter_granular STATIC
   src/apparatus_meshes.cpp
   src/mesh_wall.cpp
   src/move_schedule.cpp
-  src/start_check.cpp)
+  src/start_check.cpp
+  src/compaction_law.cpp)
 add_library(sinter::granular ALIAS sinter_granular)
 target_include_directories(sinter_granular PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sinter_granular PUBLIC OpenMP::OpenMP_CXX PRIVATE voro::voro sinter_warnings)

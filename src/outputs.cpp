@@ -58,6 +58,8 @@ std::string summary_json(const BuildState& state, const RunInfo& info) {
   j["version"] = kVersion;
   j["scene_name"] = info.scene_name;
   j["scene_hash"] = info.scene_hash;
+  if (!info.hypothesis.empty() || !info.fitted.empty())
+    j["hypothesis"] = {{"class", info.hypothesis}, {"fitted", info.fitted}};
   j["resumed"] = info.resumed;
   if (info.dem_layers_computed + info.dem_layers_reused > 0)
     j["dem_layers"] = {{"computed", info.dem_layers_computed}, {"reused", info.dem_layers_reused},

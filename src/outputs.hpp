@@ -17,6 +17,7 @@ namespace sinter::app {
 
 struct RunInfo {
   std::string scene_name;
+  std::string hypothesis, fitted;  // scene.hypothesis, scene.fitted
   std::string scene_hash;
   double wall_seconds = 0.0;
   double printing_area = 0.0;  // m^2

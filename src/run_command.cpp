@@ -254,6 +254,8 @@ int run_command(const RunOptions& o) {
   if (!writer) return 0;
   RunInfo info;
   info.scene_name = std::get<std::string>(*scene.scene.find("scene.name"));
+  info.hypothesis = std::get<std::string>(*scene.scene.find("scene.hypothesis"));
+  info.fitted = std::get<std::string>(*scene.scene.find("scene.fitted"));
   info.scene_hash = scene.hash;
   info.printing_area = build->printing_area();
   info.resumed = o.resume;

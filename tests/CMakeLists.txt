@@ -28,7 +28,8 @@ add_executable(test_unit
   unit/test_outputs.cpp
   unit/test_xct.cpp
   unit/test_neck_network.cpp
-  unit/test_particle_column.cpp)
+  unit/test_particle_column.cpp
+  unit/test_compaction_law.cpp)
 target_link_libraries(test_unit PRIVATE sinter_app GTest::gtest_main)
 target_compile_definitions(test_unit PRIVATE SINTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Tests labelled `long` run in the Release stage of scripts/test.sh only (under the sanitizers their code runs
@@ -40,7 +41,7 @@ gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_unit_tes
 
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
-foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer deposition branch cases lock xct
+foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer deposition compaction branch cases lock xct
           checkpoint_integrity column)
   add_test(NAME cli.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
@@ -60,10 +61,10 @@ foreach(n 01 05 15 20)
                    ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n})
 endforeach()
 
-# The shipped cases at 1, 5, 20 and 40 layers (the oven part is one exposure): their answers as released, every
-# summary number under tests/gold/tolerances.toml. 40 layers go past the paper's 20: the docs say what happens
-# there (docs/calibration.md, "Beyond 20 layers").
-foreach(case paper_ss_ground paper_rs_ground)
+# The shipped cases of each surviving hypothesis (docs/calibration.md) at 1, 5, 20 and 40 layers (the oven part
+# is one exposure): their answers as released, every summary number under tests/gold/tolerances.toml. 40 layers
+# go past the paper's 20: the docs say what happens there (docs/calibration.md, "Beyond 20 layers").
+foreach(case paper_ss_ground paper_rs_ground paper_ss_linear_melt paper_rs_linear_melt)
   foreach(n 1 5 20 40)
     add_test(NAME gold.${case}_${n}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/run_gold.py ${SINTER_EXE}
@@ -71,10 +72,12 @@ foreach(case paper_ss_ground paper_rs_ground)
                      ${CMAKE_CURRENT_BINARY_DIR}/gold_out/${case}_${n} --set build.layers=${n})
   endforeach()
 endforeach()
-add_test(NAME gold.oven_known_good_1
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/run_gold.py ${SINTER_EXE}
-                 ${PROJECT_SOURCE_DIR}/cases/oven_known_good.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/oven_known_good_1.json
-                 ${CMAKE_CURRENT_BINARY_DIR}/gold_out/oven_known_good_1)
+foreach(case oven_known_good oven_linear_melt)
+  add_test(NAME gold.${case}_1
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/run_gold.py ${SINTER_EXE}
+                   ${PROJECT_SOURCE_DIR}/cases/${case}.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/${case}_1.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/gold_out/${case}_1)
+endforeach()
 
 add_test(NAME gold.checker COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/test_check_gold.py)
 

@@ -3,7 +3,7 @@
 # lamp setting (500 W, 20 s) with a constant platform pressure held during
 # sintering, 0 to 50 kPa, for the two calibrated explanations of the paper's
 # densities (docs/calibration.md): the shipped case (crosslinked network) and the
-# linear melt (with the oven-lag explanation, which fits the lamp at 0.00569 m^2).
+# linear melt with the oven lag (cases/paper_ss_linear_melt.toml).
 # Writes the sweeps' CSVs, Markdown tables and one PNG plot.
 #   bench/pressure_sweep/run.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
@@ -15,8 +15,7 @@ py=${PYTHON:-/usr/bin/python3}
 pressures=0,1000,2000,5000,8870,10000,20000,30000,40000,50000
 "$build/sinter" sweep "$root/cases/paper_ss_ground.toml" --set sintering.pressure.mode=load \
   --vary sintering.pressure.value=$pressures --out "$out/network" -q
-"$build/sinter" sweep "$root/cases/paper_ss_ground.toml" --set sintering.pressure.mode=load \
-  --set sintering.network_strain_limit=0 --set thermal.lamp.irradiated_area=0.00569 \
+"$build/sinter" sweep "$root/cases/paper_ss_linear_melt.toml" --set sintering.pressure.mode=load \
   --vary sintering.pressure.value=$pressures --out "$out/linear" -q
 "$py" "$here/plot.py" "$root/docs/figures/density_vs_pressure.png" \
   "crosslinked network (shipped case)=$out/network/sweep.csv" \

@@ -369,6 +369,7 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   res.packing_deposited = fresh.packing;
   res.packing_compressed = layer.packing;
   res.escaped_solid_fraction = layer.escaped_solid_fraction;
+  res.compaction_pressure = layer.compaction_pressure;
   res.thickness_deposited = fresh.thickness;
   res.deposited.packing = fresh.packing_profile.empty() ? std::vector<double>(n, fresh.packing) : fresh.packing_profile;
   if (!fresh.cell_stats.empty()) {
@@ -468,6 +469,18 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   for (std::size_t i = nw; i < c.size() && c.body[i] == kLayer; ++i) {
     if (c.packing[i] - packing_before[i] <= 0.01) break;
     res.sintered_depth += c.thickness[i];
+  }
+  // Heated depth: contiguous powder from the window whose temperature passed the powder's sintering temperature
+  // in this exposure (the paper set its lamp so that 1000 um, two layers, sinter per layer).
+  if (ctx_.powder_sintering && !history_.times.empty()) {
+    const double t_sinter = ctx_.powder_sintering->sintering_temperature;
+    for (std::size_t i = nw; i < c.size() && c.body[i] == kLayer; ++i) {
+      const std::size_t col = history_.column(i);
+      double peak = -std::numeric_limits<double>::infinity();
+      for (std::size_t r = 0; r < history_.times.size(); ++r) peak = std::max(peak, history_.row(r)[col]);
+      if (peak <= t_sinter) break;
+      res.heated_depth += c.thickness[i];
+    }
   }
   // Thermal degradation over the same history, after sintering: the lost solid leaves as gas (docs/models.md).
   // A two-way column lost its spheres' solid already, and the cells' packing is the column's.

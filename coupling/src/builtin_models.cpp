@@ -5,6 +5,7 @@
 #include "models/column1d_thermal.hpp"
 #include "models/dem_deposition.hpp"
 #include "models/fv3d_thermal.hpp"
+#include "models/kawakita_compression.hpp"
 #include "models/library_deposition.hpp"
 #include "models/oven_thermal.hpp"
 #include "models/platform_compression.hpp"
@@ -36,6 +37,7 @@ const Registry<CompressionModel>& compression_registry() {
   static const auto r = [] {
     Registry<CompressionModel> reg;
     reg.add(PlatformCompression::description(), make<PlatformCompression, CompressionModel>);
+    reg.add(KawakitaCompression::description(), make<KawakitaCompression, CompressionModel>);
     return reg;
   }();
   return r;

@@ -41,6 +41,7 @@ MaterialLibrary make_material_library(const ParameterValues& values) {
       ps.surface_tension = {q.number("surface_tension"), q.number("surface_tension_T_ref"),
                             q.number("surface_tension_slope")};
       ps.degradation_temperature = q.number("degradation_temperature");
+      ps.sintering_temperature = q.number("sintering_temperature");
       ps.degradation.pre_exponential = q.number("degradation_pre_exponential");
       ps.degradation.activation_energy = q.number("degradation_activation_energy");
       ps.degradation.order = q.number("degradation_order");
@@ -62,6 +63,8 @@ MaterialLibrary make_material_library(const ParameterValues& values) {
     k.name = name;
     k.material = p.text("material");
     k.diameter = p.number("diameter");
+    k.jammed_packing = p.number("jammed_packing");
+    k.compaction_half_pressure = p.number("compaction_half_pressure");
     if (!lib.solids.count(k.material))
       throw std::invalid_argument("powders." + name + ".material: '" + k.material + "' is not a solid in this file");
     lib.powders[name] = k;

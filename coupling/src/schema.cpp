@@ -33,6 +33,9 @@ const FileSchema& scene_schema() {
         {"scene", "What the scene is and where its material data lives.",
          {text("name", "", "free-form name, copied to summary.json"),
           text("description", "", "free-form description"),
+          text("hypothesis", "", "the model class the scene's fitted numbers belong to (docs/calibration.md), copied "
+                                 "to summary.json"),
+          text("fitted", "", "which of the scene's numbers are fitted, and to what; copied to summary.json"),
           text("materials", "materials.toml", "material data file, relative to the scene file")}},
         {"build", "The layer-by-layer build.",
          {integer("layers", std::nullopt, "number of layers to print").range(1, 10000),
@@ -53,7 +56,7 @@ const FileSchema& scene_schema() {
          {text("kind", std::nullopt, "powder kind ([powders.*] in the materials file), e.g. SS or RS")
               .refers_to("powders")}},
         {"deposition", "Stage 1: a fresh layer is deposited under the part.", {}, "deposition", "uniform"},
-        {"compression", "Stage 2: the platform compresses the fresh layer.", {}, "compression", "platform"},
+        {"compression", "Stage 2: the platform compresses the fresh layer.", {}, "compression", "kawakita"},
         {"thermal", "Stage 3: the lamp heats the layer through the window, then it cools.", {}, "thermal", "column1d"},
         {"sintering", "Stage 4: temperature history to neck growth and density.", {}, "sintering", "frenkel"},
         {"rise", "Stage 5: the part rises for the next layer.", {}, "rise", "platform"},
@@ -125,6 +128,9 @@ const FileSchema& materials_schema() {
          {number("surface_tension", std::nullopt, "N/m", "melt surface tension at surface_tension_T_ref").above(0.0),
           number("surface_tension_T_ref", std::nullopt, "K", "reference temperature of the surface tension").above(0.0),
           number("surface_tension_slope", 0.0, "N/(m K)", "d gamma / d T"),
+          number("sintering_temperature", 473.15, "K",
+                 "the powder's sintering temperature: a layer's heated_depth is the powder heated past it")
+              .above(0.0),
           number("degradation_temperature", 573.15, "K",
                  "cells whose peak temperature exceeds it are flagged as over-heated").above(0.0),
           number("degradation_pre_exponential", 0.0, "1/s",
@@ -145,6 +151,13 @@ const FileSchema& materials_schema() {
         {"powders.*", "A powder kind: which solid, what particle size.",
          {text("material", std::nullopt, "the solid the particles are made of").refers_to("solids"),
           number("diameter", std::nullopt, "m", "particle diameter").above(0.0),
+          number("jammed_packing", 0.0, "",
+                 "compaction law (compression.model = kawakita): packing under an unbounded uniaxial load; 0: unknown")
+              .range(0.0, 1.0),
+          number("compaction_half_pressure", 0.0, "Pa",
+                 "compaction law: pressure of half the rearrangement toward jammed_packing (1/b of Kawakita)")
+              .range(0.0, 1e9),
+          text("compaction_source", "", "where the compaction law's numbers come from"),
           text("description", "", "free-form"),
           text("source", "", "where the numbers come from")},
          "", "", true},

@@ -9,11 +9,13 @@ for scene in "$here"/../regression/layers_*.toml; do
   name=$(basename "$scene" .toml)
   python3 "$here/run_gold.py" "$build/sinter" "$scene" "$here/$name.json" "$build/gold_regen/$name" --regenerate
 done
-for case in paper_ss_ground paper_rs_ground; do
+for case in paper_ss_ground paper_rs_ground paper_ss_linear_melt paper_rs_linear_melt; do
   for n in 1 5 20 40; do
     python3 "$here/run_gold.py" "$build/sinter" "$here/../../cases/$case.toml" "$here/${case}_$n.json" \
       "$build/gold_regen/${case}_$n" --set build.layers=$n --regenerate
   done
 done
-python3 "$here/run_gold.py" "$build/sinter" "$here/../../cases/oven_known_good.toml" "$here/oven_known_good_1.json" \
-  "$build/gold_regen/oven_known_good_1" --regenerate
+for case in oven_known_good oven_linear_melt; do
+  python3 "$here/run_gold.py" "$build/sinter" "$here/../../cases/$case.toml" "$here/${case}_1.json" \
+    "$build/gold_regen/${case}_1" --regenerate
+done

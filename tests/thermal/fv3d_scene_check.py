@@ -3,7 +3,7 @@
 1. cases/paper_ss_fv3d.toml (hot-zone lamp), 3 layers: the energy balance of every
    layer closes to 1e-5 relative (CVODE rtol = atol = 1e-6 on the scene).
 2. The same scene with a uniform lamp map of exactly column1d's irradiated area
-   (cases/paper_ss_ground.toml: 0.00308 m^2) and adiabatic sides is column1d's problem on every column: the
+   (cases/paper_ss_ground.toml: 0.003319 m^2) and adiabatic sides is column1d's problem on every column: the
    peak temperature and every layer's density agree with paper_ss_ground.toml
    (column1d) to 0.01 K / 1e-6 (both integrate to rtol 1e-6 on ~400 K).
 Usage: fv3d_scene_check.py SINTER SOURCE_DIR WORK_DIR
@@ -64,7 +64,7 @@ if not (hot["solver"]["linear_solver"] == "PETSc KSP cg + PC bjacobi" and
     ok = False
     print("FAIL: reported linear solver")
 
-side = math.sqrt(0.00308)  # column1d's calibrated thermal.lamp.irradiated_area (cases/paper_ss_ground.toml)
+side = math.sqrt(0.003319)  # column1d's calibrated thermal.lamp.irradiated_area (cases/paper_ss_ground.toml)
 # The lit square must cover the whole (adiabatic) grid for every column to be column1d's column.
 uni = run("paper_ss_fv3d.toml", "uniform", "thermal.lamp.map=uniform", f"thermal.lamp.map_width={side!r}",
           f"thermal.lamp.map_height={side!r}", f"thermal.grid.width={side!r}", f"thermal.grid.depth={side!r}")

@@ -240,26 +240,27 @@ std::string power(double P) { return "thermal.lamp.power=" + std::to_string(P); 
 // matters; above the degradation onset density falls with lamp power, and the over-heated layers lose mass.
 TEST(ThermalDegradation, DensityFallsAboveAnOptimumLampPower) {
   const auto at = [](double P) { return run({"build.layers=5", power(P)}); };
-  const auto p500 = at(500.0), p800 = at(800.0), p900 = at(900.0), p1000 = at(1000.0), p1200 = at(1200.0),
-             p1500 = at(1500.0);
-  // 500 W: peak 477.8 K, at most 8.7e-8 of a layer's solid lost (measured 2026-12-24).
+  const auto p500 = at(500.0), p800 = at(800.0), p900 = at(900.0), p1000 = at(1000.0), p1100 = at(1100.0),
+             p1200 = at(1200.0), p1500 = at(1500.0);
+  // 500 W: peak 468.5 K, a negligible loss (measured 2026-12-24).
   EXPECT_LT(p500.max_temperature, 573.15);
   EXPECT_LT(max_degraded(p500), 1e-6);
   EXPECT_GT(max_degraded(p500), 0.0);
-  // 800 W: just below the onset (peak 571.2 K), 1500 W far above it (789 K).
+  // 800 W: below the onset (peak 555.7 K), 1500 W far above it (757 K).
   EXPECT_LT(p800.max_temperature, 573.15);
   EXPECT_GT(p1500.max_temperature, 700.0);
   EXPECT_GT(max_degraded(p1500), 0.5);  // its last layer is gone
   EXPECT_LT(part_density(p1500), part_density(p800) - 0.1);
-  // The optimum lies above the onset's power here (900 W: the first layer sinters fully, the last loses 0.6 %);
-  // beyond it density falls monotonically.
+  // The optimum lies above the onset's power here (1000 W: the first layers reach the network's arrest, the
+  // last loses a few per cent); beyond it density falls monotonically.
   EXPECT_GT(part_density(p900), part_density(p800));
-  EXPECT_LT(part_density(p1000), part_density(p900));
-  EXPECT_LT(part_density(p1200), part_density(p1000));
+  EXPECT_GT(part_density(p1000), part_density(p900));
+  EXPECT_LT(part_density(p1100), part_density(p1000));
+  EXPECT_LT(part_density(p1200), part_density(p1100));
   EXPECT_LT(part_density(p1500), part_density(p1200));
   // In every run the over-heated layers (peak above 573.15 K) do not get the best density of the run, and each
   // loses more solid than any layer that stayed below the onset.
-  for (const auto* s : {&p900, &p1000, &p1200, &p1500}) {
+  for (const auto* s : {&p900, &p1000, &p1100, &p1200, &p1500}) {
     double best = 0.0, best_cool_loss = 0.0;
     for (const auto& l : s->layers) best = std::max(best, l.density_mean);
     for (const auto& l : s->layers)
@@ -281,7 +282,7 @@ TEST(ThermalDegradation, DensityFallsAboveAnOptimumLampPower) {
 // cell that sintered must sit at exactly rho(tau, rho0) (1 - w), also the layers that degraded in an earlier
 // exposure and sintered again in a later one. (The former max(packing, rho(tau)) put them back at rho(tau).)
 TEST(ThermalDegradation, SinteringDoesNotUndoTheLoss) {
-  const auto s = run({"build.layers=4", power(1200.0)}, true, "frenkel");
+  const auto s = run({"build.layers=4", power(1400.0)}, true, "frenkel");
   const auto frenkel = sintering::make_neck_growth_model("frenkel");
   int degraded_and_sintered = 0;
   const auto& c = s.cells;

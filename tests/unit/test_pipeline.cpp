@@ -67,8 +67,8 @@ TEST(Pipeline, ZeroLampPowerLeavesDensityAtItsDepositedValue) {
   // A cold apparatus at ambient temperature with the lamp off: nothing may change.
   const auto s = run(fast({"build.layers=2", "thermal.lamp.power=0", "build.initial_temperature=298.15"}));
   for (const auto& l : s.layers) {
-    EXPECT_EQ(l.density_mean, l.packing_compressed);
-    EXPECT_EQ(l.density_std, 0.0);
+    EXPECT_NEAR(l.density_mean, l.packing_compressed, 1e-15);  // the cells' mean, to round-off
+    EXPECT_LT(l.density_std, 1e-15);
     EXPECT_EQ(l.absorbed_powder, 0.0);
   }
 }
@@ -146,7 +146,7 @@ TEST(Pipeline, LampPowerFarTooHighStaysStableAndFlagsOverHeating) {
   for (double p : s.cells.packing) EXPECT_LE(p, 1.0);
   // The shipped (crosslinked) powder stays at its arrest, rho0/(1 - e_max)^3, however hot.
   const auto arrested = run(fast({"thermal.lamp.power=50000"}), false);
-  EXPECT_NEAR(arrested.layers[0].density_mean, 0.64 / std::pow(1.0 - 0.0314, 3), 1e-6);
+  EXPECT_NEAR(arrested.layers[0].density_mean, arrested.layers[0].packing_compressed / std::pow(1.0 - 0.0668, 3), 1e-6);
   // With the mass-loss law the layer decomposes: (almost) all of its solid leaves as gas, stably.
   const auto burnt = run(fast({"thermal.lamp.power=50000"}));
   EXPECT_GT(burnt.layers[0].degraded_mass_fraction, 0.99);

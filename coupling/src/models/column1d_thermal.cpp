@@ -4,6 +4,10 @@
 #include "thermal_common.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace sinter::coupling {
 
@@ -43,6 +47,16 @@ Column1DThermal::Column1DThermal(const ParameterView& p, const BuildContext& ctx
   options_.max_steps = static_cast<long>(p.integer("max_steps"));
   power_ = p.number("lamp.power");
   irradiance_ = power_ * p.number("lamp.efficiency") / p.number("lamp.irradiated_area");
+  // The column stands for the printing disc under a uniform irradiance: an area smaller than the disc would put
+  // more power on it than the lamp radiates (the lamp's energy budget).
+  const double d = ParameterView(ctx.scene, "").number("apparatus.printing_diameter");
+  const double disc = 0.25 * std::acos(-1.0) * d * d;
+  if (p.number("lamp.irradiated_area") < disc * (1.0 - 1e-12))
+    throw std::invalid_argument(fmt::format(
+        "{}.lamp.irradiated_area = {} m^2 is smaller than the printing disc (pi/4 x apparatus.printing_diameter^2 = "
+        "{:.6g} m^2): the disc would receive {:.0f} W of the {:.0f} W the lamp radiates (lamp.power x "
+        "lamp.efficiency); the area must be at least the disc's",
+        p.prefix(), p.number("lamp.irradiated_area"), disc, irradiance_ * disc, power_ * p.number("lamp.efficiency")));
   on_time_ = p.number("sintering_time");
   off_time_ = p.number("cooling_time");
   history_dt_ = p.number("history_interval");

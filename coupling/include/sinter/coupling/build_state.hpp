@@ -58,9 +58,11 @@ struct LayerResult {
   double thickness_deposited = 0.0;     // m, the fresh layer before compression
   DepositedProfile deposited;           // the fresh layer's per-cell packing and statistics
   double escaped_solid_fraction = 0.0;  // of the deposited solid, pushed out laterally
+  double compaction_pressure = 0.0;     // Pa, the bed's pressure at the end of the compression (0: not modelled)
   double max_temperature = 0.0;         // K, powder, during this layer's exposure
   double max_window_temperature = 0.0;  // K
   double sintered_depth = 0.0;          // m, from the window, where density rose by > 0.01
+  double heated_depth = 0.0;            // m, from the window, heated past the powder's sintering temperature
   double overheated_thickness = 0.0;    // m of this layer whose peak temperature exceeds the degradation limit
   double degraded_mass_fraction = 0.0;  // of the layer's solid as compressed, lost to thermal degradation so far
   double sintering_shrinkage = 0.0;     // m, how much the whole stack shrank in this exposure: the platform's

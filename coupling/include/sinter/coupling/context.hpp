@@ -33,6 +33,8 @@ struct PolymerSintering {
   // Above this peak temperature a cell is flagged as over-heated (degradation,
   // melt flow with trapped pores: the paper's "known bad" part).
   double degradation_temperature = 573.15;  // K
+  // The temperature the powder sinters at (the paper's lamp was set to heat 1000 um past it per layer).
+  double sintering_temperature = 473.15;  // K
   // The Arrhenius mass-loss law of the polymer (A = 0: none); docs/degradation.md.
   sintering::DegradationParameters degradation;
 };
@@ -41,6 +43,9 @@ struct PowderKind {
   std::string name;
   std::string material;
   double diameter = 0.0;  // m
+  // The compaction law (granular/compaction_law.hpp), fitted to DEM compactions of this powder; 0: unknown.
+  double jammed_packing = 0.0;
+  double compaction_half_pressure = 0.0;  // Pa
 };
 
 struct MaterialLibrary {

@@ -39,6 +39,7 @@ struct CompressedLayer {
   double thickness = 0.0;
   double packing = 0.0;                 // mean over the cells when a profile is given
   double escaped_solid_fraction = 0.0;  // of the deposited solid volume
+  double compaction_pressure = 0.0;     // Pa, the bed's pressure at the end of the compression (0: not modelled)
   double temperature = 0.0;
   std::vector<double> packing_profile;  // per cell, window side up; empty: uniform at `packing`
 };

@@ -1,0 +1,38 @@
+#!/bin/sh
+# The compaction law's DEM source per powder (issue 28, item 1; docs/calibration.md "Compaction law"): the
+# periodic bed of run.sh pressed at the particle column's contact parameters (friction 0.5; SS smooth, RS with
+# rolling friction 0.1 EPSD2, cases/paper_rs_column.toml), each at two stiffnesses (5e7 and 5e8 Pa) so that
+# fit_law.py can separate the spheres' elastic compaction (Hertz: strain ~ (P/Y)^(2/3)) from rearrangement and
+# extrapolate to real PS (3.2 GPa); and SS with SJKR cohesion 1e4 J/m^3 (the paper's kappa range), also at both.
+# usage: bench/compaction/powders.sh [BUILD_DIR] [OUT]     (about 25 minutes on 2 cores)
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-$here/../../build}
+out=${2:-/tmp/sinter_compaction_powders}
+mkdir -p "$out"
+run() {  # name, then --set overrides
+  name=$1; shift
+  if [ ! -f "$out/$name/timeseries.csv" ]; then
+    rm -rf "$out/$name"
+    "$build/sinter" dem "$here/periodic_compaction.toml" --out "$out/$name" -q \
+      --set granular.pairs.PS_PS.friction=0.5 "$@" > /dev/null
+  fi
+  echo "== $name"
+  /usr/bin/python3 "$here/fit.py" "$out/$name/timeseries.csv"
+}
+Y7="--set granular.types.PS.youngs_modulus=5e7 --set granular.dt=1.2e-6"
+Y8="--set granular.types.PS.youngs_modulus=5e8 --set granular.dt=4e-7"
+# RS jams looser and stiffer: its bed is reached earlier and passes 15 kPa by 1.15 s (it blows up at 1.206 s)
+RS="--set granular.pairs.PS_PS.rolling=epsd2 --set granular.pairs.PS_PS.rolling_friction=0.1 --set granular.time=1.17"
+run SS_Y5e7 $Y7
+run SS_Y5e8 $Y8
+run RS_Y5e7 $Y7 $RS
+run RS_Y5e8 $Y8 $RS
+run SS_Y5e7_kappa1e4 $Y7 --set granular.pairs.PS_PS.cohesion_energy_density=1e4
+run SS_Y5e8_kappa1e4 $Y8 --set granular.pairs.PS_PS.cohesion_energy_density=1e4
+echo "== law for real PS, per powder (fit_law.py)"
+for p in SS RS SS_kappa1e4; do
+  case $p in SS_kappa1e4) a=SS_Y5e7_kappa1e4; b=SS_Y5e8_kappa1e4 ;; *) a=${p}_Y5e7; b=${p}_Y5e8 ;; esac
+  echo "-- $p"
+  /usr/bin/python3 "$here/fit_law.py" "$out/$a/timeseries.csv" 5e7 "$out/$b/timeseries.csv" 5e8
+done
