@@ -6,6 +6,7 @@
    (cases/paper_ss_ground.toml: 0.003319 m^2) and adiabatic sides is column1d's problem on every column: the
    peak temperature and every layer's density agree with paper_ss_ground.toml
    (column1d) to 0.01 K / 1e-6 (both integrate to rtol 1e-6 on ~400 K).
+3. The shipped fv3d case and the column1d cases of its hypothesis print SS and RS (20 layers) within 0.01.
 Usage: fv3d_scene_check.py SINTER SOURCE_DIR WORK_DIR
 """
 import json
@@ -75,4 +76,16 @@ print(f"fv3d uniform vs column1d: |dT_max| {dT:.3e} K, max |d density| {dphi:.3e
 if not (dT < 0.01 and dphi < 1e-6):
     ok = False
     print("FAIL: fv3d under a uniform lamp does not reproduce column1d")
+
+# The shipped fv3d case (hot zones, fitted with fv3d) and the column1d cases of its hypothesis predict the
+# paper's SS and RS prints alike: within 0.01 (issue 28's criterion; docs/calibration.md records 1e-4).
+for kind, column in (("SS", "paper_ss_ground.toml"), ("RS", "paper_rs_ground.toml")):
+    f = run("paper_ss_fv3d.toml", f"fv3d_{kind}", "build.layers=20", f"powder.kind=\"{kind}\"")
+    c = run(column, f"column1d_{kind}", "build.layers=20")
+    diff = abs(f["density_mean"] - c["density_mean"])
+    print(f"{kind}, 20 layers: fv3d {f['density_mean']:.4f}, column1d {c['density_mean']:.4f} (|d| {diff:.1e}); "
+          f"hypothesis {f.get('hypothesis', {}).get('class')} / {c.get('hypothesis', {}).get('class')}")
+    if not (diff < 0.01 and f["hypothesis"]["class"] == c["hypothesis"]["class"] == "crosslinked_network"):
+        ok = False
+        print(f"FAIL: the fv3d and column1d cases of one hypothesis differ for {kind}")
 sys.exit(0 if ok else 1)
