@@ -72,6 +72,9 @@ CLASSES = {
     "crosslinked_network": dict(
         doc="linear melt, but a crosslinked network arrests shrinkage at a strain limit e_max (fitted)",
         param="sintering.network_strain_limit", unit="1", bounds=(1e-3, 0.3), log=True, where="all"),
+    "rubbery_network": dict(
+        doc="linear melt in a rubbery network of modulus G (fitted): the arrest strain is (sigma_s + rho P)/G",
+        param="sintering.network_modulus", unit="Pa", bounds=(1e3, 1e9), log=True, where="all"),
     "oven_lag": dict(
         doc="linear melt; the oven part lags the oven with a first-order time constant (fitted)",
         param="thermal.lag", unit="s", bounds=(1.0, 1e6), log=True, where="oven"),
@@ -249,7 +252,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sinter", default=os.path.join(ROOT, "build", "sinter"))
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "calibration"))
-    ap.add_argument("--classes", default="textbook,oven_lag,crosslinked_network,high_viscosity")
+    ap.add_argument("--classes", default="textbook,oven_lag,crosslinked_network,rubbery_network,high_viscosity")
     ap.add_argument("--thermal", default="column1d", choices=sorted(SCENES))
     ap.add_argument("--no-predictions", action="store_true")
     args = ap.parse_args()

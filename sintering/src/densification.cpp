@@ -35,13 +35,29 @@ DensificationModel::DensificationModel(std::shared_ptr<const NeckGrowthModel> ne
     throw std::invalid_argument("DensificationModel: pores per particle must be positive");
   if (!(p_.network_strain_limit >= 0.0))
     throw std::invalid_argument("DensificationModel: network strain limit must be >= 0");
+  if (!(p_.network_modulus >= 0.0)) throw std::invalid_argument("DensificationModel: network modulus must be >= 0");
+  if (p_.network_modulus > 0.0 && p_.network_strain_limit > 0.0)
+    throw std::invalid_argument("DensificationModel: a network has a strain limit or a modulus, not both");
   cbrt_n_ = std::cbrt(p_.pores_per_particle);
 }
 
-double DensificationModel::network_factor(double density, double initial_density) const {
-  if (p_.network_strain_limit <= 0.0) return 1.0;
+double DensificationModel::arrest_strain(double density, double T, double P) const {
+  if (p_.network_modulus > 0.0) {
+    const double rho = std::clamp(density, 0.0, 1.0);
+    return (3.0 * gamma_(T) * rho * rho / a0_ + loading_factor(rho) * P) / p_.network_modulus;
+  }
+  return p_.network_strain_limit;
+}
+
+double DensificationModel::network_factor(double density, double initial_density, double T, double P) const {
+  const double e_max = arrest_strain(density, T, P);
+  if (e_max <= 0.0) return p_.network_modulus > 0.0 ? 0.0 : 1.0;
   const double e = 1.0 - std::cbrt(initial_density / std::max(density, initial_density));
-  return std::max(0.0, 1.0 - e / p_.network_strain_limit);
+  return std::max(0.0, 1.0 - e / e_max);
+}
+
+double DensificationModel::network_factor(double density, double initial_density) const {
+  return network_factor(density, initial_density, gamma_.T_ref, 0.0);
 }
 
 double DensificationModel::network_density_limit(double initial_density) const {
@@ -66,6 +82,12 @@ double DensificationModel::closed_pore_weight(double density) const {
 }
 
 double DensificationModel::reduced_rate(double density, double initial_density, double p_hat) const {
+  const double rho = std::max(density, initial_density);
+  return unarrested_rate(density, initial_density, p_hat) *
+         network_factor(rho, initial_density, gamma_.T_ref, p_hat * gamma_.gamma_ref / a0_);
+}
+
+double DensificationModel::unarrested_rate(double density, double initial_density, double p_hat) const {
   if (density >= 1.0) return 0.0;
   const double rho = std::max(density, initial_density);
   p_hat *= loading_factor(rho);
@@ -76,14 +98,16 @@ double DensificationModel::reduced_rate(double density, double initial_density, 
     const double phi = 1.0 - rho;  // porosity
     r += w * (1.5 * cbrt_n_ * std::cbrt(phi * phi * rho) + 0.75 * p_hat * phi);
   }
-  return r * network_factor(rho, initial_density);
+  return r;
 }
 
 double DensificationModel::rate(double density, double initial_density, double T, double P) const {
   const double eta = viscosity_->viscosity(T);
   if (!std::isfinite(eta)) return 0.0;
   const double g = gamma_(T);
-  return g / (eta * a0_) * reduced_rate(density, initial_density, P * a0_ / g);
+  const double rho = std::max(density, initial_density);
+  return g / (eta * a0_) * unarrested_rate(density, initial_density, P * a0_ / g) *
+         network_factor(rho, initial_density, T, P);
 }
 
 // du/dt with u = (1 - rho)^(1/3): du = -d rho / (3 u^2). The closed-pore term
@@ -100,7 +124,7 @@ double DensificationModel::du_dt(double u, double initial_density, double T, dou
   if (w < 1.0)  // here rho < switch density < 1, so u > 0
     r += (1.0 - w) * neck_->density_rate_at(rho, initial_density) * (kg + kp / (3.0 * rho * rho)) / (3.0 * u * u);
   if (w > 0.0) r += w * (kg * 0.5 * cbrt_n_ * std::cbrt(rho) + kp * 0.25 * u);
-  return -r * network_factor(rho, initial_density);
+  return -r * network_factor(rho, initial_density, T, P);
 }
 
 template <class Env>

@@ -491,6 +491,36 @@ TEST(DensificationNetwork, CrosslinkedNetworkArrestsShrinkageAtItsStrainLimit) {
   EXPECT_EQ(m.reduced_rate(limit, 0.64, 1e3), 0.0);
 }
 
+TEST(DensificationNetwork, ARubberyNetworkArrestsWhereItsStressBalancesTheDrivingStress) {
+  // Kelvin-Voigt: e_max = (3 gamma rho^2/a0 + rho P)/G (die loading). The arrest is the fixed point
+  // e = e_max(rho(e)), rho(e) = rho0/(1 - e)^3, solved here by iteration; a long hold ends there to 1e-6,
+  // and a held pressure moves it by the law (8.87 kPa strains it (sigma_s + rho P)/sigma_s times further).
+  DensificationParameters p;
+  p.network_modulus = 1e6;  // e_max from 0.06 % (free) to 3 % (50 kPa)
+  p.loading = Loading::Die;
+  const DensificationModel m = pokluda_ms(p);
+  const SurfaceTension gamma;
+  const double T = 523.15, a0 = m.particle_radius(), rho0 = 0.58;
+  double last = 0.0;
+  for (double P : {0.0, 8870.0, 5e4}) {
+    double e = 0.0;
+    for (int it = 0; it < 200; ++it) {
+      const double rho = rho0 / std::pow(1.0 - e, 3);
+      e = (3.0 * gamma(T) * rho * rho / a0 + rho * P) / p.network_modulus;
+    }
+    const double arrest = rho0 / std::pow(1.0 - e, 3);
+    EXPECT_NEAR(m.arrest_strain(arrest, T, P), e, 1e-12) << P;
+    DensificationState s{rho0, rho0};
+    m.advance(s, T, T, P, P, 3600.0);
+    EXPECT_NEAR(s.density, arrest, 1e-6) << P;
+    EXPECT_GT(s.density, last + 0.005) << P;  // pressure moves the arrest
+    last = s.density;
+  }
+  // A strain limit and a modulus together are refused.
+  p.network_strain_limit = 0.03;
+  EXPECT_THROW(pokluda_ms(p), std::invalid_argument);
+}
+
 TEST(PokludaPipeline, PressureProgramsOrderTheDensityAndAreReported) {
   // Fixed height (the paper's procedure) < a pressure for half the exposure < the pressure held throughout;
   // hydrostatic > die > free sides at the same platform pressure.

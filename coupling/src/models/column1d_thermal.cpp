@@ -26,6 +26,10 @@ ModelDescription Column1DThermal::description() {
                              "as one thermal cell (docs/thermal.md: deep-part coarsening); 0 = never. The default is "
                              "about 11 diffusion lengths of one 40 s cycle in dense PS")
                           .at_least(0.0),
+                      number("coarsen_packing_tolerance", 1e-3, "",
+                             "cells below coarsen_depth join one thermal cell while their packings differ by at "
+                             "most this; the cell takes their mean (docs/thermal.md: deep-part coarsening)")
+                          .range(0.0, 0.1),
                       number("coarsen_growth", 0.5, "",
                              "a coarse thermal cell is at most this times its distance below coarsen_depth thick")
                           .above(0.0)
@@ -62,24 +66,30 @@ Column1DThermal::Column1DThermal(const ParameterView& p, const BuildContext& ctx
   history_dt_ = p.number("history_interval");
   coarsen_depth_ = p.number("coarsen_depth");
   coarsen_growth_ = p.number("coarsen_growth");
+  coarsen_tolerance_ = p.number("coarsen_packing_tolerance");
 }
 
 ThermalCycleResult Column1DThermal::run_cycle(BuildState& state, TemperatureHistory& history,
                                               const std::function<void(const ThermalSample&)>& on_sample) {
   const ColumnCells& c = state.cells;
   // The thermal cells: the column's own, or below coarsen_depth its runs of alike cells as one.
-  const ColumnCoarsening groups = coarsen_column(c, coarsen_depth_, coarsen_growth_);
+  const ColumnCoarsening groups = coarsen_column(c, coarsen_depth_, coarsen_growth_, coarsen_tolerance_);
   const bool coarse = !groups.trivial();
   std::vector<thermal::ColumnCell> cells(groups.groups());
   for (std::size_t k = 0; k < groups.groups(); ++k) {
     const std::size_t i = groups.first[k];
-    for (std::size_t m = i; m < groups.first[k + 1]; ++m) cells[k].thickness += c.thickness[m];
+    double solid = 0.0;
+    for (std::size_t m = i; m < groups.first[k + 1]; ++m) {
+      cells[k].thickness += c.thickness[m];
+      solid += c.thickness[m] * std::min(1.0, c.packing[m]);
+    }
     if (c.body[i] == static_cast<std::int32_t>(CellBody::Window)) {
       cells[k].body = thermal::ColumnBody::Window;
       cells[k].packing = 1.0;
     } else {
       cells[k].body = thermal::ColumnBody::Powder;
-      cells[k].packing = std::min(1.0, c.packing[i]);
+      // A cell alone keeps its packing bit for bit; a group its members' solid over its thickness.
+      cells[k].packing = groups.first[k + 1] == i + 1 ? std::min(1.0, c.packing[i]) : solid / cells[k].thickness;
     }
   }
   thermal::Column1D column(std::move(cells), materials_, bottom_, top_, split_, options_);

@@ -27,7 +27,7 @@ private:
   thermal::LampSplit split_;
   thermal::Column1DOptions options_;
   double power_, irradiance_, on_time_, off_time_, history_dt_;
-  double coarsen_depth_ = 0.0, coarsen_growth_ = 0.5;
+  double coarsen_depth_ = 0.0, coarsen_growth_ = 0.5, coarsen_tolerance_ = 1e-3;
   std::vector<double> grouped_;  // the thermal cells' temperatures when coarsened
 };
 

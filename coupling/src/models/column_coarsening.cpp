@@ -4,13 +4,7 @@
 #include <cmath>
 
 namespace sinter::coupling {
-namespace {
-// Packings this close are one material to the solver (their conductivities differ by ~1e-6 relative); a
-// group takes its first cell's.
-constexpr double kSamePacking = 1e-6;
-}  // namespace
-
-ColumnCoarsening coarsen_column(const ColumnCells& c, double depth, double growth) {
+ColumnCoarsening coarsen_column(const ColumnCells& c, double depth, double growth, double packing_tolerance) {
   ColumnCoarsening g;
   const std::size_t n = c.size();
   g.first.reserve(n + 1);
@@ -20,7 +14,7 @@ ColumnCoarsening coarsen_column(const ColumnCells& c, double depth, double growt
   for (std::size_t i = 0; i < n; ++i) {
     const bool window = c.body[i] == static_cast<std::int32_t>(CellBody::Window);
     const bool joins = i > 0 && depth > 0.0 && !window && start_z >= depth && c.body[i] == c.body[start] &&
-                       std::abs(c.packing[i] - c.packing[start]) <= kSamePacking &&
+                       std::abs(c.packing[i] - c.packing[start]) <= packing_tolerance &&
                        group_thickness + c.thickness[i] <= std::max(c.thickness[start], growth * (start_z - depth));
     if (!joins) {
       g.first.push_back(i);

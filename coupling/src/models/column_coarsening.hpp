@@ -1,6 +1,6 @@
 #pragma once
 // The column's cells as the 1-D heat solver sees them in a tall part: below a depth where one exposure's heat
-// no longer shapes the temperature profile, runs of consecutive cells of the same body and packing are solved
+// no longer shapes the temperature profile, runs of consecutive cells of the same body and of packings within a tolerance are solved
 // as one thermal cell whose thickness grows with its depth (at most `growth` times its distance below that
 // depth). The thermal cells' count then grows with the logarithm of the part's height instead of with it, and
 // a layer's cost stops growing with the layers below it. A group starts from its members' thickness-weighted
@@ -20,8 +20,11 @@ struct ColumnCoarsening {
   bool trivial() const { return groups() == first.back(); }  // every cell its own group
 };
 
-// depth: m below the window's inner face where coarsening begins (0: none, every cell its own group).
-ColumnCoarsening coarsen_column(const ColumnCells& cells, double depth, double growth);
+// depth: m below the window's inner face where coarsening begins (0: none, every cell its own group). Cells
+// join a group while their packing is within packing_tolerance of its first cell's; the solver gives the group
+// its members' thickness-weighted mean packing, so its solid (heat capacity) is exact and its conductance is
+// off by the second order of the spread only.
+ColumnCoarsening coarsen_column(const ColumnCells& cells, double depth, double growth, double packing_tolerance);
 
 // Thickness-weighted mean of `values` over each group, and its inverse (every member gets its group's value).
 void gather_groups(const ColumnCoarsening& g, const ColumnCells& cells, std::span<const double> values,

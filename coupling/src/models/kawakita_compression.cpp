@@ -1,5 +1,6 @@
 #include "kawakita_compression.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -52,6 +53,13 @@ CompressedLayer KawakitaCompression::compress(const FreshLayer& layer) {
   if (!load_ && descent_ >= layer.thickness)
     throw std::invalid_argument(fmt::format("compression.descent ({} m) must be smaller than the deposited thickness "
                                             "({} m)", descent_, layer.thickness));
+  if (layer.packing_profile.empty() && std::isnan(layer.packing)) {  // a validating dry run: the geometry only
+    CompressedLayer c;
+    c.thickness = load_ ? layer.thickness : layer.thickness - descent_;
+    c.packing = layer.packing;
+    c.temperature = layer.temperature;
+    return c;
+  }
   const std::vector<double> deposited =
       layer.packing_profile.empty() ? std::vector<double>{layer.packing} : layer.packing_profile;
   const granular::LayerCompaction r =

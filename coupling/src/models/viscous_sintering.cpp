@@ -41,6 +41,11 @@ ModelDescription pokluda_sintering_description() {
                   "crosslinked powder: largest linear shrinkage the polymer network allows; the densification "
                   "rate is multiplied by (1 - e/e_max). 0 = linear melt, no limit")
                .range(0.0, 1.0),
+           number("network_modulus", 0.0, "Pa",
+                  "rubbery network (Kelvin-Voigt): the arrest strain follows the driving stress, e_max = (sigma_s + "
+                  "L P)/G with sigma_s = 3 gamma rho^2/a0, so a held pressure strains it further; 0 = none. "
+                  "Exclusive with network_strain_limit")
+               .range(0.0, 1e12),
            text("pressure.mode", "fixed_height",
                 "fixed_height: the platform stays where compression left it and the layer sinters unloaded (the "
                 "paper's procedure); load: the platform presses the layer with pressure.value and follows its "
@@ -61,6 +66,10 @@ sintering::DensificationParameters densification_parameters(const ParameterView&
   d.switch_width = p.number("switch_width");
   d.pores_per_particle = p.number("pores_per_particle");
   d.network_strain_limit = p.number("network_strain_limit");
+  d.network_modulus = p.number("network_modulus");
+  if (d.network_modulus > 0.0 && d.network_strain_limit > 0.0)
+    throw std::invalid_argument(p.prefix() + ".network_modulus: a network has a strain limit or a modulus, not both "
+                                             "(set " + p.prefix() + ".network_strain_limit = 0)");
   const std::string& loading = p.text("pressure.loading");
   d.loading = loading == "die"          ? sintering::Loading::Die
               : loading == "free_sides" ? sintering::Loading::FreeSides

@@ -55,6 +55,11 @@ struct DensificationParameters {
   // e_max exponentially (a Kelvin-Voigt-like elastic arrest of viscous flow) whatever the pressure.
   // 0 = linear (uncrosslinked) melt, no limit.
   double network_strain_limit = 0.0;
+  // Rubbery network (Kelvin-Voigt: an elastic network of modulus G beside the viscous flow): the arrest strain
+  // follows the stress that drives the flow, e_max = (sigma_s + L(rho) P) / G with sigma_s = 3 gamma rho^2 / a0
+  // and L the loading factor, so a pressure held while sintering strains it further. 0 = none. Exclusive with
+  // network_strain_limit.
+  double network_modulus = 0.0;  // Pa
   Loading loading = Loading::Hydrostatic;
 };
 
@@ -69,9 +74,15 @@ public:
   DensificationModel(std::shared_ptr<const NeckGrowthModel> neck, std::shared_ptr<const ViscosityModel> viscosity,
                      SurfaceTension gamma, double particle_radius, DensificationParameters p = {});
 
-  // Factor (1 - e/e_max) of a crosslinked network's strain limit (1 without one; 0 at the limit).
+  // Factor (1 - e/e_max) of a crosslinked network's strain limit (1 without one; 0 at the limit). A rubbery
+  // network's e_max depends on T and P (network_modulus); the overload without them takes P = 0 and
+  // gamma at its reference temperature.
   double network_factor(double density, double initial_density) const;
-  // The density at the network's strain limit, rho0/(1 - e_max)^3 (1 without a limit).
+  double network_factor(double density, double initial_density, double T, double P) const;
+  // The arrest strain e_max at this state (0: no network).
+  double arrest_strain(double density, double T, double P) const;
+  // The density at the network's strain limit, rho0/(1 - e_max)^3 (1 without a limit, or for a rubbery
+  // network, whose limit moves with T and P).
   double network_density_limit(double initial_density) const;
   // Hydrostatic equivalent of a unit applied pressure at this density (Loading).
   double loading_factor(double density) const;
@@ -98,6 +109,8 @@ public:
   double particle_radius() const { return a0_; }
 
 private:
+  // reduced_rate without the network's factor.
+  double unarrested_rate(double density, double initial_density, double p_hat) const;
   double du_dt(double u, double initial_density, double T, double P) const;
   // Integrates u over [0, duration] with T, P = env(t); true when the pores closed.
   template <class Env>
