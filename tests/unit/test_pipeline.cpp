@@ -10,6 +10,7 @@
 #include "sinter/coupling/build.hpp"
 #include "sinter/coupling/context.hpp"
 #include "sinter/coupling/registry.hpp"
+#include "sinter/granular/compaction_law.hpp"
 
 using namespace sinter;
 
@@ -81,6 +82,22 @@ TEST(Pipeline, DensityRisesMonotonicallyWithLampPower) {
     last = rho;
   }
   EXPECT_GT(last, 0.64);
+}
+
+TEST(Pipeline, TheDepositedPackingReachesThePrintedDensity) {
+  // The shipped case (crosslinked network): a looser deposit compresses looser by the compaction law, and a layer
+  // hot enough to reach the arrest keeps that difference, rho = phi_c / (1 - e_max)^3 (no mass-loss law here).
+  // Under the former packing cap both deposits printed alike.
+  const granular::CompactionLaw law{0.5796, 437.0};  // materials.toml [powders.SS]
+  double last = 0.0;
+  for (double phi_d : {0.45, 0.55}) {
+    const auto s = run(fast({"deposition.packing_fraction=" + std::to_string(phi_d), "thermal.lamp.power=50000"}), false);
+    const auto& l = s.layers[0];
+    EXPECT_NEAR(l.packing_compressed, law.packing(phi_d, 8870.0), 1e-12) << phi_d;
+    EXPECT_NEAR(l.density_mean, l.packing_compressed / std::pow(1.0 - 0.0668, 3), 1e-6) << phi_d;
+    EXPECT_GT(l.density_mean, last + 0.005) << phi_d;
+    last = l.density_mean;
+  }
 }
 
 TEST(Pipeline, DensityRisesMonotonicallyWithSinteringTimeAtFixedPower) {
