@@ -5,10 +5,17 @@ first contact; the spheres' elastic part scales as Hertz's (P/Y)^(2/3), so with 
     C(P, Y) = C_r(P) + E(P) Y^(-2/3)   ->   C_r = (C2 - k C1)/(1 - k),  E1 = (C1 - C_r)
 and real PS (Y = 3.2 GPa) adds E1 (Y1/3.2e9)^(2/3). The law is fitted to the real-PS strain by least squares
 on Kawakita's linear form P/C = P_half/a + P/a: phi_j = phi0/(1 - a) and P_half = 1/b.
-usage: fit_law.py SOFT/timeseries.csv Y1 STIFF/timeseries.csv Y2 [P_MAX_Pa]"""
+usage: fit_law.py SOFT/timeseries.csv Y1 STIFF/timeseries.csv Y2 [P_MAX_Pa] [--lid0=Z0]
+(Z0: the lid's height at t = 0, 0.1 m in periodic_compaction.toml)"""
 import sys
 
 import numpy as np
+
+LID0 = 0.1
+for a in list(sys.argv):
+    if a.startswith("--lid0="):
+        LID0 = float(a.split("=", 1)[1])
+        sys.argv.remove(a)
 
 L, n, r = 0.016, 1500, 1e-3
 solid = n * 4.0 / 3.0 * np.pi * r ** 3
@@ -17,7 +24,7 @@ Y_PS = 3.2e9
 
 def curve(path):
     a = np.genfromtxt(path, delimiter=",", names=True)
-    lid = 0.1 - 0.05 * a["times"]
+    lid = LID0 - 0.05 * a["times"]
     P = a["lid_fzN"] / L ** 2
     phi = solid / (L * L * lid)
     touch = np.argmax(P > 10.0)

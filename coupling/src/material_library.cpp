@@ -63,8 +63,9 @@ MaterialLibrary make_material_library(const ParameterValues& values) {
     k.name = name;
     k.material = p.text("material");
     k.diameter = p.number("diameter");
-    k.jammed_packing = p.number("jammed_packing");
+    k.compaction_compressibility = p.number("compaction_compressibility");
     k.compaction_half_pressure = p.number("compaction_half_pressure");
+    k.loose_packing = p.number("loose_packing");
     if (!lib.solids.count(k.material))
       throw std::invalid_argument("powders." + name + ".material: '" + k.material + "' is not a solid in this file");
     lib.powders[name] = k;

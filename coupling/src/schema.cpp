@@ -151,12 +151,16 @@ const FileSchema& materials_schema() {
         {"powders.*", "A powder kind: which solid, what particle size.",
          {text("material", std::nullopt, "the solid the particles are made of").refers_to("solids"),
           number("diameter", std::nullopt, "m", "particle diameter").above(0.0),
-          number("jammed_packing", 0.0, "",
-                 "compaction law (compression.model = kawakita): packing under an unbounded uniaxial load; 0: unknown")
-              .range(0.0, 1.0),
+          number("compaction_compressibility", 0.0, "",
+                 "compaction law (compression.model = kawakita): Kawakita's a, the volume strain an unbounded "
+                 "uniaxial load reaches; 0: unknown")
+              .range(0.0, 0.5),
           number("compaction_half_pressure", 0.0, "Pa",
-                 "compaction law: pressure of half the rearrangement toward jammed_packing (1/b of Kawakita)")
+                 "compaction law: pressure of half that strain (1/b of Kawakita)")
               .range(0.0, 1e9),
+          number("loose_packing", 0.0, "",
+                 "compaction law: the powder's loosest bed; a looser deposit packs to it without a load; 0: none")
+              .range(0.0, 0.9),
           text("compaction_source", "", "where the compaction law's numbers come from"),
           text("description", "", "free-form"),
           text("source", "", "where the numbers come from")},

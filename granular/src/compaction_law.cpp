@@ -8,15 +8,15 @@
 namespace sinter::granular {
 
 double CompactionLaw::packing(double deposited, double pressure) const {
-  if (deposited >= jammed_packing || pressure <= 0.0) return deposited;
-  const double s = progress(pressure);
-  return 1.0 / ((1.0 - s) / deposited + s / jammed_packing);
+  if (pressure <= 0.0) return deposited;
+  return std::max(deposited, loose_packing) / (1.0 - compressibility * progress(pressure));
 }
 
 double CompactionLaw::pressure_for(double deposited, double phi) const {
-  if (phi <= deposited) return 0.0;
-  if (phi >= jammed_packing) return std::numeric_limits<double>::infinity();
-  const double s = (1.0 / deposited - 1.0 / phi) / (1.0 / deposited - 1.0 / jammed_packing);
+  const double bed = std::max(deposited, loose_packing);
+  if (phi <= bed) return 0.0;
+  const double s = (1.0 - bed / phi) / compressibility;
+  if (s >= 1.0) return std::numeric_limits<double>::infinity();
   return half_pressure * s / (1.0 - s);
 }
 
@@ -51,12 +51,16 @@ double height_at(const CompactionLaw& law, const std::vector<double>& deposited,
 }
 
 void check(const CompactionLaw& law, const std::vector<double>& deposited, double deposited_thickness) {
-  if (!(law.jammed_packing > 0.0 && law.jammed_packing <= 1.0) || !(law.half_pressure > 0.0))
-    throw std::invalid_argument("compaction law: jammed packing must be in (0, 1] and the half pressure > 0");
+  if (!(law.compressibility > 0.0 && law.compressibility < 1.0) || !(law.half_pressure > 0.0))
+    throw std::invalid_argument("compaction law: the compressibility must be in (0, 1) and the half pressure > 0");
   if (deposited.empty() || !(deposited_thickness > 0.0))
     throw std::invalid_argument("compaction law: the deposited layer has no slices or no thickness");
+  if (!(law.loose_packing >= 0.0 && law.loose_packing <= 1.0 - law.compressibility))
+    throw std::invalid_argument("compaction law: the loose packing must be in [0, 1 - compressibility]");
   for (double p : deposited)
-    if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("compaction law: a deposited packing outside [0, 1]");
+    if (!(p >= 0.0 && p <= 1.0 - law.compressibility))
+      throw std::invalid_argument("compaction law: a deposited packing outside [0, 1 - compressibility] (it would "
+                                  "pass full density)");
 }
 }  // namespace
 
@@ -84,15 +88,18 @@ LayerCompaction compact_to_thickness(const CompactionLaw& law, const std::vector
     // The bed fits before the powder flows out: the pressure that packs it into the gap. The height falls
     // monotonically with P; bisection on log P up to the escape pressure, the closed form for one slice.
     double lo = escape_pressure * 1e-15, hi = escape_pressure;
-    if (height_at(law, deposited, solid, lo) <= thickness) hi = lo;
+    const bool unloaded = height_at(law, deposited, solid, lo) <= thickness;  // packs freely to the loose bed
+    if (unloaded) hi = lo;
     for (int it = 0; it < 200 && hi > lo * (1.0 + 1e-13); ++it) {
       const double mid = std::sqrt(lo * hi);
       (height_at(law, deposited, solid, mid) > thickness ? lo : hi) = mid;
     }
-    out.pressure = n == 1 ? law.pressure_for(deposited[0], total / thickness) : hi;
-    for (std::size_t i = 0; i < n; ++i) phi[i] = law.packing(deposited[i], out.pressure);
+    out.pressure = n == 1 ? law.pressure_for(deposited[0], total / thickness) : unloaded ? 0.0 : hi;
+    // Unloaded: the slices at the loose bed (an infinitesimal load), spread to fill the gap.
+    const double P_law = unloaded ? lo : out.pressure;
+    for (std::size_t i = 0; i < n; ++i) phi[i] = law.packing(deposited[i], P_law);
     // The slices' height equals the gap to the bisection's tolerance; stack them in it exactly.
-    const double h = height_at(law, deposited, solid, out.pressure);
+    const double h = height_at(law, deposited, solid, P_law);
     for (std::size_t i = 0; i < n; ++i) phi[i] *= h / thickness;
   } else {
     // The bed reaches the escape pressure: it stays there, and every slice loses the same fraction of its

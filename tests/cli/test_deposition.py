@@ -216,7 +216,7 @@ expect(r.returncode == 2 and "no_such_dir" in r.stderr, f"library into a missing
 
 # The shipped case runs (one DEM run, three layers): every layer deposits the same DEM profile, which the
 # paper's 1/2 compression presses to the escape pressure (the compaction law: between the deposit and the
-# powder's jammed packing 0.5796), the rest escaping; kept + escaped = deposited.
+# deposit over 1 - a, a = 0.0284), the rest escaping; kept + escaped = deposited.
 checks += 1
 out = os.path.join(d, "case")
 r = run("run", os.path.join(CASES, "paper_ss_dem_layer.toml"), "--out", out, "-q")
@@ -226,7 +226,8 @@ if r.returncode == 0:
     expect(len(layers) == 3, "the case did not print 3 layers")
     dep = [l["packing_deposited"] for l in layers]
     expect(dep[0] == dep[1] == dep[2] and 0.5 < dep[0] < 0.6, f"deposited packing per layer {dep}")
-    expect(all(dep[0] < l["packing_compressed"] < 0.5796 and l["compaction_pressure"] == 8870.0 for l in layers),
+    expect(all(dep[0] < l["packing_compressed"] < dep[0] / (1 - 0.0284) and l["compaction_pressure"] == 8870.0
+               for l in layers),
            f"compression did not press to the escape pressure: {[l['packing_compressed'] for l in layers]}")
     esc = [1.0 - l["packing_compressed"] * 0.5 / dep[0] for l in layers]
     expect(all(abs(l["escaped_solid_fraction"] - e) < 1e-12 for l, e in zip(layers, esc)),

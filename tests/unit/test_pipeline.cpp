@@ -88,14 +88,14 @@ TEST(Pipeline, TheDepositedPackingReachesThePrintedDensity) {
   // The shipped case (crosslinked network): a looser deposit compresses looser by the compaction law, and a layer
   // hot enough to reach the arrest keeps that difference, rho = phi_c / (1 - e_max)^3 (no mass-loss law here).
   // Under the former packing cap both deposits printed alike.
-  const granular::CompactionLaw law{0.5796, 437.0};  // materials.toml [powders.SS]
+  const granular::CompactionLaw law{0.0284, 437.0, 0.50};  // materials.toml [powders.SS]
   double last = 0.0;
-  for (double phi_d : {0.45, 0.55}) {
+  for (double phi_d : {0.52, 0.55}) {
     const auto s = run(fast({"deposition.packing_fraction=" + std::to_string(phi_d), "thermal.lamp.power=50000"}), false);
     const auto& l = s.layers[0];
     EXPECT_NEAR(l.packing_compressed, law.packing(phi_d, 8870.0), 1e-12) << phi_d;
-    EXPECT_NEAR(l.density_mean, l.packing_compressed / std::pow(1.0 - 0.0668, 3), 1e-6) << phi_d;
-    EXPECT_GT(l.density_mean, last + 0.005) << phi_d;
+    EXPECT_NEAR(l.density_mean, l.packing_compressed / std::pow(1.0 - 0.0743, 3), 1e-6) << phi_d;
+    EXPECT_GT(l.density_mean, last + 0.03) << phi_d;  // 0.03 of deposit, times 1/(1 - a s) and the arrest
     last = l.density_mean;
   }
 }
@@ -163,7 +163,7 @@ TEST(Pipeline, LampPowerFarTooHighStaysStableAndFlagsOverHeating) {
   for (double p : s.cells.packing) EXPECT_LE(p, 1.0);
   // The shipped (crosslinked) powder stays at its arrest, rho0/(1 - e_max)^3, however hot.
   const auto arrested = run(fast({"thermal.lamp.power=50000"}), false);
-  EXPECT_NEAR(arrested.layers[0].density_mean, arrested.layers[0].packing_compressed / std::pow(1.0 - 0.0668, 3), 1e-6);
+  EXPECT_NEAR(arrested.layers[0].density_mean, arrested.layers[0].packing_compressed / std::pow(1.0 - 0.0743, 3), 1e-6);
   // With the mass-loss law the layer decomposes: (almost) all of its solid leaves as gas, stably.
   const auto burnt = run(fast({"thermal.lamp.power=50000"}));
   EXPECT_GT(burnt.layers[0].degraded_mass_fraction, 0.99);

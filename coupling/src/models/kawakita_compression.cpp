@@ -9,7 +9,7 @@ namespace sinter::coupling {
 
 ModelDescription KawakitaCompression::description() {
   return {"kawakita",
-          "The powder's compaction law (Kawakita: 1/phi = (1 - s)/phi_d + s/phi_j, s = P/(P + P_half)): the "
+          "The powder's compaction law (Kawakita: phi = phi_d/(1 - a s), s = P/(P + P_half)): the "
           "platform's descent sets the bed's pressure, up to the escape pressure past which powder flows out "
           "laterally (reported); or a weight presses a confined bed.",
           {text("mode", "descent",
@@ -22,9 +22,10 @@ ModelDescription KawakitaCompression::description() {
                .above(0.0)
                .at_most(1e9),
            number("pressure", 0.0, "Pa", "the weight's pressure on the confined bed (mode = load)").range(0.0, 1e9),
-           number("jammed_packing", 0.0, "",
-                  "the law's terminal packing phi_j; 0: the powder's (powders.<kind>.jammed_packing)")
-               .range(0.0, 1.0),
+           number("compressibility", 0.0, "",
+                  "the law's a, the volume strain under an unbounded load; 0: the powder's "
+                  "(powders.<kind>.compaction_compressibility)")
+               .range(0.0, 0.5),
            number("half_pressure", 0.0, "Pa",
                   "pressure of half the rearrangement, 1/b of Kawakita; 0: the powder's "
                   "(powders.<kind>.compaction_half_pressure)")
@@ -36,12 +37,14 @@ KawakitaCompression::KawakitaCompression(const ParameterView& p, const BuildCont
       descent_(p.number("descent")),
       escape_pressure_(p.number("escape_pressure")),
       pressure_(p.number("pressure")) {
-  law_.jammed_packing = p.number("jammed_packing") > 0.0 ? p.number("jammed_packing") : ctx.powder.jammed_packing;
+  law_.compressibility =
+      p.number("compressibility") > 0.0 ? p.number("compressibility") : ctx.powder.compaction_compressibility;
   law_.half_pressure = p.number("half_pressure") > 0.0 ? p.number("half_pressure") : ctx.powder.compaction_half_pressure;
+  law_.loose_packing = ctx.powder.loose_packing;
   const std::string powder = "powders." + ctx.powder.name;
-  if (!(law_.jammed_packing > 0.0))
-    throw std::invalid_argument(fmt::format("{}.jammed_packing: {} = \"kawakita\" needs the powder's jammed packing "
-                                            "(set it in the materials file or as {}.jammed_packing)",
+  if (!(law_.compressibility > 0.0))
+    throw std::invalid_argument(fmt::format("{}.compaction_compressibility: {} = \"kawakita\" needs the powder's "
+                                            "compressibility (set it in the materials file or as {}.compressibility)",
                                             powder, p.prefix() + ".model", p.prefix()));
   if (!(law_.half_pressure > 0.0))
     throw std::invalid_argument(fmt::format("{}.compaction_half_pressure: {} = \"kawakita\" needs the powder's half "

@@ -9,7 +9,7 @@ namespace sinter::coupling {
 // The fresh layer pressed by the powder's compaction law (granular/compaction_law.hpp): the platform
 // descends by `descent` and the bed takes the pressure its rearrangement needs, up to the escape pressure,
 // past which powder flows out from under the platform (mode = "descent"); or a weight presses a confined bed
-// (mode = "load": the oven reference's 3 kg). The law's jammed packing and half pressure are the powder's
+// (mode = "load": the oven reference's 3 kg). The law's compressibility and half pressure are the powder's
 // ([powders.*] in the materials file), fitted to DEM compactions (docs/calibration.md).
 class KawakitaCompression final : public CompressionModel {
 public:

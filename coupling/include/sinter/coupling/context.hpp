@@ -44,8 +44,9 @@ struct PowderKind {
   std::string material;
   double diameter = 0.0;  // m
   // The compaction law (granular/compaction_law.hpp), fitted to DEM compactions of this powder; 0: unknown.
-  double jammed_packing = 0.0;
-  double compaction_half_pressure = 0.0;  // Pa
+  double compaction_compressibility = 0.0;  // Kawakita's a
+  double compaction_half_pressure = 0.0;    // Pa
+  double loose_packing = 0.0;               // a looser deposit packs to it without a load
 };
 
 struct MaterialLibrary {

@@ -3,29 +3,34 @@
 // the compression of a layer between the platform and the window by it.
 //
 // The law. A bed deposited at packing phi_d rearranges under a uniaxial
-// pressure P toward the powder's jammed packing phi_j (what rigid frictional
-// spheres reach under an unbounded load), with the volume strain of Kawakita:
-//   C(P) = (V_d - V) / V_d = a b P / (1 + b P),   a = 1 - phi_d / phi_j,
-// i.e.  1/phi(P) = (1 - s)/phi_d + s/phi_j  with  s = b P / (1 + b P).
-// b = 1/P_half: half the rearrangement is made at P_half. A bed deposited at
-// or above phi_j does not rearrange (the spheres' elastic compaction, below
-// 1e-3 for PS at 15 kPa, is left out). phi_j and P_half are the powder's
-// (a friction, rolling friction and cohesion property), fitted to DEM
-// compactions: bench/compaction/powders.sh, docs/calibration.md.
+// pressure P with the volume strain of Kawakita,
+//   C(P) = (V_d - V) / V_d = a s,   s = b P / (1 + b P),   phi(P) = phi_d / (1 - a s),
+// a the powder's compressibility (the strain an unbounded load reaches) and
+// b = 1/P_half (half of it is made at P_half). DEM compactions of two beds of
+// one powder settled to different packings (0.551 and 0.563) give the same a
+// (0.0283, 0.0284): the strain, not the final packing, is the powder's. The
+// spheres' elastic compaction (below 1e-3 for PS at 15 kPa) is left out. A
+// deposit looser than the powder's loosest bed, phi_loose (a sparse 0 g fill,
+// or a uniform deposit below it), is not a bed: it packs to phi_loose without
+// a load, and the strain applies from there. a, P_half and phi_loose are the
+// powder's (a friction, rolling friction and cohesion property):
+// bench/compaction/powders.sh, docs/calibration.md.
 #include <cstddef>
 #include <vector>
 
 namespace sinter::granular {
 
 struct CompactionLaw {
-  double jammed_packing = 0.0;  // phi_j
-  double half_pressure = 0.0;   // P_half = 1/b, Pa
+  double compressibility = 0.0;  // a: the volume strain under an unbounded load
+  double half_pressure = 0.0;    // P_half = 1/b, Pa
+  double loose_packing = 0.0;    // phi_loose: a looser deposit packs to it without a load (0: none)
 
   // The rearranged fraction s = b P / (1 + b P) in [0, 1).
   double progress(double pressure) const { return pressure / (pressure + half_pressure); }
-  // Packing of a bed deposited at phi_d under pressure P (phi_d itself at or above phi_j, or for P = 0).
+  // Packing of a bed deposited at phi_d under pressure P > 0 (phi_d itself at P = 0).
   double packing(double deposited, double pressure) const;
-  // The pressure that brings a bed deposited at phi_d to phi (phi_d <= phi < phi_j); infinite at or past phi_j.
+  // The pressure that brings a bed deposited at phi_d to phi: 0 up to max(phi_d, phi_loose), infinite from
+  // max(phi_d, phi_loose)/(1 - a) on.
   double pressure_for(double deposited, double phi) const;
 };
 
