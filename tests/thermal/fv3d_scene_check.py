@@ -79,8 +79,11 @@ if not (dT < 0.01 and dphi < 1e-6):
 
 # The shipped fv3d case (hot zones, fitted with fv3d) and the column1d cases of its hypothesis predict the
 # paper's SS and RS prints alike: within 0.01 (issue 28's criterion; docs/calibration.md records 1e-4).
+import tomllib
 for kind, column in (("SS", "paper_ss_ground.toml"), ("RS", "paper_rs_ground.toml")):
-    f = run("paper_ss_fv3d.toml", f"fv3d_{kind}", "build.layers=20", f"powder.kind=\"{kind}\"")
+    deposit = tomllib.loads((src / "cases" / column).read_text())["deposition"]["packing_fraction"]
+    f = run("paper_ss_fv3d.toml", f"fv3d_{kind}", "build.layers=20", f"powder.kind=\"{kind}\"",
+            f"deposition.packing_fraction={deposit!r}")
     c = run(column, f"column1d_{kind}", "build.layers=20")
     diff = abs(f["density_mean"] - c["density_mean"])
     print(f"{kind}, 20 layers: fv3d {f['density_mean']:.4f}, column1d {c['density_mean']:.4f} (|d| {diff:.1e}); "
