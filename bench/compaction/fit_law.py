@@ -4,7 +4,7 @@ Young's moduli (bench/compaction/powders.sh). Each run gives the volume strain C
 first contact; the spheres' elastic part scales as Hertz's (P/Y)^(2/3), so with k = (Y2/Y1)^(-2/3)
     C(P, Y) = C_r(P) + E(P) Y^(-2/3)   ->   C_r = (C2 - k C1)/(1 - k),  E1 = (C1 - C_r)
 and real PS (Y = 3.2 GPa) adds E1 (Y1/3.2e9)^(2/3). The law is fitted to the real-PS strain by least squares
-on Kawakita's linear form P/C = P_half/a + P/a: phi_j = phi0/(1 - a) and P_half = 1/b.
+on Kawakita's linear form P/C = P_half/a + P/a: the compressibility a and P_half = 1/b.
 usage: fit_law.py SOFT/timeseries.csv Y1 STIFF/timeseries.csv Y2 [P_MAX_Pa] [--lid0=Z0]
 (Z0: the lid's height at t = 0, 0.1 m in periodic_compaction.toml)"""
 import sys
@@ -54,5 +54,6 @@ print("P[Pa],strain_soft[1],strain_stiff[1],strain_real_PS[1],fit[1]")
 for i in range(0, len(grid), 6):
     print(f"{grid[i]:.0f},{C1[i]:.4f},{C2[i]:.4f},{C[i]:.4f},{fit[i]:.4f}")
 print(f"elastic share of the soft run's strain at {grid[-1]:.0f} Pa: {(C1[-1] - Cr[-1]) / C1[-1]:.2f}")
-print(f"law for real PS: jammed_packing = {phi_j:.4f}, compaction_half_pressure = {P_half:.0f} Pa "
-      f"(Kawakita a = {a:.4f}); largest misfit in strain {np.max(np.abs(fit - C)):.4f} over {len(grid)} points")
+print(f"law for real PS: compaction_compressibility a = {a:.4f}, compaction_half_pressure = {P_half:.0f} Pa "
+      f"(packing at an unbounded load {phi_j:.4f} from {phi0:.4f}); largest misfit in strain "
+      f"{np.max(np.abs(fit - C)):.4f} over {len(grid)} points")

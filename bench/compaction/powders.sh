@@ -4,7 +4,7 @@
 # rolling friction 0.1 EPSD2, cases/paper_rs_column.toml), each at two stiffnesses (5e7 and 5e8 Pa) so that
 # fit_law.py can separate the spheres' elastic compaction (Hertz: strain ~ (P/Y)^(2/3)) from rearrangement and
 # extrapolate to real PS (3.2 GPa); and SS with SJKR cohesion 1e4 J/m^3 (the paper's kappa range), also at both.
-# usage: bench/compaction/powders.sh [BUILD_DIR] [OUT]     (about 25 minutes on 2 cores)
+# usage: bench/compaction/powders.sh [BUILD_DIR] [OUT]     (about 30 minutes on 2 cores)
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../../build}
@@ -30,9 +30,29 @@ run RS_Y5e7 $Y7 $RS
 run RS_Y5e8 $Y8 $RS
 run SS_Y5e7_kappa1e4 $Y7 --set granular.pairs.PS_PS.cohesion_energy_density=1e4
 run SS_Y5e8_kappa1e4 $Y8 --set granular.pairs.PS_PS.cohesion_energy_density=1e4
+# Does the law's strain depend on the deposit? A looser bed: settled with RS's contacts (1.0 s, the lid still above
+# it), then pressed with SS's from 1 mm above its top (compaction_from_bed.toml).
+if [ ! -f "$out/RS_bed_Y5e7/particles_final.csv" ]; then
+  rm -rf "$out/RS_bed_Y5e7"
+  "$build/sinter" dem "$here/periodic_compaction.toml" --out "$out/RS_bed_Y5e7" -q \
+    --set granular.pairs.PS_PS.friction=0.5 $Y7 $RS --set granular.time=1.0 > /dev/null
+fi
+for y in Y7 Y8; do
+  eval "set_y=\$$y"
+  name=SS_fromRSbed_$( [ $y = Y7 ] && echo Y5e7 || echo Y5e8 )
+  if [ ! -f "$out/$name/timeseries.csv" ]; then
+    rm -rf "$out/$name"
+    "$build/sinter" dem "$here/compaction_from_bed.toml" --out "$out/$name" -q \
+      --set granular.particles_file="$out/RS_bed_Y5e7/particles_final.csv" \
+      --set granular.pairs.PS_PS.friction=0.5 $set_y > /dev/null
+  fi
+done
 echo "== law for real PS, per powder (fit_law.py)"
 for p in SS RS SS_kappa1e4; do
   case $p in SS_kappa1e4) a=SS_Y5e7_kappa1e4; b=SS_Y5e8_kappa1e4 ;; *) a=${p}_Y5e7; b=${p}_Y5e8 ;; esac
   echo "-- $p"
   /usr/bin/python3 "$here/fit_law.py" "$out/$a/timeseries.csv" 5e7 "$out/$b/timeseries.csv" 5e8
 done
+echo "-- SS contacts on the bed settled with RS's"
+/usr/bin/python3 "$here/fit_law.py" "$out/SS_fromRSbed_Y5e7/timeseries.csv" 5e7 "$out/SS_fromRSbed_Y5e8/timeseries.csv" 5e8 \
+  --lid0=0.0458

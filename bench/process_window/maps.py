@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""Process-window maps from bench/process_window/run.sh's sweeps: for each case, density, peak temperature and
+"""Process-window maps from bench/process_window/run.sh's sweeps: the SS case of each hypothesis, its density and
 largest degraded mass fraction over lamp power x exposure, the over-heating boundary (peak = 573.15 K, the
 degradation onset of materials.toml) drawn on each, and the paper's setting (500 W, 20 s) marked. Prints the
-table behind the maps. usage: maps.py SWEEP_DIR FIGURE_DIR"""
+tables behind them for every case (SS and RS; peak temperature and layer spread too).
+usage: maps.py SWEEP_DIR FIGURE_DIR"""
 import csv
 import os
 import sys
@@ -37,16 +38,21 @@ def grid(case):
     return np.array(P), np.array(t), out
 
 
-fig, axes = plt.subplots(len(CASES), 3, figsize=(13, 3.2 * len(CASES)), constrained_layout=True)
-for row, (case, title) in enumerate(CASES):
+MAPPED = ("paper_ss_ground", "paper_ss_linear_melt")
+fig, axes = plt.subplots(len(MAPPED), 2, figsize=(9, 6.4), constrained_layout=True)
+row = -1
+for case, title in CASES:
     P, t, g = grid(case)
     print(f"== {case} ({title}): density / layer std / peak T [K] / degraded mass, rows exposure [s], columns power [W]")
     print("t\\P," + ",".join(f"{p:.0f}" for p in P))
     for i, ti in enumerate(t):
         print(f"{ti:.0f}," + ",".join(f"{g['density'][i, j]:.3f}/{g['std'][i, j]:.3f}/{g['peak'][i, j]:.0f}/"
                                       f"{g['degraded'][i, j]:.1e}" for j in range(len(P))))
+    if case not in MAPPED:
+        continue
+    row += 1
     for col, (key, label, cmap, vmin, vmax) in enumerate([
-            ("density", "part density [-]", "viridis", 0.55, 1.0), ("peak", "peak temperature [K]", "inferno", 300, 800),
+            ("density", "part density [-]", "viridis", 0.55, 1.0),
             ("degraded", "largest degraded mass fraction [-]", "magma_r", 0.0, 1.0)]):
         ax = axes[row, col]
         m = ax.pcolormesh(P, t, g[key], shading="nearest", cmap=cmap, vmin=vmin, vmax=vmax)
@@ -58,6 +64,7 @@ for row, (case, title) in enumerate(CASES):
         ax.set_xlabel("lamp power [W]")
         ax.set_ylabel("exposure [s]")
         ax.set_title(f"{title}: {label.split(' [')[0]}", fontsize=10)
-fig.suptitle("Process windows: red = over-heating boundary (peak 573.15 K), star = the paper's 500 W, 20 s")
-fig.savefig(os.path.join(dst, "process_windows.png"), dpi=90)
+fig.suptitle("SS process windows: red = over-heating boundary (peak 573.15 K), star = the paper's 500 W, 20 s",
+             fontsize=10)
+fig.savefig(os.path.join(dst, "process_windows.png"), dpi=72)
 print(f"wrote {os.path.join(dst, 'process_windows.png')}")

@@ -36,18 +36,17 @@ std::unique_ptr<Model> make_stage(const Registry<Model>& reg, const std::string&
 }  // namespace
 
 double apply_thermal_degradation(ColumnCells& c, const TemperatureHistory& history,
-                                 const sintering::ThermalDegradation& law, std::vector<double>& exposure) {
+                                 const sintering::ThermalDegradation& law, std::vector<double>& exposure,
+                                 const std::vector<double>* peaks) {
   if (!law.active() || history.times.size() < 2) return 0.0;
   // The law's integral of k dt per history column (a group of deep cells shares its column's temperatures),
   // sample by sample in the history's memory order.
   // A column whose hottest sample cannot count over the whole history is skipped up front (most of a deep
   // part): integral() would skip each of its steps anyway, so the result is the same, without an exp each.
   const std::size_t columns = history.columns();
-  std::vector<double> hottest(history.row(0).begin(), history.row(0).end());
-  for (std::size_t k = 1; k < history.times.size(); ++k) {
-    const auto r = history.row(k);
-    for (std::size_t j = 0; j < columns; ++j) hottest[j] = std::max(hottest[j], r[j]);
-  }
+  std::vector<double> own;
+  if (!peaks) own = history.column_peaks();
+  const std::vector<double>& hottest = peaks ? *peaks : own;
   const double duration = history.times.back() - history.times.front();
   std::vector<std::size_t> hot;
   for (std::size_t j = 0; j < columns; ++j)
@@ -472,19 +471,18 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
   }
   // Heated depth: contiguous powder from the window whose temperature passed the powder's sintering temperature
   // in this exposure (the paper set its lamp so that 1000 um, two layers, sinter per layer).
-  if (ctx_.powder_sintering && !history_.times.empty()) {
+  // The exposure's peak per thermal column, once: the heated depth and the degradation both read it.
+  const std::vector<double> peaks = history_.column_peaks();
+  if (ctx_.powder_sintering && !peaks.empty()) {
     const double t_sinter = ctx_.powder_sintering->sintering_temperature;
     for (std::size_t i = nw; i < c.size() && c.body[i] == kLayer; ++i) {
-      const std::size_t col = history_.column(i);
-      double peak = -std::numeric_limits<double>::infinity();
-      for (std::size_t r = 0; r < history_.times.size(); ++r) peak = std::max(peak, history_.row(r)[col]);
-      if (peak <= t_sinter) break;
+      if (peaks[history_.column(i)] <= t_sinter) break;
       res.heated_depth += c.thickness[i];
     }
   }
   // Thermal degradation over the same history, after sintering: the lost solid leaves as gas (docs/models.md).
   // A two-way column lost its spheres' solid already, and the cells' packing is the column's.
-  if (degradation_ && !(column_ && column_two_way_)) apply_thermal_degradation(c, history_, *degradation_, column_exposure_);
+  if (degradation_ && !(column_ && column_two_way_)) apply_thermal_degradation(c, history_, *degradation_, column_exposure_, &peaks);
   state.time = t_start + thermal_->cycle_time();
   record(state, "sintering", 0.0, k);
 

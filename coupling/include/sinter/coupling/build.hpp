@@ -20,8 +20,10 @@ class ParticleColumn;  // particle_column.hpp
 // densifies (packing / (1 - w)) is unchanged. w is kept below 1 - kMinRemainingSolid so the skeleton stays
 // defined. `exposure` is scratch (one entry per history column). Returns the solid volume per area lost, m.
 inline constexpr double kMinRemainingSolid = 1e-12;
+// `peaks`: the history's column_peaks() when the caller has them already (null: computed here).
 double apply_thermal_degradation(ColumnCells& cells, const TemperatureHistory& history,
-                                 const sintering::ThermalDegradation& law, std::vector<double>& exposure);
+                                 const sintering::ThermalDegradation& law, std::vector<double>& exposure,
+                                 const std::vector<double>* peaks = nullptr);
 // The layer's degraded mass fraction: its cells' w weighted by their solid as compressed, h packing / (1 - w).
 std::vector<double> layer_degraded_fractions(const ColumnCells& cells, int layers);
 

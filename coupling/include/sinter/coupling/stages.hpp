@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 // The five stages every layer passes through, each an interface whose
 // implementations are chosen by name in the scene (registry.hpp):
 //   Deposition -> Compression -> Heating -> Sintering -> Rise.
@@ -64,6 +65,16 @@ struct TemperatureHistory {
   void clear_grouped(std::size_t n_cells, const std::vector<std::size_t>& first);
   void append(double t, std::span<const double> T);  // T: one value per column
   std::size_t columns() const { return group_first.empty() ? cells : group_first.size() - 1; }
+  // Each column's hottest sample (empty for an empty history).
+  std::vector<double> column_peaks() const {
+    if (times.empty()) return {};
+    std::vector<double> peak(row(0).begin(), row(0).end());
+    for (std::size_t k = 1; k < times.size(); ++k) {
+      const auto r = row(k);
+      for (std::size_t j = 0; j < peak.size(); ++j) peak[j] = std::max(peak[j], r[j]);
+    }
+    return peak;
+  }
   std::size_t column(std::size_t cell) const { return column_of.empty() ? cell : column_of[cell]; }
   std::span<const double> row(std::size_t k) const { return {temperatures.data() + k * columns(), columns()}; }
 };
