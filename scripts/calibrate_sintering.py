@@ -47,7 +47,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TARGET = {"SS": 0.70, "RS": 0.65, "oven": 0.70}
 SCATTER = 0.01                                       # the XCT's slice-to-slice std, the data's scatter
 SCENES = {"column1d": {"SS": ("cases/paper_ss_ground.toml", {}), "RS": ("cases/paper_rs_ground.toml", {})},
-          "fv3d": {"SS": ("cases/paper_ss_fv3d.toml", {}), "RS": ("cases/paper_ss_fv3d.toml", {"powder.kind": "RS", "deposition.packing_fraction": "0.535"})}}
+          "fv3d": {"SS": ("cases/paper_ss_fv3d.toml", {}), "RS": ("cases/paper_ss_fv3d.toml", {"powder.kind": "RS", "deposition.packing_fraction": "0.544"})}}
 OVEN_SCENE = "cases/oven_known_good.toml"
 OVEN_PRESSURE = 3 * 9.81 / (math.pi * 0.0325 ** 2)  # Pa, 3 kg on the 65 mm part
 DISC_AREA = math.pi * 0.0325 ** 2                    # m^2: the lamp may put at most its radiated power on the disc

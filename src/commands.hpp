@@ -20,6 +20,7 @@ struct RunOptions {
   bool quiet = false;
   double warn_memory = 4e9;  // bytes: sinter run warns when its estimate needs more (--warn-memory)
   double warn_disk = 10e9;   // bytes: the same for its outputs (--warn-disk)
+  double checkpoint_share = 0.1;  // sinter run: the largest share of the wall time checkpoints take (--checkpoint-share)
   std::filesystem::path branch_from;  // sinter dem --from RUN: start from RUN's checkpoint
   std::filesystem::path export_walls;  // sinter dem --export-walls DIR: write the mesh walls as STL and exit
   // sinter run: the files the deposition models read; null: the program's own (files on disk, the run's

@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
                       "default 4e9)")->check(CLI::PositiveNumber);
   run_cmd->add_option("--warn-disk", run.warn_disk, "warn when the run is estimated to write more (bytes; default 1e10)")
       ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--checkpoint-share", run.checkpoint_share,
+                      "checkpoints take at most this share of the wall time: after the first and the last layer, and "
+                      "after another once the layers since the last took (1 - share)/share times its write (default "
+                      "0.1; 1 = after every layer)")
+      ->check(CLI::Range(1e-6, 1.0));
 
   std::filesystem::path check_scene;
   std::vector<std::string> check_overrides;

@@ -26,23 +26,37 @@ using coupling::write_text_atomic;
 namespace fs = std::filesystem;
 
 namespace {
-// Writes a checkpoint after every layer and feeds the progress line.
+// Writes checkpoints between layers and feeds the progress line.
+// A checkpoint holds every cell of the part and is synced and read back, so it costs about as much as a layer
+// of a short part and more each layer in a tall one (about 1 MB after 1,000 layers). It is written after the
+// first and the last layer, and after any other once the layers since the previous one took (1 - share)/share
+// times as long as writing that one did (--checkpoint-share, default 0.1): checkpoints take at most that share
+// of the run, and a crash loses at most (1 - share)/share times one checkpoint's write of work.
 class RunObserver final : public coupling::BuildObserver {
 public:
   RunObserver(fs::path checkpoint, std::string hash, std::vector<InputFile> files, Progress& progress,
-              double wall_before, std::chrono::steady_clock::time_point start, bool writer)
+              double wall_before, std::chrono::steady_clock::time_point start, bool writer, int last_layer,
+              double checkpoint_share)
       : checkpoint_(std::move(checkpoint)), hash_(std::move(hash)), files_(std::move(files)), progress_(progress),
-        wall_before_(wall_before), start_(start), writer_(writer) {}
+        wall_before_(wall_before), start_(start), writer_(writer), last_layer_(last_layer),
+        compute_per_write_((1.0 - checkpoint_share) / checkpoint_share), since_(start) {}
   void on_stage(const coupling::BuildState&, int layer, const char* stage) override { progress_.stage(layer, stage); }
   void on_layer_done(const coupling::BuildState& s) override {
     if (writer_) {
       try {
         if (after_layer_) after_layer_(s);  // before the checkpoint: a resumed run writes it again, not never
-        write_checkpoint(checkpoint_, s, hash_, wall(), files_, &segments_);
+        const auto now = std::chrono::steady_clock::now();
+        const double computing = std::chrono::duration<double>(now - since_).count();
+        if (written_ == 0 || s.layers_done >= last_layer_ || computing >= compute_per_write_ * write_seconds_) {
+          write_checkpoint(checkpoint_, s, hash_, wall(), files_, &segments_);
+          since_ = std::chrono::steady_clock::now();
+          write_seconds_ = std::chrono::duration<double>(since_ - now).count();
+          ++written_;
+          checkpointed_ = s.layers_done;
+        }
       } catch (const std::exception& e) {
         throw std::runtime_error(fmt::format("writing {} failed: {}; {}", checkpoint_.string(), e.what(), intact()));
       }
-      checkpointed_ = s.layers_done;
     }
     progress_.layer_done(s.layers_done);
   }
@@ -72,7 +86,12 @@ private:
   double wall_before_;
   std::chrono::steady_clock::time_point start_;
   bool writer_;
+  int last_layer_;
+  double compute_per_write_;  // wall time computed between checkpoints, per second one takes to write
   int checkpointed_ = 0;  // layers in the last checkpoint written (or resumed from)
+  int written_ = 0;       // checkpoints this process wrote
+  std::chrono::steady_clock::time_point since_;  // the last checkpoint's end (or the run's start)
+  double write_seconds_ = 0.0;                    // how long it took
   std::function<void(const coupling::BuildState&)> after_layer_;
   CheckpointSegments segments_;
 };
@@ -223,7 +242,8 @@ int run_command(const RunOptions& o) {
   }
 
   Progress progress(build->total_layers(), state.layers_done + 1, o.quiet || !writer);
-  RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer);
+  RunObserver observer(o.out / "checkpoint.h5", scene.hash, scene.input_files, progress, wall_before, start, writer,
+                       build->total_layers(), o.checkpoint_share);
   observer.set_checkpointed(have_checkpoint ? state.layers_done : 0);
   observer.set_segments(std::move(segments));
   if (const auto* column = build->particle_column(); column && build->column_snapshot_every() > 0) {

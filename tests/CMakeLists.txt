@@ -29,7 +29,8 @@ add_executable(test_unit
   unit/test_xct.cpp
   unit/test_neck_network.cpp
   unit/test_particle_column.cpp
-  unit/test_compaction_law.cpp)
+  unit/test_compaction_law.cpp
+  unit/test_column_coarsening.cpp)
 target_link_libraries(test_unit PRIVATE sinter_app GTest::gtest_main)
 target_compile_definitions(test_unit PRIVATE SINTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Tests labelled `long` run in the Release stage of scripts/test.sh only (under the sanitizers their code runs

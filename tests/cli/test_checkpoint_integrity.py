@@ -67,8 +67,10 @@ def refused(d, cmd, needles, what):
 # ---- A build: 3 layers, run through. Its checkpoint.previous.h5 is the state after layer 2.
 scene = os.path.join(CASES, "paper_ss_ground.toml")
 args = ["--set", "build.layers=3", *FAST]
+# Every layer's checkpoint (the default writes one only once the layers since the last took 9 times its write).
+args_every = [*args, "--checkpoint-share", "1"]
 ref = tmpdir("integrity_ref")
-run("run", scene, "--out", ref, "-q", *args, check=0)
+run("run", scene, "--out", ref, "-q", *args_every, check=0)
 cp, prev = os.path.join(ref, "checkpoint.h5"), os.path.join(ref, "checkpoint.previous.h5")
 checks += 1
 expect(os.path.exists(prev), "a finished build keeps no previous checkpoint")
@@ -80,6 +82,19 @@ checks += 1
 h = header(cp)
 expect(h.startswith("sinter checkpoint\nformat sinter-checkpoint-1\nschema 3\n") and
        f"crc32 {crc32(open(cp, 'rb').read()[512:]):08x}" in h, f"integrity header: {h!r}")
+
+# The cadence (--checkpoint-share): at a vanishing share only the first and the last layer are checkpointed, and
+# the outputs are those of the run checkpointed after every layer, bitwise.
+sparse = tmpdir("integrity_sparse")
+run("run", scene, "--out", sparse, "-q", *args, "--checkpoint-share", "1e-6", check=0)
+with h5py.File(os.path.join(sparse, "checkpoint.h5"), "r") as f, \
+        h5py.File(os.path.join(sparse, "checkpoint.previous.h5"), "r") as g:
+    checks += 1
+    expect(int(f.attrs["layers_done"]) == 3 and int(g.attrs["layers_done"]) == 1,
+           f"--checkpoint-share 1e-6: layers_done {f.attrs['layers_done']} / previous {g.attrs['layers_done']}")
+checks += 1
+expect(open(os.path.join(sparse, "layers.csv")).read() == open(os.path.join(ref, "layers.csv")).read(),
+       "--checkpoint-share changed layers.csv")
 
 # Flipped bytes in the middle: the checksum catches it; the previous checkpoint is named.
 d = damaged_copy(ref, "integrity_flip")

@@ -177,30 +177,36 @@ TEST(Pipeline, LampPowerFarTooHighStaysStableAndFlagsOverHeating) {
 }
 
 // Deep-part coarsening (thermal.coarsen_depth) converges to the full column as the depth where it starts grows:
-// a 60-layer part (about 20 mm) whose layers' densities and peak temperatures differ from the full solve less
-// the deeper it starts, and by nothing measurable from 20 mm on. Energy closes as tightly as without it.
+// a 60-layer part (about 20 mm) whose layers' densities, peak temperatures and degraded mass differ from the full
+// solve less the deeper it starts; at the default 5 mm they are within the gold files' density and temperature
+// tolerances. Energy closes as tightly as without it.
 TEST(Pipeline, DeepPartCoarseningConvergesToTheFullColumn) {
   const auto build = [](const std::string& depth) {
     return run(fast({"build.layers=60", "thermal.coarsen_depth=" + depth}));
   };
   const auto full = build("0");
-  double previous = 1.0;
-  for (const char* depth : {"0.004", "0.008", "0.02"}) {
+  double previous = 1.0, degraded_full = 0.0;
+  for (const auto& l : full.layers) degraded_full = std::max(degraded_full, l.degraded_mass_fraction);
+  for (const char* depth : {"0.0025", "0.005", "0.02"}) {
     const auto s = build(depth);
     ASSERT_EQ(s.layers.size(), full.layers.size());
-    double d_density = 0.0, d_temperature = 0.0, residual = 0.0;
+    double d_density = 0.0, d_temperature = 0.0, d_degraded = 0.0, residual = 0.0;
     for (std::size_t l = 0; l < s.layers.size(); ++l) {
       d_density = std::max(d_density, std::abs(s.layers[l].density_mean - full.layers[l].density_mean));
       d_temperature = std::max(d_temperature, std::abs(s.layers[l].max_temperature - full.layers[l].max_temperature));
+      d_degraded = std::max(d_degraded, std::abs(s.layers[l].degraded_mass_fraction - full.layers[l].degraded_mass_fraction));
       residual = std::max(residual, std::abs(s.layers[l].energy_residual));
     }
     SCOPED_TRACE(std::string("coarsen_depth ") + depth);
+    std::printf("coarsen_depth %s: density %.2e, peak T %.3f K, degraded %.2e of %.2e\n", depth, d_density,
+                d_temperature, d_degraded, degraded_full);
     EXPECT_LE(d_density, previous);  // converges
     previous = d_density;
     EXPECT_LT(residual, 1e-4);       // the gold files' bound on the energy closure
-    if (std::string(depth) == "0.02") {
+    if (std::string(depth) == "0.005") {
       EXPECT_LT(d_density, 5e-4);      // within the gold files' density tolerance
       EXPECT_LT(d_temperature, 0.05);  // and their peak-temperature tolerance (K)
+      EXPECT_LT(d_degraded, 0.01 * degraded_full);  // 1 % of the most degraded layer's loss
     }
   }
 }

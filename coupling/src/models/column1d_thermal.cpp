@@ -1,6 +1,6 @@
 #include "column1d_thermal.hpp"
 
-#include "column_coarsening.hpp"
+#include "sinter/coupling/column_coarsening.hpp"
 #include "thermal_common.hpp"
 
 #include <algorithm>
@@ -21,13 +21,15 @@ ModelDescription Column1DThermal::description() {
                           .above(0.0)},
                   lamp_split_specs(), column_boundary_specs(),
                   std::vector<ParameterSpec>{
-                      number("coarsen_depth", 0.02, "m",
-                             "below this depth under the window, runs of cells of one body and packing are solved "
-                             "as one thermal cell (docs/thermal.md: deep-part coarsening); 0 = never. The default is "
-                             "about 11 diffusion lengths of one 40 s cycle in dense PS")
+                      number("coarsen_depth", 0.005, "m",
+                             "below this depth under the window, aligned blocks of cells of one body and packing are "
+                             "solved as one thermal cell (docs/thermal.md: deep-part coarsening); 0 = never. The "
+                             "default is about 3 diffusion lengths of one 40 s cycle in dense PS, where the cycle's "
+                             "swing is below 1 %; it moves a 1,000-layer part's layers by at most 1.5e-4 in density "
+                             "and 0.02 K in peak temperature")
                           .at_least(0.0),
                       number("coarsen_packing_tolerance", 1e-3, "",
-                             "cells below coarsen_depth join one thermal cell while their packings differ by at "
+                             "cells below coarsen_depth join one thermal cell while their packings span at "
                              "most this; the cell takes their mean (docs/thermal.md: deep-part coarsening)")
                           .range(0.0, 0.1),
                       number("coarsen_growth", 0.5, "",
