@@ -94,11 +94,32 @@ double ThermalDegradation::integral(double T0, double T1, double dt, double k0, 
   // d = ln k1 - ln k0. ln k = ln A - (E/R)/T is not linear in t; its curvature makes the log-mean wrong by about
   // |d| |T1 - T0| / (6 min T) relative, so the log-mean is used only where that is below 1e-10.
   const double Tmin = std::min(T0, T1);
+  if (!(Tmin > 0.0)) return integral(T0, T1, dt);
   const double d = E_over_R_ * (T1 - T0) / (T0 * T1);
-  if (!(Tmin > 0.0) || std::abs(d) * std::abs(T1 - T0) > 6e-10 * Tmin) return integral(T0, T1, dt);
   // (exp(d) - 1) / d, by its series where expm1(d)/d would lose digits (|d| < 1e-4: error below d^4/120).
   const double phi = std::abs(d) < 1e-4 ? 1.0 + d * (0.5 + d * (1.0 / 6.0 + d / 24.0)) : std::expm1(d) / d;
-  return k0 * dt * phi;
+  if (std::abs(d) * std::abs(T1 - T0) <= 6e-10 * Tmin) return k0 * dt * phi;
+  // Along the step (s = 0..1, T = T0 (1 + e s)), ln k leaves its chord d s by -c2 (s^2 - s) + c3 (s^3 - s) + ...,
+  // c2 = (E/R) e^2 / T0, c3 = c2 e: ln k is concave in s. Keeping the first term,
+  //     K = k0 dt (phi(d) + c2 J(d)),   J(d) = -integral_0^1 (s^2 - s) exp(d s) ds = sum_n d^n / (n! (n+2)(n+3)),
+  // is off by about c2^2/60 + |c3|/4 relative: used where that is below 1e-12 (the history's small steps),
+  // the quadrature elsewhere.
+  const double e = (T1 - T0) / T0, c2 = E_over_R_ * e * e / T0, c3 = c2 * std::abs(e);
+  if (std::abs(d) > 1.0 || c2 * c2 / 60.0 + 0.25 * c3 > 1e-12) return integral(T0, T1, dt);
+  // |d| <= 1: the terms fall below 1e-17 of the first by n = 16; tabulated 1/(n! (n+2)(n+3)).
+  static constexpr auto kJ = [] {
+    std::array<double, 17> c{};
+    double factorial = 1.0;
+    for (std::size_t n = 0; n < c.size(); ++n) {
+      if (n > 0) factorial *= static_cast<double>(n);
+      c[n] = 1.0 / (factorial * static_cast<double>((n + 2) * (n + 3)));
+    }
+    return c;
+  }();
+  const std::size_t terms = std::abs(d) < 0.05 ? 8 : kJ.size();  // |d| < 0.05: d^8/8!/90 < 1e-17
+  double J = 0.0;
+  for (std::size_t n = terms; n-- > 0;) J = J * d + kJ[n];
+  return k0 * dt * (phi + c2 * J);
 }
 
 bool ThermalDegradation::negligible(double Tmax, double duration) const {

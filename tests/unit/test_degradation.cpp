@@ -130,18 +130,21 @@ TEST(ThermalDegradation, LinearRampMatchesTheExponentialIntegral) {
   EXPECT_NEAR(d.integral(-100.0, 600.0, 7.0) / d.integral(1e-3, 600.0, 6.0), 1.0, 1e-6);
 }
 
-// With the rates at the ends given (a history's shared samples), small steps take the log-mean: within 1e-9
-// of the closed form, and the same as integral() on steps too large for it.
+// With the rates at the ends given (a history's shared samples), small steps take the log-mean (with its
+// curvature correction where T moves by up to about a kelvin): within 1e-9 of the closed form, and the same
+// as integral() on steps too large for it.
 TEST(ThermalDegradation, SharedRatesMatchTheExponentialIntegral) {
   const ThermalDegradation d(ps());
   const long double a = 217568.0L / kR, A = 2.5e16L;
   const auto F = [&](long double T) { return T * std::exp(-a / T) + a * std::expint(-a / T); };
   for (const auto& [T0, T1, dt] : std::vector<std::tuple<double, double, double>>{
            {440.0, 440.01, 0.1}, {440.01, 440.0, 0.1}, {572.0, 572.3, 0.1}, {600.0, 600.000001, 1.0},
-           {300.0, 573.0, 0.1}, {560.0, 575.0, 0.1}}) {
+           {300.0, 573.0, 0.1}, {560.0, 575.0, 0.1}, {450.0, 450.3, 0.1}, {520.0, 519.2, 0.1},
+           {480.0, 481.5, 0.1}, {575.0, 574.9, 1.0}}) {
     const long double ref = A * dt / (T1 - T0) * (F(T1) - F(T0));
     const double K = d.integral(T0, T1, dt, d.rate_constant(T0), d.rate_constant(T1));
-    EXPECT_NEAR(K / static_cast<double>(ref), 1.0, 1e-9) << T0 << " -> " << T1;
+    // The reference's own difference F(T1) - F(T0) keeps about 1e-10 at a micro-kelvin step.
+    EXPECT_NEAR(K / static_cast<double>(ref), 1.0, std::abs(T1 - T0) > 0.05 ? 1e-11 : 1e-9) << T0 << " -> " << T1;
   }
   EXPECT_EQ(d.integral(300.0, 573.0, 0.1, d.rate_constant(300.0), d.rate_constant(573.0)),
             d.integral(300.0, 573.0, 0.1));

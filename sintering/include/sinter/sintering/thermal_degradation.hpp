@@ -35,8 +35,8 @@ public:
   // would be skipped by integral(). Lets a caller skip a cold column without an exp per sample.
   bool negligible(double Tmax, double duration) const;
   // integral() when k(T0) and k(T1) are already known (consecutive steps of a history share a sample). A step
-  // over which ln k is linear in t to within 1e-9 (T changes by little) takes the log-mean of the two rates
-  // without an exp; any other step is integral().
+  // over which T changes by little takes the log-mean of the two rates, corrected for the curvature of ln k
+  // (within 1e-12 relative), without an exp; any other step is integral().
   double integral(double T0, double T1, double dt, double k0, double k1) const;
   // The degraded fraction after an exposure of integral K, from w0 (exact solution of the law).
   double degraded(double w0, double K) const;
