@@ -16,7 +16,9 @@ ref = tmpdir("resume_ref")
 run("run", scene, "--out", ref, "-q", *args, check=0)
 
 out = tmpdir("resume_killed")
-p = subprocess.Popen([SINTER, "run", scene, "--out", out, *args], stderr=subprocess.PIPE, text=True)
+# Checkpointed after every layer (the reference ran with the default cadence: the outputs must not differ).
+p = subprocess.Popen([SINTER, "run", scene, "--out", out, *args, "--checkpoint-share", "1"], stderr=subprocess.PIPE,
+                     text=True)
 killed_after = None
 for line in p.stderr:
     if " done " in line and line.startswith("layer 6/"):
