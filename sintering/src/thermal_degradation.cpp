@@ -92,7 +92,7 @@ double ThermalDegradation::integral(double T0, double T1, double dt, double k0, 
   if (std::max(k0, k1) * dt < kNegligible) return 0.0;
   if (T0 == T1) return k0 * dt;
   // d = ln k1 - ln k0. ln k = ln A - (E/R)/T is not linear in t; its curvature makes the log-mean wrong by about
-  // |d| |T1 - T0| / (6 min T) relative, so the log-mean is used only where that is below 1e-10.
+  // |d| |T1 - T0| / (6 min T) relative: the plain log-mean where that is below 1e-10, corrected below otherwise.
   const double Tmin = std::min(T0, T1);
   if (!(Tmin > 0.0)) return integral(T0, T1, dt);
   const double d = E_over_R_ * (T1 - T0) / (T0 * T1);
@@ -106,7 +106,8 @@ double ThermalDegradation::integral(double T0, double T1, double dt, double k0, 
   // the quadrature elsewhere.
   const double e = (T1 - T0) / T0, c2 = E_over_R_ * e * e / T0, c3 = c2 * std::abs(e);
   if (std::abs(d) > 1.0 || c2 * c2 / 60.0 + 0.25 * c3 > 1e-12) return integral(T0, T1, dt);
-  // |d| <= 1: the terms fall below 1e-17 of the first by n = 16; tabulated 1/(n! (n+2)(n+3)).
+  // |d| <= 1: the first term left out (n = 17) is below 7.4e-18, and J enters times c2 (< 1e-5 where this is
+  // used); tabulated 1/(n! (n+2)(n+3)).
   static constexpr auto kJ = [] {
     std::array<double, 17> c{};
     double factorial = 1.0;
@@ -116,7 +117,7 @@ double ThermalDegradation::integral(double T0, double T1, double dt, double k0, 
     }
     return c;
   }();
-  const std::size_t terms = std::abs(d) < 0.05 ? 8 : kJ.size();  // |d| < 0.05: d^8/8!/90 < 1e-17
+  const std::size_t terms = std::abs(d) < 0.05 ? 8 : kJ.size();  // |d| < 0.05: the n = 8 term is below 9e-18
   double J = 0.0;
   for (std::size_t n = terms; n-- > 0;) J = J * d + kJ[n];
   return k0 * dt * (phi + c2 * J);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "sinter/coupling/column_coarsening.hpp"
 
@@ -85,7 +86,14 @@ TEST(ColumnCoarsening, GroupsAreAlignedBlocksOfAlikeCellsBelowTheDepth) {
       EXPECT_LE(thickness, std::max(c.thickness[i0], growth * (z_top[i0] - depth)) * (1.0 + 1e-12));
     }
     if (spread > tol) EXPECT_LE(largest, kPerLayer) << "layers of packings beyond the tolerance never join";
-    else EXPECT_GE(largest, 64u);
+    else {
+      // Below half the part (z - depth >= H/2 - depth) any aligned block of 2^L cells with 2^L t <= growth (H/2 -
+      // depth) fits, and the lower half holds aligned blocks of every such size but the largest: so the largest
+      // block is at least half the largest power of two that fits there.
+      const double t = kLayer / kPerLayer, H = 600 * kLayer;
+      const auto fits = static_cast<std::size_t>(std::exp2(std::floor(std::log2(growth * (0.5 * H - depth) / t))));
+      EXPECT_GE(largest, fits / 2);
+    }
   }
 }
 
@@ -109,9 +117,12 @@ TEST(ColumnCoarsening, ANewLayerOnlyJoinsBlocksNeverSplitsThem) {
     before = after;
   }
   EXPECT_GT(joins, 0u);
-  // The thermal cells grow with the logarithm of the part's height: 700 layers (4,200 cells) against 100.
+  // The thermal cells grow with the logarithm of the part's height. Blocks of 2^L cells sit where growth (z -
+  // depth) lies between 2^L t and 2^(L+1) t, a depth range of 2^L t / growth: 1/growth blocks, and at most 2 more
+  // cut by alignment, per level. 700 layers against 100 add ceil(log2 7) = 3 levels: at most 3 (1/0.5 + 2) = 12
+  // thermal cells, where the full column adds 3,600.
   const std::size_t at100 = coarsen_column(column(100), 5e-3, 0.5, 1e-3).groups();
-  EXPECT_LT(before.groups(), at100 + 40);
-  EXPECT_LT(before.groups(), c.size() / 20);
+  std::printf("thermal cells: %zu at 100 layers, %zu at 700 (%zu cells)\n", at100, before.groups(), c.size());
+  EXPECT_LE(before.groups(), at100 + 12);
 }
 }  // namespace

@@ -49,6 +49,7 @@ ColumnCoarsening coarsen_column(const ColumnCells& c, double depth, double growt
   g.first.push_back(n);
   return g;
 }
+
 void gather_groups(const ColumnCoarsening& g, const ColumnCells& c, std::span<const double> v,
                    std::vector<double>& out) {
   out.resize(g.groups());
