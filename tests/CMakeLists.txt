@@ -43,7 +43,7 @@ gtest_discover_tests(test_unit DISCOVERY_TIMEOUT 60 TEST_FILTER "${long_unit_tes
 # End-to-end checks of the sinter program (exit codes, outputs, kill/resume, gold files).
 set(SINTER_EXE $<TARGET_FILE:sinter>)
 foreach(t bad_scenes resume sweep outputs dem dem_analysis analyze printer deposition compaction branch cases lock xct
-          checkpoint_integrity column)
+          checkpoint_integrity column lamp_site)
   add_test(NAME cli.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_${t}.py ${SINTER_EXE}
                    ${PROJECT_SOURCE_DIR})
@@ -59,7 +59,7 @@ foreach(n 01 05 15 20)
   add_test(NAME gold.layers_${n}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gold/run_gold.py ${SINTER_EXE}
                    ${CMAKE_CURRENT_SOURCE_DIR}/regression/layers_${n}.toml ${CMAKE_CURRENT_SOURCE_DIR}/gold/layers_${n}.json
-                   ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n})
+                   ${CMAKE_CURRENT_BINARY_DIR}/gold_out/layers_${n} --every-layer-sinters)
 endforeach()
 
 # The shipped cases of each surviving hypothesis (docs/calibration.md) at 1, 5, 20 and 40 layers (the oven part

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # How a build's cost grows with its layer count, and what deep-part coarsening (thermal.coarsen_depth) and the
-# checkpoint cadence (--checkpoint-share) change. Runs the regression scene (tests/regression/layers_01.toml:
+# checkpoint cadence (--checkpoint-share) change. Runs its scene (bench/layer_cost/scene.toml:
 # column1d, 6 cells per layer) at 20, 100, 200 and 1000 layers: coarsening off with a checkpoint after every
 # layer (the full column, the reference run in the same command), coarsening at 0.02 and 0.005 m with every
 # layer's checkpoint, and at 0.01 and 0.005 m (the default) with the default cadence (checkpoints at most 10 %
@@ -19,7 +19,7 @@ for n in 20 100 200 1000; do
     IFS=: read -r depth tol share <<< "$config"
     for r in $(seq "$repeats"); do
       d="$out/n${n}_d${depth}_t${tol}_s${share}_r${r}"
-      /usr/bin/time -f "%e %M" -o "$d.time" "$build/sinter" run "$src/tests/regression/layers_01.toml" --out "$d" -q \
+      /usr/bin/time -f "%e %M" -o "$d.time" "$build/sinter" run "$here/scene.toml" --out "$d" -q \
         --set build.layers=$n --set thermal.coarsen_depth=$depth --set thermal.coarsen_packing_tolerance=$tol \
         --checkpoint-share "$share" > /dev/null
     done

@@ -7,7 +7,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
 for scene in "$here"/../regression/layers_*.toml; do
   name=$(basename "$scene" .toml)
-  python3 "$here/run_gold.py" "$build/sinter" "$scene" "$here/$name.json" "$build/gold_regen/$name" --regenerate
+  python3 "$here/run_gold.py" "$build/sinter" "$scene" "$here/$name.json" "$build/gold_regen/$name" --every-layer-sinters --regenerate
 done
 for case in paper_ss_ground paper_rs_ground paper_ss_linear_melt paper_rs_linear_melt; do
   for n in 1 5 20 40; do

@@ -1,21 +1,33 @@
 #!/usr/bin/env python3
 """Run a regression scene and compare its summary.json with the gold file.
 
-Usage: run_gold.py SINTER SCENE GOLD OUTDIR [--set key=value ...] [--regenerate]
+Usage: run_gold.py SINTER SCENE GOLD OUTDIR [--set key=value ...] [--every-layer-sinters] [--regenerate]
 With --regenerate the gold file is replaced by the new run (do this only on
 purpose, after checking why the numbers moved; see tests/gold/README.md).
 --set overrides a scene key as `sinter run --set` does (a shipped case at a layer count).
+--every-layer-sinters: besides matching the gold, every layer of the run must have densified past its
+compressed packing by more than SINTERED (the product's own criterion for `sintered_depth`), so a
+regression scene that only heats fails by name, and so does a gold regenerated from one.
 """
+import json
 import os
 import shutil
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+SINTERED = 0.01  # density rise over the compressed layer that counts as sintered (as sintered_depth's)
+
+
+def unsintered_layers(summary):
+    """(index, density, compressed packing) of every layer that did not densify by SINTERED."""
+    return [(l["index"], l["density_mean"], l["packing_compressed"]) for l in summary["layers"]
+            if not l["density_mean"] - l["packing_compressed"] > SINTERED]
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--regenerate"]
+    must_sinter = "--every-layer-sinters" in sys.argv
+    args = [a for a in sys.argv[1:] if a not in ("--regenerate", "--every-layer-sinters")]
     sets = []
     while "--set" in args:
         k = args.index("--set")
@@ -30,6 +42,11 @@ def main():
         print(p.stdout, p.stderr)
         sys.exit(f"sinter failed on {scene} (exit {p.returncode})")
     new = os.path.join(out, "summary.json")
+    if must_sinter:
+        bad = unsintered_layers(json.load(open(new)))
+        if bad:
+            sys.exit(f"{scene}: layers that did not sinter (density rise <= {SINTERED}): " +
+                     ", ".join(f"layer {i}: {d:.4f} from {c:.4f}" for i, d, c in bad))
     if "--regenerate" in sys.argv:
         shutil.copy(new, gold)
         print(f"regenerated {gold}")

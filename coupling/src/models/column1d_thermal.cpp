@@ -18,8 +18,22 @@ ModelDescription Column1DThermal::description() {
                       number("lamp.irradiated_area", 0.006, "m^2",
                              "area over which the radiated power is spread at the window; calibrated in the cases "
                              "(docs/calibration.md), not a measured value")
+                          .above(0.0),
+                      text("lamp.column_site", "disc_mean",
+                           "what the column stands for: disc_mean = the printing disc under the lamp's mean "
+                           "irradiance; hot_zones = the column at (lamp.site_x, lamp.site_y) under the hot-zone map "
+                           "(lamp.peak_ratio, lamp.zone_*) spread over the square of lamp.irradiated_area, at the "
+                           "map's mean over the site's square of lamp.site_size (lateral conduction neglected: fv3d "
+                           "resolves it)")
+                          .one_of({"disc_mean", "hot_zones"}),
+                      number("lamp.site_x", 0.0, "m", "column_site = hot_zones: the column's centre (0: the part's, "
+                                                      "under hot zone 1)"),
+                      number("lamp.site_y", 0.0, "m", "column_site = hot_zones: the column's centre, y"),
+                      number("lamp.site_size", 0.010, "m",
+                             "column_site = hot_zones: side of the column's square footprint (the paper's XCT "
+                             "sample: about 10 x 10 mm)")
                           .above(0.0)},
-                  lamp_split_specs(), column_boundary_specs(),
+                  lamp_split_specs(), lamp_hot_zone_specs(), column_boundary_specs(),
                   std::vector<ParameterSpec>{
                       number("coarsen_depth", 0.005, "m",
                              "below this depth under the window, aligned blocks of cells of one body and packing are "
@@ -38,7 +52,8 @@ ModelDescription Column1DThermal::description() {
                           .at_most(10.0)}})
     specs.insert(specs.end(), v.begin(), v.end());
   return {"column1d",
-          "1D finite-volume conduction (window, fresh layer, part) under the lamp's mean irradiance; CVODE BDF.",
+          "1D finite-volume conduction (window, fresh layer, part) under the lamp's mean irradiance, or its irradiance "
+          "at a site of the hot-zone map; CVODE BDF.",
           specs};
 }
 
@@ -63,6 +78,18 @@ Column1DThermal::Column1DThermal(const ParameterView& p, const BuildContext& ctx
         "{:.6g} m^2): the disc would receive {:.0f} W of the {:.0f} W the lamp radiates (lamp.power x "
         "lamp.efficiency); the area must be at least the disc's",
         p.prefix(), p.number("lamp.irradiated_area"), disc, irradiance_ * disc, power_ * p.number("lamp.efficiency")));
+  if (p.text("lamp.column_site") == "hot_zones") {
+    // The same power over the same area, redistributed by the zones: the column takes its site's share.
+    const double side = std::sqrt(p.number("lamp.irradiated_area")), h = 0.5 * p.number("lamp.site_size");
+    const double x = p.number("lamp.site_x"), y = p.number("lamp.site_y");
+    if (std::abs(x) + h > 0.5 * side || std::abs(y) + h > 0.5 * side)
+      throw std::invalid_argument(fmt::format(
+          "{}.lamp.site_x, lamp.site_y, lamp.site_size: the site's square ({:.6g} m about ({:.6g}, {:.6g}) m) must "
+          "lie inside the lamp map, the square of lamp.irradiated_area ({:.6g} m across, centred on the part)",
+          p.prefix(), 2.0 * h, x, y, side));
+    const auto map = hot_zone_map(p, side, side, power_ * p.number("lamp.efficiency"));
+    irradiance_ = map->mean_over(x - h, x + h, y - h, y + h);
+  }
   on_time_ = p.number("sintering_time");
   off_time_ = p.number("cooling_time");
   history_dt_ = p.number("history_interval");

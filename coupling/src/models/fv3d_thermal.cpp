@@ -32,15 +32,6 @@ ModelDescription Fv3dThermal::description() {
                  "area 0.0775^2 = 0.006 m^2 matches column1d's lamp.irradiated_area")
               .above(0.0),
           number("lamp.map_height", 0.0775, "m", "y extent of the irradiance map").above(0.0),
-          number("lamp.peak_ratio", 1.5, "",
-                 "hot-zone irradiance / background (the paper reports stronger zones, no ratio: an assumption)")
-              .at_least(1.0),
-          number("lamp.zone_width", 0.010, "m", "hot-zone size along x (paper: about 10 x 30 mm)").above(0.0),
-          number("lamp.zone_length", 0.030, "m", "hot-zone size along y").above(0.0),
-          number("lamp.zone1_x", 0.0, "m", "centre of hot zone 1 (the part centre sits under it)"),
-          number("lamp.zone1_y", 0.0, "m", "centre of hot zone 1, y"),
-          number("lamp.zone2_x", 0.020, "m", "centre of hot zone 2, x"),
-          number("lamp.zone2_y", 0.0, "m", "centre of hot zone 2, y"),
           text("lamp.csv", "", "relative-irradiance raster (lamp.map = csv): row 0 at -map_height/2, path relative "
                                "to the scene file (hashed with the scene: a resume refuses an edited raster)"),
           number("lateral.h", 0.0, "W/(m^2 K)",
@@ -51,7 +42,7 @@ ModelDescription Fv3dThermal::description() {
           number("lateral.temperature", 298.15, "K", "container / surroundings temperature at the sides").above(0.0),
   };
   std::vector<ParameterSpec> specs = thermal_cycle_specs();
-  for (auto& v : {lamp_power_specs(), lamp_split_specs(), column_boundary_specs(), own})
+  for (auto& v : {lamp_power_specs(), lamp_split_specs(), lamp_hot_zone_specs(), column_boundary_specs(), own})
     specs.insert(specs.end(), v.begin(), v.end());
   return {"fv3d",
           "3D finite-volume conduction (PETSc DMDA, CVODE BDF + KSP) over the printing area under the lamp's "
@@ -96,12 +87,7 @@ Fv3dThermal::Fv3dThermal(const ParameterView& p, const BuildContext& ctx) {
   if (kind == "uniform") {
     map_ = std::make_shared<thermal::LampIrradianceMap>(thermal::LampIrradianceMap::uniform(mw, mh, radiated));
   } else if (kind == "hot_zones") {
-    const double w = p.number("lamp.zone_width"), l = p.number("lamp.zone_length");
-    map_ = std::make_shared<thermal::LampIrradianceMap>(thermal::LampIrradianceMap::analytic(
-        mw, mh,
-        {{p.number("lamp.zone1_x"), p.number("lamp.zone1_y"), w, l},
-         {p.number("lamp.zone2_x"), p.number("lamp.zone2_y"), w, l}},
-        p.number("lamp.peak_ratio"), radiated));
+    map_ = hot_zone_map(p, mw, mh, radiated);
   } else {
     if (p.text("lamp.csv").empty()) throw std::invalid_argument("thermal.lamp.csv: required when thermal.lamp.map = \"csv\"");
     try {

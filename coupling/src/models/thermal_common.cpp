@@ -31,6 +31,28 @@ std::vector<ParameterSpec> lamp_split_specs() {
       number("lamp.extinction_scale", 1.0, "", "multiplies the bed extinction coefficient 1.5 phi/((1-phi) d)").above(0.0)};
 }
 
+std::vector<ParameterSpec> lamp_hot_zone_specs() {
+  return {number("lamp.peak_ratio", 1.5, "",
+                 "hot-zone irradiance / background (the paper reports stronger zones, no ratio: an assumption)")
+              .at_least(1.0),
+          number("lamp.zone_width", 0.010, "m", "hot-zone size along x (paper: about 10 x 30 mm)").above(0.0),
+          number("lamp.zone_length", 0.030, "m", "hot-zone size along y").above(0.0),
+          number("lamp.zone1_x", 0.0, "m", "centre of hot zone 1 (the part centre sits under it)"),
+          number("lamp.zone1_y", 0.0, "m", "centre of hot zone 1, y"),
+          number("lamp.zone2_x", 0.020, "m", "centre of hot zone 2, x"),
+          number("lamp.zone2_y", 0.0, "m", "centre of hot zone 2, y")};
+}
+
+std::shared_ptr<thermal::LampIrradianceMap> hot_zone_map(const ParameterView& p, double width, double height,
+                                                         double radiated) {
+  const double w = p.number("lamp.zone_width"), l = p.number("lamp.zone_length");
+  return std::make_shared<thermal::LampIrradianceMap>(thermal::LampIrradianceMap::analytic(
+      width, height,
+      {{p.number("lamp.zone1_x"), p.number("lamp.zone1_y"), w, l},
+       {p.number("lamp.zone2_x"), p.number("lamp.zone2_y"), w, l}},
+      p.number("lamp.peak_ratio"), radiated));
+}
+
 std::vector<ParameterSpec> column_boundary_specs() {
   return {number("bottom.h", 60.0, "W/(m^2 K)",
                  "heat transfer from the window's outer face to the (fan-cooled) lamp chamber, lumping the "

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The paper's two observations of the printed layers under the lamp's hot zones, against the shipped default
+# case (cases/paper_ss_ground.toml, 20 layers) with its column placed at a site of the hot-zone map
+# (thermal.lamp.column_site = hot_zones): at the part's centre under hot zone 1, and on the background at
+# x = -20 mm. For each assumed zone/background ratio (thermal.lamp.peak_ratio; the paper gives none):
+#   - layer 3 "partially sintered", only where "the lamp heating is strongest" (paper.tex, the in-situ
+#     monitoring figure): does layer 3 densify (sintered_depth > 0) under the zone and not on the background?
+#   - the sample, cut from under the zone, was not degraded: does the zone column stay below PS's
+#     degradation onset (573.15 K) over 20 layers?
+# Prints, per ratio and site: the first layer that densifies, layer 3's sintered depth, the 20-layer peak,
+# the largest degraded mass fraction of a layer and the part's density.
+#   bench/first_layers/run.sh [BUILD_DIR]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+src=$(cd "$here/../.." && pwd)
+build=${1:-$src/build}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+ratios="${RATIOS:-1.0 1.02 1.04 1.06 1.08 1.1 1.2 1.5}"
+for r in $ratios; do
+  for site in zone:0 background:-0.02; do
+    IFS=: read -r name x <<< "$site"
+    "$build/sinter" run "$src/cases/paper_ss_ground.toml" --out "$out/${name}_$r" -q \
+      --set thermal.lamp.column_site=hot_zones --set thermal.lamp.peak_ratio="$r" --set thermal.lamp.site_x="$x" \
+      > /dev/null 2>&1
+  done
+done
+/usr/bin/python3 - "$out" "$ratios" <<'PY'
+import csv, json, sys
+out, ratios = sys.argv[1], sys.argv[2].split()
+print(f"{'peak_ratio':>10} {'site':>10} {'irradiance[W/m^2]':>17} {'first densified':>15} {'layer 3 sintered[um]':>20} "
+      f"{'peak T[K]':>9} {'max degraded':>12} {'density':>8}  paper: zone sinters at 3, background not; zone < 573.15 K")
+for r in ratios:
+    res = {}
+    for name in ("zone", "background"):
+        d = f"{out}/{name}_{r}"
+        rows = list(csv.DictReader(open(f"{d}/layers.csv")))
+        s = json.load(open(f"{d}/summary.json"))
+        sint = [float(x["sintered_depth[m]"]) for x in rows]
+        first = next((i + 1 for i, v in enumerate(sint) if v > 0), 0)
+        E = float(rows[0]["lamp_incident[J/m^2]"]) / 20.0
+        res[name] = (sint[2], s["max_temperature"])
+        print(f"{r:>10} {name:>10} {E:17.0f} {first:15d} {1e6 * sint[2]:20.0f} {s['max_temperature']:9.1f} "
+              f"{s['overheating']['max_degraded_mass_fraction']:12.2e} {s['density_mean']:8.4f}")
+    ok = res["zone"][0] > 0 and res["background"][0] == 0 and res["zone"][1] < 573.15
+    print(f"{'':>10} {'':>10} both observations {'hold' if ok else 'fail'}")
+PY
