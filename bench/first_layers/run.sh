@@ -10,12 +10,7 @@
 # Prints, per ratio and site: the first layer that densifies, layer 3's sintered depth, the 20-layer peak,
 # the largest degraded mass fraction of a layer and the part's density.
 #   bench/first_layers/run.sh [BUILD_DIR]
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-build=${1:-$src/build}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+. "$(dirname "$0")/../prelude.sh" "$@"
 ratios="${RATIOS:-1.0 1.02 1.04 1.06 1.08 1.1 1.2 1.5}"
 for r in $ratios; do
   for site in zone:0 background:-0.02; do

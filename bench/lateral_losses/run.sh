@@ -6,12 +6,7 @@
 # Prints the part's density, the highest row-mean temperature, the heated depth of layers 4, 10 and 20, and
 # the largest degraded mass fraction of a layer.
 #   bench/lateral_losses/run.sh [BUILD_DIR]
-set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-build=${1:-$src/build}
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+. "$(dirname "$0")/../prelude.sh" "$@"
 configs="0:0.2 30:0.2 100:0.2 1000:0.2 100:0.25 100:0.3"
 for c in $configs; do
   IFS=: read -r h a <<< "$c"
