@@ -9,6 +9,10 @@
 #     degradation onset (573.15 K) over 20 layers?
 # Prints, per ratio and site: the first layer that densifies, layer 3's sintered depth, the 20-layer peak,
 # the largest degraded mass fraction of a layer and the part's density.
+# The 1-D column at a site neglects lateral conduction, so its zone is an upper bound. fv3d resolves it within
+# each cycle but restarts every layer from the row means (docs/thermal.md), discarding the zone's stored excess:
+# its 3-D peak (max_cell_temperature) is a lower bound. The second table runs the shipped fv3d case on a 15 x 15
+# grid (3.8 mm cells) for FV3D_RATIOS and prints the 3-D peak of layers 1, 3 and 20 beside the row-mean peak.
 #   bench/first_layers/run.sh [BUILD_DIR]
 . "$(dirname "$0")/../prelude.sh" "$@"
 ratios="${RATIOS:-1.0 1.02 1.04 1.06 1.08 1.1 1.2 1.5}"
@@ -39,4 +43,18 @@ for r in ratios:
               f"{s['overheating']['max_degraded_mass_fraction']:12.2e} {s['density_mean']:8.4f}")
     ok = res["zone"][0] > 0 and res["background"][0] == 0 and res["zone"][1] < 573.15
     print(f"{'':>10} {'':>10} both observations {'hold' if ok else 'fail'}")
+PY
+fv3d_ratios="${FV3D_RATIOS:-1.06 1.2 1.5}"
+for r in $fv3d_ratios; do
+  "$build/sinter" run "$src/cases/paper_ss_fv3d.toml" --out "$out/fv3d_$r" -q --set thermal.grid.nx=15 \
+    --set thermal.grid.ny=15 --set thermal.lamp.peak_ratio="$r" > /dev/null 2>&1
+done
+/usr/bin/python3 - "$out" "$fv3d_ratios" <<'PY'
+import json, sys
+out, ratios = sys.argv[1], sys.argv[2].split()
+print(f"\nfv3d, 15 x 15: {'peak_ratio':>10} {'3-D peak, layers 1 / 3 / 20 [K]':>32} {'row-mean peak, layer 20 [K]':>27}")
+for r in ratios:
+    L = json.load(open(f"{out}/fv3d_{r}/summary.json"))["layers"]
+    peaks = " / ".join(f"{L[i - 1]['max_cell_temperature']:.1f}" for i in (1, 3, 20))
+    print(f"{'':>14} {r:>10} {peaks:>32} {L[19]['max_temperature']:27.1f}")
 PY

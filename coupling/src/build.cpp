@@ -396,6 +396,7 @@ void Build::run_layer(BuildState& state, BuildObserver& observer) {
     if (c.body[i] == kWindow) res.max_window_temperature = std::max(res.max_window_temperature, T);
     else res.max_temperature = std::max(res.max_temperature, T);
   }
+  res.max_cell_temperature = std::max(res.max_temperature, tr.max_powder_cell_temperature);
   res.absorbed_powder = tr.absorbed_powder;
   res.absorbed_window = tr.absorbed_window;
   res.boundary_losses = tr.boundary_losses;

@@ -21,6 +21,7 @@ const std::vector<LayerField>& layer_fields() {
       {"compaction_pressure", &L::compaction_pressure, "Pa", false},
       {"max_temperature", &L::max_temperature, "K"},
       {"max_window_temperature", &L::max_window_temperature, "K"},
+      {"max_cell_temperature", &L::max_cell_temperature, "K", false},
       {"sintered_depth", &L::sintered_depth, "m"},
       {"heated_depth", &L::heated_depth, "m", false},
       {"overheated_thickness", &L::overheated_thickness, "m"},

@@ -104,7 +104,7 @@ for args, key in ((["--set", "column.width=0.2e-3"], "column.width"),
            f"{args}: rc {r.returncode}, wrote {os.path.exists(o)}: {r.stderr[-400:]}")
 
 # fv3d: the column samples the lateral cell at its position. Under the hot_zones lamp (zone 1 at the centre,
-# 1.5x the background) a column at the centre runs hotter than one in the corner cell, where a column that
+# set to 1.5x the background, a strong zone for a clear contrast) a column at the centre runs hotter than one in the corner cell, where a column that
 # took the lateral mean (or ignored its position) would see the same temperatures in both.
 # The case's lamp coupling (irradiated_area) is column1d's; fv3d takes the lamp's map instead.
 fv3d_scene = os.path.join(tmpdir("column_fv3d_scene"), "column_fv3d.toml")
@@ -112,7 +112,7 @@ with open(fv3d_scene, "w") as f:
     f.write("".join(l for l in open(scene) if not l.startswith("irradiated_area")).replace(
         'materials = "materials.toml"', f'materials = "{os.path.join(CASES, "materials.toml")}"'))
 FV3D = ["--set", "thermal.model=fv3d", "--set", "thermal.grid.nx=5", "--set", "thermal.grid.ny=5",
-        "--set", "thermal.lamp.map=hot_zones", "--set", "build.layers=1", "--set", "column.width=0.8e-3",
+        "--set", "thermal.lamp.map=hot_zones", "--set", "thermal.lamp.peak_ratio=1.5", "--set", "build.layers=1", "--set", "column.width=0.8e-3",
         "--set", "column.settle_time=0.005", "--set", "column.relax_time=0.001", *FAST]
 hottest = {}
 for name, (px, py) in (("centre", (0.0, 0.0)), ("corner", (-0.028, -0.028))):

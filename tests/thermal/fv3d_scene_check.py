@@ -6,7 +6,9 @@
    (cases/paper_ss_ground.toml: 0.003319 m^2) and adiabatic sides is column1d's problem on every column: the
    peak temperature and every layer's density agree with paper_ss_ground.toml
    (column1d) to 0.01 K / 1e-6 (both integrate to rtol 1e-6 on ~400 K).
-3. The shipped fv3d case and the column1d cases of its hypothesis print SS and RS (20 layers) within 0.01.
+3. max_cell_temperature, the 3-D peak: the row mean's under a uniform lamp (1e-6 K), above it under the hot
+   zones (by more than 1 K), and column1d's max_temperature exactly.
+4. The shipped fv3d case and the column1d cases of its hypothesis print SS and RS (20 layers) within 0.01.
 Usage: fv3d_scene_check.py SINTER SOURCE_DIR WORK_DIR
 """
 import json
@@ -77,8 +79,19 @@ if not (dT < 0.01 and dphi < 1e-6):
     ok = False
     print("FAIL: fv3d under a uniform lamp does not reproduce column1d")
 
+# max_cell_temperature is the hottest powder cell the solver resolved. Under a uniform lamp with adiabatic sides
+# the field stays laterally uniform, so it is the row mean (to the solver's rounding); under the hot zones the
+# cell under a zone is hotter than its row's mean; column1d's rows are its cells, so the two are the same number.
+du = max(abs(l["max_cell_temperature"] - l["max_temperature"]) for l in uni["layers"])
+gap = min(l["max_cell_temperature"] - l["max_temperature"] for l in hot["layers"])
+dc = max(abs(l["max_cell_temperature"] - l["max_temperature"]) for l in col["layers"])
+print(f"3-D peak over the row-mean peak: uniform lamp {du:.2e} K, hot zones at least {gap:.2f} K, column1d {dc:.1e} K")
+if not (du < 1e-6 and gap > 1.0 and dc == 0.0):
+    ok = False
+    print("FAIL: max_cell_temperature")
+
 # The shipped fv3d case (hot zones, fitted with fv3d) and the column1d cases of its hypothesis predict the
-# paper's SS and RS prints alike: within 0.01 (issue 28's criterion; docs/calibration.md records 1e-4).
+# paper's SS and RS prints alike: within 0.01 (issue 28's criterion; docs/calibration.md records 2.6e-5).
 import tomllib
 for kind, column in (("SS", "paper_ss_ground.toml"), ("RS", "paper_rs_ground.toml")):
     deposit = tomllib.loads((src / "cases" / column).read_text())["deposition"]["packing_fraction"]

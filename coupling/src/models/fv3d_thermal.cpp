@@ -120,6 +120,7 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
                                           const std::function<void(const ThermalSample&)>& on_sample) {
   const ColumnCells& c = state.cells;
   thermal::Fv3dGrid g;
+  std::vector<char> powder_row(c.size());
   g.nx = nx_;
   g.ny = ny_;
   g.width = width_;
@@ -128,6 +129,7 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
     g.dz.push_back(c.thickness[i]);
     const bool window = c.body[i] == static_cast<std::int32_t>(CellBody::Window);
     g.body.push_back(window ? thermal::ColumnBody::Window : thermal::ColumnBody::Powder);
+    powder_row[i] = !window;
     g.packing.push_back(window ? 1.0 : std::min(1.0, c.packing[i]));
   }
   thermal::Fv3dSolver solver(std::move(g), materials_, boundaries_, split_, options_);
@@ -144,8 +146,15 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
 
   bool lamp_on = true;
   std::vector<double> means;
+  double peak_cell = 0.0;  // the hottest powder cell over the samples (the rows hand on their means only)
+  const std::size_t per_row = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   auto observer = [&](double t) {
     means = solver.row_means();
+    const auto cells = solver.gather();
+    for (std::size_t k = 0; k < powder_row.size(); ++k)
+      if (powder_row[k])
+        peak_cell = std::max(peak_cell, *std::max_element(cells.begin() + static_cast<std::ptrdiff_t>(k * per_row),
+                                                          cells.begin() + static_cast<std::ptrdiff_t>((k + 1) * per_row)));
     history.append(t, means);
     if (probe_) probe_history_.append(t, solver.column_profile(probe_i_, probe_j_));
     if (on_sample) on_sample(ThermalSample{t, lamp_on, means});
@@ -175,6 +184,7 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
   r.lamp_incident = budget_.incident * on_time_ / A;
   r.lamp_reflected = budget_.reflected * on_time_ / A;
   r.lamp_transmitted = budget_.transmitted * on_time_ / A;
+  r.max_powder_cell_temperature = peak_cell;
   r.failures = stats_.newton_failures + stats_.error_test_failures + stats_.linear_failures;
   r.linear_solver = solver.linear_solver();
   return r;

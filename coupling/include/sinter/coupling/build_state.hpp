@@ -61,6 +61,8 @@ struct LayerResult {
   double compaction_pressure = 0.0;     // Pa, the bed's pressure at the end of the compression (0: not modelled)
   double max_temperature = 0.0;         // K, powder, during this layer's exposure
   double max_window_temperature = 0.0;  // K
+  double max_cell_temperature = 0.0;    // K, the hottest powder cell the heat solver resolved (fv3d: the 3-D
+                                        // peak; column1d: max_temperature), during this layer's exposure
   double sintered_depth = 0.0;          // m, from the window, where density rose by > 0.01
   double heated_depth = 0.0;            // m, from the window, heated past the powder's sintering temperature
   double overheated_thickness = 0.0;    // m of this layer whose peak temperature exceeds the degradation limit

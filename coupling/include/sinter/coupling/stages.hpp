@@ -91,6 +91,9 @@ struct ThermalCycleResult {
   double absorbed_powder = 0.0, absorbed_window = 0.0, boundary_losses = 0.0, stored_heat_change = 0.0;
   // Where the lamp's radiation went over the exposure, J/m^2 (absorbed_* above are the other two parts).
   double lamp_incident = 0.0, lamp_reflected = 0.0, lamp_transmitted = 0.0;
+  // K, the hottest powder cell of a solver that resolves more than the rows it hands on (fv3d: the 3-D peak,
+  // under a hot zone); 0 = the rows are the cells (column1d), and the layer's max_temperature is it.
+  double max_powder_cell_temperature = 0.0;
   long steps = 0, rhs_evals = 0, newton_iters = 0, linear_iters = 0, failures = 0;
   long jacobian_evals = 0, linear_setups = 0;  // linear setups: factorisations (band) or preconditioner setups (KSP)
   std::string linear_solver;  // what solved Newton's linear systems ("PETSc KSP cg + PC bjacobi")
