@@ -7,7 +7,8 @@
 #     monitoring figure): does layer 3 densify (sintered_depth > 0) under the zone and not on the background?
 #   - the sample, cut from under the zone, was not degraded: does the zone column stay below PS's
 #     degradation onset (573.15 K) over 20 layers?
-# Prints, per ratio and site: the first layer that densifies, layer 3's sintered depth, the 20-layer peak,
+# Prints, per ratio and site: the first layer that densifies, layer 3's sintered depth, layer 1's and the
+# 20-layer peak,
 # the largest degraded mass fraction of a layer and the part's density.
 # The 1-D column at a site neglects lateral conduction, so its zone is an upper bound. fv3d resolves it within
 # each cycle but restarts every layer from the row means (docs/thermal.md), discarding the zone's stored excess:
@@ -28,7 +29,8 @@ done
 import csv, json, sys
 out, ratios = sys.argv[1], sys.argv[2].split()
 print(f"{'peak_ratio':>10} {'site':>10} {'irradiance[W/m^2]':>17} {'first densified':>15} {'layer 3 sintered[um]':>20} "
-      f"{'peak T[K]':>9} {'max degraded':>12} {'density':>8}  paper: zone sinters at 3, background not; zone < 573.15 K")
+      f"{'layer 1 peak[K]':>15} {'peak T[K]':>9} {'max degraded':>12} {'density':>8}  "
+      f"paper: zone sinters at 3, background not; zone < 573.15 K")
 for r in ratios:
     res = {}
     for name in ("zone", "background"):
@@ -39,7 +41,8 @@ for r in ratios:
         first = next((i + 1 for i, v in enumerate(sint) if v > 0), 0)
         E = float(rows[0]["lamp_incident[J/m^2]"]) / 20.0
         res[name] = (sint[2], s["max_temperature"])
-        print(f"{r:>10} {name:>10} {E:17.0f} {first:15d} {1e6 * sint[2]:20.0f} {s['max_temperature']:9.1f} "
+        print(f"{r:>10} {name:>10} {E:17.0f} {first:15d} {1e6 * sint[2]:20.0f} "
+              f"{float(rows[0]['max_temperature[K]']):15.1f} {s['max_temperature']:9.1f} "
               f"{s['overheating']['max_degraded_mass_fraction']:12.2e} {s['density_mean']:8.4f}")
     ok = res["zone"][0] > 0 and res["background"][0] == 0 and res["zone"][1] < 573.15
     print(f"{'':>10} {'':>10} both observations {'hold' if ok else 'fail'}")

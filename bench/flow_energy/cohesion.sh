@@ -14,7 +14,8 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../../build}
 out=${2:-/tmp/sinter_flow_energy_cohesion}
-kappas=${3:-0 1e3 1e4}
+kappas=${3:-1e3 1e4}
+case " $kappas " in *" 0 "*) ;; *) kappas="0 $kappas" ;; esac   # SS itself, the ratios' reference
 mkdir -p "$out"
 /usr/bin/python3 "$here/make_blade.py" "$here/blade.stl"
 settle() {  # dir kappa
@@ -39,19 +40,20 @@ done
 import math, subprocess, sys
 import numpy as np
 out, energy, kappas = sys.argv[1], sys.argv[2], sys.argv[3:]
+def column(p, name):  # by the header's name (units stripped by genfromtxt: "z[m]" -> "zm")
+    return p[next(n for n in p.dtype.names if n.rstrip("m") == name)]
 def packing(bed):
     p = np.genfromtxt(f"{bed}/particles_final.csv", delimiter=",", names=True)
-    r, z = p[p.dtype.names[9]], p[p.dtype.names[2]]
+    r, z = column(p, "radius"), column(p, "z")
     h = float(np.mean(np.sort(z)[-100:]) + np.mean(r))
     return float(np.sum(4.0 / 3.0 * np.pi * r ** 3)) / (math.pi * 0.02 ** 2 * h)
-e0 = p0 = None
 print(f"{'kappa[J/m^3]':>12} {'E*':>7} {'E*/E*(SS)':>9} {'settled packing':>15} {'/ SS':>6}")
-for k in kappas:
+def flow_energy(k):
     line = subprocess.run([sys.executable, energy, f"{out}/traverse_kappa{k}/timeseries.csv",
                            f"{out}/bed_0/particles_final.csv"], capture_output=True, text=True, check=True).stdout
-    e = float(line.split("E*=")[1])
-    p = packing(f"{out}/bed_{k}")
-    e0 = e0 or e
-    p0 = p0 or p
+    return float(line.split("E*=")[1])
+e0, p0 = flow_energy("0"), packing(f"{out}/bed_0")
+for k in kappas:
+    e, p = flow_energy(k), packing(f"{out}/bed_{k}")
     print(f"{k:>12} {e:7.4f} {e / e0:9.4f} {p:15.4f} {p / p0:6.4f}")
 PY

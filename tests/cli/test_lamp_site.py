@@ -50,9 +50,11 @@ for r in (1.0, 1.5, 2.0):
                f"ratio {r}: peak {zone['max_temperature']} (zone), {mean['max_temperature']} (mean), "
                f"{back['max_temperature']} K (background)")
 
-# A site whose square leaves the map (57.6 mm across at the case's area) is input the scene got wrong.
-_, p = one_layer("site_off", "thermal.lamp.column_site=hot_zones", "thermal.lamp.site_x=0.026")
-checks += 1
-expect(p.returncode == 2 and "lamp.site_x" in p.stderr and "inside the lamp map" in p.stderr,
-       f"site off the map: exit {p.returncode}: {p.stderr}")
+# A site whose square leaves the map (57.6 mm across at the case's area) is input the scene got wrong, along
+# either axis (0.026 + 0.005 > 0.0288).
+for axis in ("x", "y"):
+    _, p = one_layer(f"site_off_{axis}", "thermal.lamp.column_site=hot_zones", f"thermal.lamp.site_{axis}=-0.026")
+    checks += 1
+    expect(p.returncode == 2 and "lamp.site_x" in p.stderr and "inside the lamp map" in p.stderr,
+           f"site off the map along {axis}: exit {p.returncode}: {p.stderr}")
 finish("cli.lamp_site", checks)

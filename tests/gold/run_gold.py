@@ -5,9 +5,9 @@ Usage: run_gold.py SINTER SCENE GOLD OUTDIR [--set key=value ...] [--every-layer
 With --regenerate the gold file is replaced by the new run (do this only on
 purpose, after checking why the numbers moved; see tests/gold/README.md).
 --set overrides a scene key as `sinter run --set` does (a shipped case at a layer count).
---every-layer-sinters: besides matching the gold, every layer of the run must have densified past its
-compressed packing by more than SINTERED (the product's own criterion for `sintered_depth`), so a
-regression scene that only heats fails by name, and so does a gold regenerated from one.
+--every-layer-sinters: besides matching the gold, every layer must end the run denser than its compressed
+packing by more than SINTERED (the 0.01 that `sintered_depth` counts in one exposure, here over all of them),
+so a regression scene that only heats fails by name, and so does a gold regenerated from one.
 """
 import json
 import os
@@ -16,7 +16,7 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SINTERED = 0.01  # density rise over the compressed layer that counts as sintered (as sintered_depth's)
+SINTERED = 0.01  # final density rise over the compressed layer that counts as sintered (sintered_depth's 0.01)
 
 
 def unsintered_layers(summary):

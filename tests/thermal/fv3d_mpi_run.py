@@ -19,9 +19,9 @@ mpi = subprocess.run(["mpirun", "--allow-run-as-root", "--oversubscribe", "-np",
                       str(work / "mpi")], capture_output=True, text=True, check=True)
 a = json.loads((work / "serial" / "summary.json").read_text())
 b = json.loads((work / "mpi" / "summary.json").read_text())
-dT = max(abs(x["max_temperature"] - y["max_temperature"]) for x, y in zip(a["layers"], b["layers"]))
+dT = max(abs(x[k] - y[k]) for x, y in zip(a["layers"], b["layers"]) for k in ("max_temperature", "max_cell_temperature"))
 drho = max(abs(x["density_mean"] - y["density_mean"]) for x, y in zip(a["layers"], b["layers"]))
 prints = mpi.stdout.count("predicted part density")
-print(f"2 ranks vs serial: max |dT| {dT:.3e} K, max |d density| {drho:.3e}, summary lines printed {prints}")
+print(f"2 ranks vs serial: max |dT| {dT:.3e} K (row-mean and 3-D peaks), max |d density| {drho:.3e}, summary lines printed {prints}")
 ok = dT < 1e-6 and drho < 1e-9 and prints == 1
 sys.exit(0 if ok else 1)

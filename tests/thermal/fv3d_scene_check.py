@@ -6,8 +6,8 @@
    (cases/paper_ss_ground.toml: 0.003319 m^2) and adiabatic sides is column1d's problem on every column: the
    peak temperature and every layer's density agree with paper_ss_ground.toml
    (column1d) to 0.01 K / 1e-6 (both integrate to rtol 1e-6 on ~400 K).
-3. max_cell_temperature, the 3-D peak: the row mean's under a uniform lamp (1e-6 K), above it under the hot
-   zones (by more than 1 K), and column1d's max_temperature exactly.
+3. max_cell_temperature, the 3-D peak: the row mean's under a uniform lamp (1e-6 K); under the hot zones
+   above the row mean by more than 1 K and below a column1d column at the zone's site.
 4. The shipped fv3d case and the column1d cases of its hypothesis print SS and RS (20 layers) within 0.01.
 Usage: fv3d_scene_check.py SINTER SOURCE_DIR WORK_DIR
 """
@@ -80,13 +80,17 @@ if not (dT < 0.01 and dphi < 1e-6):
     print("FAIL: fv3d under a uniform lamp does not reproduce column1d")
 
 # max_cell_temperature is the hottest powder cell the solver resolved. Under a uniform lamp with adiabatic sides
-# the field stays laterally uniform, so it is the row mean (to the solver's rounding); under the hot zones the
-# cell under a zone is hotter than its row's mean; column1d's rows are its cells, so the two are the same number.
+# the field stays laterally uniform, so it is the row mean (to the solver's rounding). Under the hot zones it lies
+# between the row mean and a column1d column at the zone's site under the same map (both maps are the 57.6 mm
+# square): the zone's cells lose heat sideways, that column does not. At the default ratio 1.06 the zone adds
+# about 3.8 K over the disc mean in layer 1, so 1 K above the row mean is well inside what a zone must show.
+zone = run("paper_ss_ground.toml", "zone_site", "thermal.lamp.column_site=hot_zones")
 du = max(abs(l["max_cell_temperature"] - l["max_temperature"]) for l in uni["layers"])
 gap = min(l["max_cell_temperature"] - l["max_temperature"] for l in hot["layers"])
-dc = max(abs(l["max_cell_temperature"] - l["max_temperature"]) for l in col["layers"])
-print(f"3-D peak over the row-mean peak: uniform lamp {du:.2e} K, hot zones at least {gap:.2f} K, column1d {dc:.1e} K")
-if not (du < 1e-6 and gap > 1.0 and dc == 0.0):
+over = max(l["max_cell_temperature"] - z["max_temperature"] for l, z in zip(hot["layers"], zone["layers"]))
+print(f"3-D peak: uniform lamp {du:.2e} K from the row mean; hot zones at least {gap:.2f} K above the row mean, "
+      f"at least {-over:.2f} K below the zone's 1-D column")
+if not (du < 1e-6 and gap > 1.0 and over < 0.0):
     ok = False
     print("FAIL: max_cell_temperature")
 

@@ -36,6 +36,7 @@
 #include <cstring>
 #include <exception>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -875,6 +876,23 @@ double Fv3dSolver::max_temperature() const {
   {
     const detail::VecReadView Y(m.Y.get());
     for (PetscInt o = 0; o < m.nloc; ++o) local = std::max(local, Y[o]);
+  }
+  MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, m.comm);
+  return mx;
+}
+
+double Fv3dSolver::max_temperature(std::span<const char> in_row) const {
+  const Impl& m = *impl_;
+  if (in_row.size() != static_cast<std::size_t>(m.nz))
+    throw std::invalid_argument("Fv3dSolver::max_temperature: one flag per z row expected");
+  double local = -std::numeric_limits<double>::infinity(), mx = local;
+  {
+    const detail::VecReadView Y(m.Y.get());
+    for (PetscInt k = m.zs; k < m.zs + m.zm; ++k) {
+      if (!in_row[static_cast<std::size_t>(k)]) continue;
+      for (PetscInt j = m.ys; j < m.ys + m.ym; ++j)
+        for (PetscInt i = m.xs; i < m.xs + m.xm; ++i) local = std::max(local, Y[m.oidx(i, j, k)]);
+    }
   }
   MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, m.comm);
   return mx;

@@ -147,14 +147,9 @@ ThermalCycleResult Fv3dThermal::run_cycle(BuildState& state, TemperatureHistory&
   bool lamp_on = true;
   std::vector<double> means;
   double peak_cell = 0.0;  // the hottest powder cell over the samples (the rows hand on their means only)
-  const std::size_t per_row = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   auto observer = [&](double t) {
     means = solver.row_means();
-    const auto cells = solver.gather();
-    for (std::size_t k = 0; k < powder_row.size(); ++k)
-      if (powder_row[k])
-        peak_cell = std::max(peak_cell, *std::max_element(cells.begin() + static_cast<std::ptrdiff_t>(k * per_row),
-                                                          cells.begin() + static_cast<std::ptrdiff_t>((k + 1) * per_row)));
+    peak_cell = std::max(peak_cell, solver.max_temperature(powder_row));
     history.append(t, means);
     if (probe_) probe_history_.append(t, solver.column_profile(probe_i_, probe_j_));
     if (on_sample) on_sample(ThermalSample{t, lamp_on, means});

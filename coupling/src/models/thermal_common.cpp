@@ -35,8 +35,8 @@ std::vector<ParameterSpec> lamp_hot_zone_specs() {
   return {number("lamp.peak_ratio", 1.06, "",
                  "hot-zone irradiance / background. The paper reports \"slightly stronger\" zones, no ratio; 1.06 is "
                  "where its two first-layer observations hold with the shipped coupling (layer 3 sinters under the "
-                 "zone only, the zone's sample undegraded: bench/first_layers, docs/calibration.md); 1.5 fails both "
-                 "the 1-D and the fv3d bound")
+                 "zone only, the zone's sample undegraded); from 1.08 the zone degrades (bench/first_layers, "
+                 "docs/calibration.md)")
               .at_least(1.0),
           number("lamp.zone_width", 0.010, "m", "hot-zone size along x (paper: about 10 x 30 mm)").above(0.0),
           number("lamp.zone_length", 0.030, "m", "hot-zone size along y").above(0.0),

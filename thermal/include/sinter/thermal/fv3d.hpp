@@ -119,6 +119,9 @@ public:
   std::vector<double> column_profile(int i, int j) const;  // K, the z rows of lateral cell (i, j) (every rank)
   std::vector<double> gather() const;          // K, every cell, index i + nx*(j + ny*k) (every rank)
   double max_temperature() const;
+  // K, the hottest cell of the z rows k with in_row[k] != 0 (size nz; every rank): a local maximum and one
+  // MPI_MAX reduction, no gather.
+  double max_temperature(std::span<const char> in_row) const;
   double stored_heat(double T_ref = 273.15) const;  // J, exact integral of rho c_p dT
   Fv3dLampBudget lamp_budget() const;
   const Fv3dEnergy& energy() const { return energy_; }
