@@ -20,6 +20,7 @@ constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -
                  e6 = 22.0 / 525, e7 = -1.0 / 40;
 constexpr double kRtol = 1e-10, kAtol = 1e-13;  // on u = (1 - rho)^(1/3), which is O(0.1-0.7)
 constexpr int kMaxSteps = 100000;               // never reached: see the header
+constexpr double kAtArrest = 1e-9;               // 1 - e/e_max below which a network counts as arrested
 }  // namespace
 
 DensificationModel::DensificationModel(std::shared_ptr<const NeckGrowthModel> neck,
@@ -135,6 +136,12 @@ bool DensificationModel::integrate(double& u, double initial_density, double dur
     env(t, T, P);
     return du_dt(x, initial_density, T, P);
   };
+  // The network's arrest factor at (t, x): the rate is exactly zero where it is 0 (past the strain limit).
+  const auto arrest = [&](double t, double x) {
+    double T = 0.0, P = 0.0;
+    env(t, T, P);
+    return network_factor(std::clamp(1.0 - x * x * x, initial_density, 1.0), initial_density, T, P);
+  };
   double t = 0.0, h = duration;
   double k1 = f(0.0, u);
   for (;;) {
@@ -144,13 +151,30 @@ bool DensificationModel::integrate(double& u, double initial_density, double dur
       h = duration - t;
       last = true;
     }
-    const double k2 = f(t + c2 * h, u + h * a21 * k1);
-    const double k3 = f(t + c3 * h, u + h * (a31 * k1 + a32 * k2));
-    const double k4 = f(t + c4 * h, u + h * (a41 * k1 + a42 * k2 + a43 * k3));
-    const double k5 = f(t + c5 * h, u + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4));
-    const double k6 = f(t + h, u + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5));
+    const double x2 = u + h * a21 * k1;
+    const double k2 = f(t + c2 * h, x2);
+    const double x3 = u + h * (a31 * k1 + a32 * k2);
+    const double k3 = f(t + c3 * h, x3);
+    const double x4 = u + h * (a41 * k1 + a42 * k2 + a43 * k3);
+    const double k4 = f(t + c4 * h, x4);
+    const double x5 = u + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4);
+    const double k5 = f(t + c5 * h, x5);
+    const double x6 = u + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5);
+    const double k6 = f(t + h, x6);
     const double u5 = u + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
     const double k7 = f(t + h, u5);
+    // A step whose stages overshoot the network's arrest sees zero rates there and can be accepted with zero
+    // error while the state has not moved: one step over a fast exposure would then leave the cell as it
+    // was. Such a step is retried shorter, unless the state is already at the arrest (to 1e-9 of its strain).
+    if (p_.network_strain_limit > 0.0 || p_.network_modulus > 0.0) {
+      const bool moving = arrest(t, u) > kAtArrest;
+      if (moving && (arrest(t + c2 * h, x2) == 0.0 || arrest(t + c3 * h, x3) == 0.0 ||
+                     arrest(t + c4 * h, x4) == 0.0 || arrest(t + c5 * h, x5) == 0.0 || arrest(t + h, x6) == 0.0 ||
+                     arrest(t + h, u5) == 0.0)) {
+        h *= 0.25;
+        continue;
+      }
+    }
     const double err = std::abs(h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7)) /
                        (kAtol + kRtol * std::max(std::abs(u), std::abs(u5)));
     if (err <= 1.0) {
@@ -207,20 +231,38 @@ int DensificationModel::advance(DensificationState& s, std::span<const double> t
                    [&](double T) { return std::isfinite(viscosity_->viscosity(T)); }))
     return 0;  // no flow at any sample: none between them either
   const double rho0 = std::min(s.initial_density, s.density);
-  const auto env = [&](double t, double& T, double& P) {
-    const double at = times.front() + t;
-    // the sample interval [times[k], times[k+1]] holding `at`
-    const auto it = std::upper_bound(times.begin(), times.end(), at);
-    const std::size_t k =
-        std::min(times.size() - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - times.begin()) - 1));
-    const double span = times[k + 1] - times[k];
-    const double x = span > 0.0 ? std::clamp((at - times[k]) / span, 0.0, 1.0) : 1.0;
-    T = temperatures[k] + (temperatures[k + 1] - temperatures[k]) * x;
-    P = pressures[k] + (pressures[k + 1] - pressures[k]) * x;
-  };
   double u = std::cbrt(1.0 - s.density);
   int steps = 0;
-  const bool dense = integrate(u, rho0, duration, env, steps);
+  bool dense = false;
+  // Only the runs of sample intervals in which the melt flows at an end are integrated, each from its start.
+  // Across a stretch below Tg the rate is exactly zero; an adaptive step spanning one can land every stage
+  // there (Dormand-Prince's second stage does not enter the solution or its error) and be accepted with
+  // err = 0, stepping over the whole exposure: a window-side cell that heats and cools within the first step
+  // would not densify at all.
+  const auto flows = [&](std::size_t k) { return std::isfinite(viscosity_->viscosity(temperatures[k])); };
+  const std::size_t n = times.size();
+  for (std::size_t first = 0; first + 1 < n && !dense;) {
+    if (!flows(first) && !flows(first + 1)) {
+      ++first;
+      continue;
+    }
+    std::size_t last = first + 1;
+    while (last + 1 < n && (flows(last) || flows(last + 1))) ++last;
+    const double t0 = times[first], run = times[last] - t0;
+    const auto env = [&](double t, double& T, double& P) {
+      const double at = t0 + t;
+      // the sample interval [times[k], times[k+1]] holding `at`, within the run
+      const auto it = std::upper_bound(times.begin() + static_cast<std::ptrdiff_t>(first),
+                                       times.begin() + static_cast<std::ptrdiff_t>(last) + 1, at);
+      const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - times.begin()), first + 1, last) - 1;
+      const double span = times[k + 1] - times[k];
+      const double x = span > 0.0 ? std::clamp((at - times[k]) / span, 0.0, 1.0) : 1.0;
+      T = temperatures[k] + (temperatures[k + 1] - temperatures[k]) * x;
+      P = pressures[k] + (pressures[k + 1] - pressures[k]) * x;
+    };
+    if (run > 0.0) dense = integrate(u, rho0, run, env, steps);
+    first = last;
+  }
   s.density = dense ? 1.0 : std::max(s.density, std::min(1.0, 1.0 - u * u * u));
   s.density = std::min(s.density, network_density_limit(rho0));  // an integrator step may overshoot it by ~rtol
   return steps;

@@ -328,6 +328,70 @@ TEST(Densification, HistoryAdvanceEqualsIntervalByInterval) {
   EXPECT_THROW(m.advance(cold, t, T, std::vector<double>(3, 0.0)), std::invalid_argument);
 }
 
+TEST(Densification, AHistoryThatStartsAndEndsColdIsNotSteppedOver) {
+  // A window-side cell: deposited cold (298 K), heated to 440 K for 11.5 s, back below Tg long before the
+  // 80 s history ends. Dormand-Prince's first trial step over the whole history puts its stages at 0, 16, 24,
+  // 64, 71 and 80 s, all below Tg, where the rate is exactly zero: unless only the flowing runs are integrated,
+  // the step is accepted with zero error and the exposure is skipped. The whole-history advance must equal the
+  // interval-by-interval one (each ramp its own integration) to the integrator's tolerance, and densify.
+  const DensificationModel m = pokluda_ms();
+  // The integrator holds each step to 1e-10 relative in u = (1 - rho)^(1/3); a step temperature puts kinks in
+  // the interpolated history that its error estimate sees only in part, so the two ways of integrating may
+  // differ by up to ~1,000 steps of it: 1e-7 in density (the old code missed by the whole exposure, 0.036).
+  constexpr double kAcrossKinks = 1e-7;
+  std::vector<double> t, T, P;
+  for (int k = 0; k <= 800; ++k) {
+    t.push_back(0.1 * k);
+    T.push_back(k >= 5 && k <= 120 ? 440.0 : 298.15);
+    P.push_back(0.0);
+  }
+  DensificationState whole{0.5653, 0.5653}, parts{0.5653, 0.5653};
+  m.advance(whole, t, T, P);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) m.advance(parts, T[k], T[k + 1], 0.0, 0.0, t[k + 1] - t[k]);
+  EXPECT_GT(parts.density, 0.5653 + 0.02);
+  EXPECT_NEAR(whole.density, parts.density, kAcrossKinks);
+  // Two exposures in one history (a cell heated again, as by the next layer's lamp): both count.
+  std::vector<double> T2 = T;
+  for (int k = 500; k <= 615; ++k) T2[static_cast<std::size_t>(k)] = 440.0;
+  DensificationState twice{0.5653, 0.5653}, twice_parts{0.5653, 0.5653};
+  m.advance(twice, t, T2, P);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k)
+    m.advance(twice_parts, T2[k], T2[k + 1], 0.0, 0.0, t[k + 1] - t[k]);
+  EXPECT_GT(twice_parts.density, parts.density + 0.01);
+  EXPECT_LT(twice_parts.density, 0.95);  // still in the neck stage: the two exposures are told apart
+  EXPECT_NEAR(twice.density, twice_parts.density, kAcrossKinks);
+}
+
+TEST(Densification, AFastExposureIsNotSteppedPastTheNetworksArrest) {
+  // A crosslinked window-side cell of the layer-count regression (tests/regression/layers_20.toml, layer 2):
+  // deposited at 298 K, 516 K at the lamp's end, above Tg to the end; the knots are its history's samples.
+  // It reaches its arrest within seconds. The first trial step, over the whole 80 s, puts its stages either
+  // past the arrest or, undershooting, at the initial packing, where the rate is zero either way: the step is
+  // accepted with zero error and no change. The whole-history advance must reach the network's density limit
+  // as the interval-by-interval one does.
+  DensificationParameters np;
+  np.network_strain_limit = 0.0743;
+  const DensificationModel m = pokluda_ms(np);
+  const std::vector<double> kt = {0, 0.1, 0.3, 5, 10, 15, 20, 25, 30, 40, 50, 60, 70, 80};
+  const std::vector<double> kT = {298.15, 355.3, 371.5, 437.2, 469.4, 494.6, 516.0,
+                                  452.9,  437.3, 418.2, 404.5, 393.3, 383.4, 374.4};
+  std::vector<double> t, T, P;
+  for (int k = 0; k <= 800; ++k) {
+    const double at = 0.1 * k;
+    std::size_t j = 0;
+    while (j + 2 < kt.size() && kt[j + 1] < at) ++j;
+    t.push_back(at);
+    T.push_back(kT[j] + (kT[j + 1] - kT[j]) * (at - kt[j]) / (kt[j + 1] - kt[j]));
+    P.push_back(0.0);
+  }
+  DensificationState whole{0.5653, 0.5653}, parts{0.5653, 0.5653};
+  m.advance(whole, t, T, P);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) m.advance(parts, T[k], T[k + 1], 0.0, 0.0, t[k + 1] - t[k]);
+  const double limit = m.network_density_limit(0.5653);
+  EXPECT_NEAR(parts.density, limit, 1e-6);
+  EXPECT_NEAR(whole.density, limit, 1e-6);  // the arrest counts from 1e-9 of its strain
+}
+
 // ---- Extremes ---------------------------------------------------------------------------------
 
 TEST(DensificationExtremes, FarBelowTgNothingChanges) {

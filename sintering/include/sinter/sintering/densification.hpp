@@ -26,7 +26,10 @@
 // Numerics: the ODE is integrated in u = (1 - rho)^(1/3), in which the
 // closed-pore term is smooth up to and through rho = 1 (free MS closes pores in
 // finite time), by adaptive Dormand-Prince 5(4) in time with T(t), P(t) linear
-// over the step, local error 1e-10 relative. The only equilibrium is rho = 1,
+// over the step, local error 1e-10 relative, over each run of the history in which
+// the melt flows (a step across a stretch below Tg could land every stage where the
+// rate is zero), retrying a step whose stages overshoot a network's arrest (zero
+// rate there too). The only equilibrium is rho = 1,
 // reached (or rounded to) within a bounded number of steps however large the
 // step or the pressure, so any step is stable. Density never decreases and
 // never exceeds 1.
