@@ -136,11 +136,18 @@ bool DensificationModel::integrate(double& u, double initial_density, double dur
     env(t, T, P);
     return du_dt(x, initial_density, T, P);
   };
-  // The network's arrest factor at (t, x): the rate is exactly zero where it is 0 (past the strain limit).
+  // The network's arrest factor at (t, x): the rate is exactly zero where it is 0 (past the strain limit). A
+  // strain-limit network's limit does not depend on T or P: past it is x <= u_limit, no lookup of the history.
+  const double u_limit = p_.network_strain_limit > 0.0 ? std::cbrt(1.0 - network_density_limit(initial_density)) : 0.0;
   const auto arrest = [&](double t, double x) {
+    if (p_.network_strain_limit > 0.0)
+      return network_factor(std::clamp(1.0 - x * x * x, initial_density, 1.0), initial_density);
     double T = 0.0, P = 0.0;
     env(t, T, P);
     return network_factor(std::clamp(1.0 - x * x * x, initial_density, 1.0), initial_density, T, P);
+  };
+  const auto past_arrest = [&](double t, double x) {
+    return p_.network_strain_limit > 0.0 ? x <= u_limit : arrest(t, x) == 0.0;
   };
   double t = 0.0, h = duration;
   double k1 = f(0.0, u);
@@ -168,9 +175,8 @@ bool DensificationModel::integrate(double& u, double initial_density, double dur
     // was. Such a step is retried shorter, unless the state is already at the arrest (to 1e-9 of its strain).
     if (p_.network_strain_limit > 0.0 || p_.network_modulus > 0.0) {
       const bool moving = arrest(t, u) > kAtArrest;
-      if (moving && (arrest(t + c2 * h, x2) == 0.0 || arrest(t + c3 * h, x3) == 0.0 ||
-                     arrest(t + c4 * h, x4) == 0.0 || arrest(t + c5 * h, x5) == 0.0 || arrest(t + h, x6) == 0.0 ||
-                     arrest(t + h, u5) == 0.0)) {
+      if (moving && (past_arrest(t + c2 * h, x2) || past_arrest(t + c3 * h, x3) || past_arrest(t + c4 * h, x4) ||
+                     past_arrest(t + c5 * h, x5) || past_arrest(t + h, x6) || past_arrest(t + h, u5))) {
         h *= 0.25;
         continue;
       }
@@ -241,13 +247,23 @@ int DensificationModel::advance(DensificationState& s, std::span<const double> t
   // would not densify at all.
   const auto flows = [&](std::size_t k) { return std::isfinite(viscosity_->viscosity(temperatures[k])); };
   const std::size_t n = times.size();
-  for (std::size_t first = 0; first + 1 < n && !dense;) {
-    if (!flows(first) && !flows(first + 1)) {
+  std::size_t first = 0;
+  bool flows_first = flows(0);  // each sample's viscosity is evaluated once (twice at a run's end)
+  while (first + 1 < n && !dense) {
+    const bool flows_next = flows(first + 1);
+    if (!flows_first && !flows_next) {
       ++first;
+      flows_first = flows_next;
       continue;
     }
     std::size_t last = first + 1;
-    while (last + 1 < n && (flows(last) || flows(last + 1))) ++last;
+    bool flows_last = flows_next;
+    while (last + 1 < n) {
+      const bool flows_after = flows(last + 1);
+      if (!flows_last && !flows_after) break;
+      ++last;
+      flows_last = flows_after;
+    }
     const double t0 = times[first], run = times[last] - t0;
     const auto env = [&](double t, double& T, double& P) {
       const double at = t0 + t;
@@ -262,6 +278,7 @@ int DensificationModel::advance(DensificationState& s, std::span<const double> t
     };
     if (run > 0.0) dense = integrate(u, rho0, run, env, steps);
     first = last;
+    flows_first = flows_last;
   }
   s.density = dense ? 1.0 : std::max(s.density, std::min(1.0, 1.0 - u * u * u));
   s.density = std::min(s.density, network_density_limit(rho0));  // an integrator step may overshoot it by ~rtol
